@@ -1,0 +1,62 @@
+# Running status of the twin: how far it has simulated, whether it keeps up with the plant,
+# and the plant conditions it is simulating. Published about once a second.
+
+# Level of state, same values as diagnostic_msgs/DiagnosticStatus.
+uint8 OK = 0
+uint8 WARN = 1
+uint8 ERROR = 2
+uint8 STALE = 3
+
+# Values of mode.
+uint8 MODE_LIVE = 0
+uint8 MODE_REPLAY = 1
+uint8 MODE_OFFLINE = 2
+
+# stamp: time the status was taken, from the node's clock.
+std_msgs/Header header
+
+# Name of the scene being simulated (its file name without extension).
+string scene
+
+# MODE_LIVE: paced to the wall clock beside the plant; MODE_REPLAY: inputs from a recording;
+# MODE_OFFLINE: as fast as possible, no live inputs.
+uint8 mode
+
+# Simulated time since the twin started [s].
+float64 sim_time
+
+# Simulated seconds advanced per wall-clock second over the last status interval [1].
+# Live runs should hold 1.0; below 1.0 the solver cannot keep up (level becomes WARN).
+float32 real_time_factor
+
+# Solver time step [s].
+float64 time_step
+
+# Solver steps per wall-clock second over the last status interval [1/s].
+float32 steps_per_second
+
+# Particles (parcels when coarse-grained) in the domain now [1].
+uint32 particle_count
+
+# Most particles the twin has room for [1]. At capacity the feeder stops spawning.
+uint32 particle_capacity
+
+# Mass of material in the domain now [kg]. Rising at constant feed rate means hold-up
+# (build-up or blockage) in the chute.
+float64 particle_mass
+
+# Plant inputs in use now (the last value received, or the scene's default).
+# Belt speed [m/s].
+float32 belt_speed
+# Moisture of the material [wt %, water mass / total mass * 100].
+float32 moisture
+# Feed rate onto the belt [t/h].
+float32 feed_rate
+
+# Age of the newest of those inputs in wall-clock time [s]; inf when none has been received.
+float32 input_age
+
+# Overall level (OK, WARN, ERROR, STALE) and a human-readable message saying why, for
+# example "real-time factor 0.62 < 0.95" or "particle capacity reached".
+uint8 level
+string message

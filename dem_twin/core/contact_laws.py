@@ -1,0 +1,199 @@
+"""Contact force laws as small Warp functions, each testable alone.
+
+Conventions: ``n`` is the unit normal pointing from the other body towards particle i;
+``overlap`` [m] is positive in contact; ``v_rel`` [m/s] is the velocity of i's contact point
+minus that of the other body's; forces and torques returned act on particle i.
+
+Normal laws (selected per scene):
+* Hertz: ``F = 4/3 E* sqrt(R*) delta^(3/2) - 2 beta sqrt(m* S_n) v_n``, ``S_n = 2 E* sqrt(R*
+  delta)`` (Tsuji-type damping; ``beta`` from ``restitution.damping_for_restitution``).
+* Linear spring-dashpot: ``F = k_n delta - 2 zeta sqrt(m* k_n) v_n`` with ``k_n`` the linear
+  stiffness that gives the Hertz maximum overlap at the characteristic impact speed ``V_c``:
+  ``k_n = 16/15 sqrt(R*) E* (15 m* V_c^2 / (16 sqrt(R*) E*))^(1/5)`` (as LIGGGHTS' hooke).
+Both are clamped at ``F_n >= 0`` (no attraction); the damping is calibrated for that clamp.
+
+Tangential (Mindlin no-slip stiffness, incremental spring with history, Coulomb cap):
+``k_t = 8 G* sqrt(R* delta)`` (Hertz) or ``2/7 k_n`` (linear); the stored spring is projected
+onto the current tangent plane with its length kept (so it turns as the contact rolls), grows
+by ``v_t dt``, and is truncated so that ``k_t |s| <= mu F_n`` (sliding, undamped); a sticking
+contact adds damping ``2 beta sqrt(m* k_t) v_t`` and stays within ``|F_t| <= mu F_n``.
+
+Rolling resistance (Ai et al. 2011), ``M_max = mu_r R* F_n``:
+* type A, constant directional torque ``-M_max w_r/|w_r|``, limited so that it cannot reverse
+  the relative rolling velocity within one step (the usual fix for its chatter at rest);
+* type C, elastic-plastic spring-dashpot: ``k_r = 2.25 k_n mu_r^2 R*^2``, spring capped at
+  ``M_max``, viscous part ``eta_r 2 sqrt(I_r k_r)`` while the spring is below the cap.
+"""
+
+import warp as wp
+
+NORMAL_HERTZ = 0
+NORMAL_LINEAR = 1
+ROLLING_NONE = 0
+ROLLING_A = 1
+ROLLING_C = 2
+
+
+@wp.func
+def project_onto_plane(spring: wp.vec3, n: wp.vec3):
+    """Rotate a stored tangential vector into the plane normal to ``n``, keeping its length."""
+    old = wp.length(spring)
+    if old == 0.0:
+        return spring
+    t = spring - n * wp.dot(spring, n)
+    new = wp.length(t)
+    if new < 1.0e-12 * old:
+        return wp.vec3(0.0)
+    return t * (old / new)
+
+
+@wp.func
+def hertz_normal(
+    overlap: float, v_n: float, r_eff: float, m_eff: float, e_star: float, beta: float
+):
+    """Hertz normal force magnitude [N] (>= 0) and its tangent stiffness S_n [N/m]."""
+    root = wp.sqrt(r_eff * overlap)
+    s_n = 2.0 * e_star * root
+    f = (4.0 / 3.0) * e_star * root * overlap - 2.0 * beta * wp.sqrt(m_eff * s_n) * v_n
+    return wp.max(f, 0.0), s_n
+
+
+@wp.func
+def linear_stiffness(r_eff: float, m_eff: float, e_star: float, v_char: float):
+    """Linear normal stiffness [N/m] with the Hertz maximum overlap at impact speed v_char."""
+    a = wp.sqrt(r_eff) * e_star
+    return (16.0 / 15.0) * a * wp.pow(15.0 * m_eff * v_char * v_char / (16.0 * a), 0.2)
+
+
+@wp.func
+def linear_normal(overlap: float, v_n: float, m_eff: float, k_n: float, zeta: float):
+    """Linear spring-dashpot normal force magnitude [N] (>= 0)."""
+    f = k_n * overlap - 2.0 * zeta * wp.sqrt(m_eff * k_n) * v_n
+    return wp.max(f, 0.0)
+
+
+@wp.func
+def tangential_force(
+    spring: wp.vec3,
+    v_t: wp.vec3,
+    n: wp.vec3,
+    k_t: float,
+    c_t: float,
+    f_n: float,
+    mu: float,
+    dt: float,
+):
+    """Tangential force [N] on i and the updated spring [m] (Coulomb-capped).
+
+    As in LIGGGHTS' tangential history model: when the elastic force exceeds the Coulomb
+    limit, the spring is shortened to the limit and the contact slides without damping;
+    otherwise the damped force is capped. Folding the damping into the stored spring instead
+    (LAMMPS gran/hertz/history) turns the force against the slip when k_t grows with overlap.
+    """
+    s = project_onto_plane(spring, n) + v_t * dt
+    limit = mu * f_n
+    elastic = s * (-k_t)
+    mag = wp.length(elastic)
+    if mag > limit:
+        s = s * (limit / mag)
+        return s * (-k_t), s
+    f = elastic - c_t * v_t
+    mag = wp.length(f)
+    if mag > limit:
+        f = f * (limit / mag)
+    return f, s
+
+
+@wp.func
+def rolling_torque_a(w_roll: wp.vec3, m_max: float, i_roll: float, dt: float):
+    """Type A rolling torque [N m] on i for relative rolling angular velocity w_roll [rad/s]."""
+    speed = wp.length(w_roll)
+    if speed == 0.0:
+        return wp.vec3(0.0)
+    mag = wp.min(m_max, speed * i_roll / dt)
+    return -w_roll * (mag / speed)
+
+
+@wp.func
+def rolling_torque_c(
+    spring: wp.vec3,
+    w_roll: wp.vec3,
+    n: wp.vec3,
+    k_r: float,
+    m_max: float,
+    i_roll: float,
+    eta_r: float,
+    dt: float,
+):
+    """Type C (EPSD) rolling torque [N m] on i and the updated spring torque [N m]."""
+    m_k = project_onto_plane(spring, n) - w_roll * (k_r * dt)
+    mag = wp.length(m_k)
+    if mag >= m_max:
+        if mag > 0.0:
+            m_k = m_k * (m_max / mag)
+        return m_k, m_k
+    c_r = eta_r * 2.0 * wp.sqrt(i_roll * k_r)
+    return m_k - w_roll * c_r, m_k
+
+
+def make_contact(normal_model: int, rolling_model: int):
+    """A Warp function computing one contact, specialised to the scene's models.
+
+    The returned function has the signature
+    ``(n, overlap, v_rel, w_rel, lever, r_eff, m_eff, i_roll, e_star, g_star, damping, mu,
+    mu_r, v_char, eta_r, dt, spring_t, spring_r) -> (force, torque, spring_t, spring_r, f_n)``
+    where ``lever`` [m] is the distance from i's centre to the contact point and the torque is
+    about i's centre.
+    """
+
+    @wp.func
+    def contact(
+        n: wp.vec3,
+        overlap: float,
+        v_rel: wp.vec3,
+        w_rel: wp.vec3,
+        lever: float,
+        r_eff: float,
+        m_eff: float,
+        i_roll: float,
+        e_star: float,
+        g_star: float,
+        damping: float,
+        mu: float,
+        mu_r: float,
+        v_char: float,
+        eta_r: float,
+        dt: float,
+        spring_t: wp.vec3,
+        spring_r: wp.vec3,
+    ):
+        v_n = wp.dot(v_rel, n)
+        v_t = v_rel - n * v_n
+        f_n = float(0.0)
+        k_n = float(0.0)
+        k_t = float(0.0)
+        if wp.static(normal_model == NORMAL_HERTZ):
+            f_n, k_n = hertz_normal(overlap, v_n, r_eff, m_eff, e_star, damping)
+            k_t = 8.0 * g_star * wp.sqrt(r_eff * overlap)
+        else:
+            k_n = linear_stiffness(r_eff, m_eff, e_star, v_char)
+            f_n = linear_normal(overlap, v_n, m_eff, k_n, damping)
+            k_t = (2.0 / 7.0) * k_n
+        c_t = 2.0 * damping * wp.sqrt(m_eff * k_t)
+        f_t, spring_t_new = tangential_force(spring_t, v_t, n, k_t, c_t, f_n, mu, dt)
+        torque = wp.cross(-n * lever, f_t)
+        spring_r_new = spring_r
+        if wp.static(rolling_model != ROLLING_NONE):
+            w_roll = w_rel - n * wp.dot(w_rel, n)
+            m_max = mu_r * r_eff * f_n
+            if wp.static(rolling_model == ROLLING_A):
+                torque += rolling_torque_a(w_roll, m_max, i_roll, dt)
+            else:
+                k_r = 2.25 * k_n * mu_r * mu_r * r_eff * r_eff
+                m_r, spring_r_new = rolling_torque_c(
+                    spring_r, w_roll, n, k_r, m_max, i_roll, eta_r, dt
+                )
+                torque += m_r
+        return n * f_n + f_t, torque, spring_t_new, spring_r_new, f_n
+
+    return contact

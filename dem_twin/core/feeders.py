@@ -1,0 +1,121 @@
+"""Feeders: insert particles at a mass flow, with a size distribution, without overlaps.
+
+A feeder owns a box region. At each insertion event it places new particles on a jittered
+lattice inside the box (spacing 1.05 x the largest diameter, so new particles cannot overlap
+each other), skipping lattice sites that an existing particle reaches. Mass that could not be
+placed because the region was still occupied is carried to the next event and reported as
+``mass_owed`` (a blocked chute shows up there, it is never silently dropped).
+The event period is chosen so that one event fills at most half the lattice.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .distributions import SizeDistribution
+
+
+@dataclass
+class FeederSpec:
+    name: str
+    material: int
+    """Material index of the inserted particles."""
+    mass_flow: float
+    """Mass flow [kg/s]."""
+    lower: tuple
+    """Region lower corner [m]."""
+    upper: tuple
+    """Region upper corner [m]."""
+    velocity: tuple
+    """Initial velocity of inserted particles [m/s]."""
+    sizes: SizeDistribution
+    density: float
+    """Particle density [kg/m^3] (to convert mass to particle counts)."""
+    start: float = 0.0
+    """Start time [s]."""
+    stop: float = float("inf")
+    """Stop time [s]."""
+    seed: int = 0
+
+
+class Feeder:
+    """Decides what to insert; the twin reads occupancy and calls the solver."""
+
+    def __init__(self, spec: FeederSpec):
+        self.spec = spec
+        self.rng = np.random.default_rng(spec.seed)
+        lower, upper = np.asarray(spec.lower, float), np.asarray(spec.upper, float)
+        if np.any(upper <= lower):
+            raise ValueError(f"feeder {spec.name!r}: region upper must exceed lower")
+        self.spacing = 1.05 * spec.sizes.largest
+        counts = np.floor((upper - lower) / self.spacing).astype(int)
+        if np.any(counts < 1):
+            raise ValueError(
+                f"feeder {spec.name!r}: region smaller than one particle spacing "
+                f"({self.spacing:.4g} m)"
+            )
+        axes = [lower[k] + self.spacing * (np.arange(counts[k]) + 0.5) for k in range(3)]
+        grid = np.meshgrid(*axes, indexing="ij")
+        self.sites = np.stack([g.ravel() for g in grid], axis=1)
+        self.mean_mass = spec.density * spec.sizes.mean_volume(spec.seed)
+        max_mass = 0.5 * len(self.sites) * self.mean_mass
+        self.period = max_mass / spec.mass_flow if spec.mass_flow > 0 else np.inf
+        self.mass_flow = spec.mass_flow
+        self.next_time = spec.start
+        self.last_time = spec.start
+        self.mass_owed = 0.0
+        self.mass_inserted = 0.0
+        self.count_inserted = 0
+
+    def set_mass_flow(self, mass_flow: float) -> None:
+        """Change the mass flow [kg/s] (the live feed-rate input)."""
+        if not (np.isfinite(mass_flow) and mass_flow >= 0):
+            raise ValueError(f"mass flow must be finite and >= 0, got {mass_flow}")
+        self.mass_flow = float(mass_flow)
+
+    def due(self, time: float) -> bool:
+        return time >= self.next_time and time < self.spec.stop
+
+    def plan(self, time: float, occupied_centres, occupied_radii, velocity=None):
+        """Particles to insert now.
+
+        Args:
+            time: current simulated time [s].
+            occupied_centres: existing particle positions [m], shape [k, 3] (any subset that
+                includes those near the region).
+            occupied_radii: their radii [m].
+
+        Returns:
+            (positions [m], radii [m], velocities [m/s]) of the new particles.
+            ``velocity`` [m/s] overrides the spec's (a feeder on a moving belt).
+        """
+        # Owe the mass for the time actually elapsed (events may land late on step bounds).
+        self.mass_owed += self.mass_flow * max(time - self.last_time, 0.0)
+        self.last_time = time
+        self.next_time = time + self.period
+        free = np.ones(len(self.sites), dtype=bool)
+        if len(occupied_centres):
+            c = np.asarray(occupied_centres)
+            lo = np.asarray(self.spec.lower) - self.spacing
+            hi = np.asarray(self.spec.upper) + self.spacing
+            near = np.all((c >= lo) & (c <= hi), axis=1)
+            c, r = c[near], np.asarray(occupied_radii)[near]
+            reach = 0.5 * self.spacing * np.sqrt(3.0)
+            for k in range(0, len(c), 256):
+                d = np.linalg.norm(self.sites[:, None, :] - c[None, k : k + 256], axis=2)
+                free &= ~np.any(d < r[None, k : k + 256] + reach, axis=1)
+        sites = self.sites[free]
+        self.rng.shuffle(sites)
+        diameters = self.spec.sizes.sample(self.rng, len(sites))
+        masses = self.spec.density * np.pi / 6.0 * diameters**3
+        take = np.searchsorted(np.cumsum(masses), self.mass_owed, side="right")
+        sites, diameters, masses = sites[:take], diameters[:take], masses[:take]
+        radii = 0.5 * diameters
+        room = 0.5 * self.spacing - radii
+        jitter = self.rng.uniform(-1.0, 1.0, (take, 3)) * room[:, None]
+        self.mass_owed -= float(masses.sum())
+        self.mass_inserted += float(masses.sum())
+        self.count_inserted += int(take)
+        v = self.spec.velocity if velocity is None else velocity
+        velocity = np.tile(np.asarray(v, float), (take, 1))
+        return sites + jitter, radii, velocity

@@ -1,0 +1,220 @@
+"""Kernels of the neighbour search: hashed cell list, Verlet lists with a skin, wall
+candidates, history carried over between builds, and spatial sorting."""
+
+import warp as wp
+
+from .geometry import closest_point_triangle
+from .types import FLAG_NEIGHBOUR_OVERFLOW, FLAG_WALL_CANDIDATE_OVERFLOW, PARTICLE_ACTIVE, Walls
+
+
+@wp.func
+def cell_of(x: wp.vec3, origin: wp.vec3, inv_cell: float):
+    d = (x - origin) * inv_cell
+    return wp.vec3i(int(wp.floor(d[0])), int(wp.floor(d[1])), int(wp.floor(d[2])))
+
+
+@wp.func
+def cell_hash(c: wp.vec3i, table_mask: int):
+    h = (c[0] * 73856093) ^ (c[1] * 19349663) ^ (c[2] * 83492791)
+    return h & table_mask
+
+
+@wp.kernel(enable_backward=False)
+def cell_keys(
+    x: wp.array(dtype=wp.vec3),
+    flags: wp.array(dtype=int),
+    origin: wp.vec3,
+    inv_cell: float,
+    table_mask: int,
+    keys: wp.array(dtype=int),
+    order: wp.array(dtype=int),
+    cells: wp.array(dtype=wp.vec3i),
+):
+    i = wp.tid()
+    order[i] = i
+    if flags[i] != PARTICLE_ACTIVE:
+        keys[i] = table_mask + 1  # sorts after every real cell
+        return
+    c = cell_of(x[i], origin, inv_cell)
+    cells[i] = c
+    keys[i] = cell_hash(c, table_mask)
+
+
+@wp.kernel(enable_backward=False)
+def cell_ranges(
+    keys: wp.array(dtype=int),
+    count: int,
+    table_mask: int,
+    cell_start: wp.array(dtype=int),
+    cell_end: wp.array(dtype=int),
+):
+    s = wp.tid()
+    k = keys[s]
+    if k > table_mask:
+        return
+    if s == 0 or keys[s - 1] != k:
+        cell_start[k] = s
+    if s == count - 1 or keys[s + 1] != k:
+        cell_end[k] = s + 1
+
+
+@wp.kernel(enable_backward=False)
+def build_neighbour_lists(
+    x: wp.array(dtype=wp.vec3),
+    radius: wp.array(dtype=float),
+    flags: wp.array(dtype=int),
+    cells: wp.array(dtype=wp.vec3i),
+    order: wp.array(dtype=int),
+    cell_start: wp.array(dtype=int),
+    cell_end: wp.array(dtype=int),
+    table_mask: int,
+    skin: float,
+    # History before the build, indexed by old rows:
+    row_of: wp.array(dtype=int),
+    id_old: wp.array(dtype=int),
+    id_new: wp.array(dtype=int),
+    neighbour_old: wp.array2d(dtype=int),
+    count_old: wp.array(dtype=int),
+    touching_old: wp.array2d(dtype=int),
+    spring_t_old: wp.array2d(dtype=wp.vec3),
+    spring_r_old: wp.array2d(dtype=wp.vec3),
+    # Lists after the build:
+    neighbour: wp.array2d(dtype=int),
+    count_out: wp.array(dtype=int),
+    touching: wp.array2d(dtype=int),
+    spring_t: wp.array2d(dtype=wp.vec3),
+    spring_r: wp.array2d(dtype=wp.vec3),
+    position_at_build: wp.array(dtype=wp.vec3),
+    solver_flags: wp.array(dtype=int),
+):
+    i = wp.tid()
+    position_at_build[i] = x[i]
+    if flags[i] != PARTICLE_ACTIVE:
+        count_out[i] = 0
+        return
+    xi = x[i]
+    ri = radius[i]
+    ci = cells[i]
+    capacity = neighbour.shape[1]
+    carry_r = spring_r.shape[0] == neighbour.shape[0]
+    p = row_of[i]
+    old_n = wp.min(count_old[p], neighbour_old.shape[1])
+    n = int(0)
+    for dz in range(-1, 2):
+        for dy in range(-1, 2):
+            for dx in range(-1, 2):
+                c = wp.vec3i(ci[0] + dx, ci[1] + dy, ci[2] + dz)
+                key = cell_hash(c, table_mask)
+                for s in range(cell_start[key], cell_end[key]):
+                    j = order[s]
+                    cj = cells[j]
+                    if j == i or cj[0] != c[0] or cj[1] != c[1] or cj[2] != c[2]:
+                        continue  # itself, or another cell with the same hash
+                    cutoff = ri + radius[j] + skin
+                    if wp.length_sq(x[j] - xi) < cutoff * cutoff:
+                        if n < capacity:
+                            neighbour[i, n] = j
+                            touching[i, n] = 0
+                            spring_t[i, n] = wp.vec3(0.0)
+                            if carry_r:
+                                spring_r[i, n] = wp.vec3(0.0)
+                            jid = id_new[j]
+                            for t in range(old_n):
+                                if touching_old[p, t] == 1 and id_old[neighbour_old[p, t]] == jid:
+                                    touching[i, n] = 1
+                                    spring_t[i, n] = spring_t_old[p, t]
+                                    if carry_r:
+                                        spring_r[i, n] = spring_r_old[p, t]
+                        n += 1
+    count_out[i] = n
+    if n > capacity:
+        wp.atomic_max(solver_flags, FLAG_NEIGHBOUR_OVERFLOW, n)
+
+
+@wp.kernel(enable_backward=False)
+def build_wall_candidates(
+    x: wp.array(dtype=wp.vec3),
+    radius: wp.array(dtype=float),
+    flags: wp.array(dtype=int),
+    walls: Walls,
+    skin: float,
+    candidate: wp.array2d(dtype=int),
+    candidate_count: wp.array(dtype=int),
+    solver_flags: wp.array(dtype=int),
+):
+    i = wp.tid()
+    if flags[i] != PARTICLE_ACTIVE:
+        candidate_count[i] = 0
+        return
+    xi = x[i]
+    reach = radius[i] + skin
+    capacity = candidate.shape[1]
+    n = int(0)
+    if walls.triangle_count > 0:
+        ext = wp.vec3(reach)
+        query = wp.mesh_query_aabb(walls.mesh, xi - ext, xi + ext)
+        t = int(0)
+        while wp.mesh_query_aabb_next(query, t):
+            a = walls.tri_a[t]
+            b = walls.tri_b[t]
+            c = walls.tri_c[t]
+            p, feature = closest_point_triangle(xi, a, b, c)
+            if wp.length(xi - p) < reach:
+                if n < capacity:
+                    candidate[i, n] = t
+                n += 1
+    for k in range(walls.plane_count):
+        if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < reach:
+            if n < capacity:
+                candidate[i, n] = walls.triangle_count + k
+            n += 1
+    for k in range(walls.cylinder_count):
+        rel = xi - walls.cyl_centre[k]
+        h = wp.dot(rel, walls.cyl_axis[k])
+        rho = wp.length(rel - walls.cyl_axis[k] * h)
+        near = False
+        if walls.cyl_inside[k] == 1:
+            near = walls.cyl_radius[k] - rho < reach and wp.abs(h) < walls.cyl_half_length[k] + reach
+        else:
+            near = rho - walls.cyl_radius[k] < reach and wp.abs(h) - walls.cyl_half_length[k] < reach
+        if near:
+            if n < capacity:
+                candidate[i, n] = walls.triangle_count + walls.plane_count + k
+            n += 1
+    candidate_count[i] = n
+    if n > capacity:
+        wp.atomic_max(solver_flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
+
+
+@wp.kernel(enable_backward=False)
+def gather_vec3(src: wp.array(dtype=wp.vec3), order: wp.array(dtype=int), dst: wp.array(dtype=wp.vec3)):
+    i = wp.tid()
+    dst[i] = src[order[i]]
+
+
+@wp.kernel(enable_backward=False)
+def gather_float(src: wp.array(dtype=float), order: wp.array(dtype=int), dst: wp.array(dtype=float)):
+    i = wp.tid()
+    dst[i] = src[order[i]]
+
+
+@wp.kernel(enable_backward=False)
+def gather_int(src: wp.array(dtype=int), order: wp.array(dtype=int), dst: wp.array(dtype=int)):
+    i = wp.tid()
+    dst[i] = src[order[i]]
+
+
+@wp.kernel(enable_backward=False)
+def gather_rows_int(
+    src: wp.array2d(dtype=int), order: wp.array(dtype=int), dst: wp.array2d(dtype=int)
+):
+    i, k = wp.tid()
+    dst[i, k] = src[order[i], k]
+
+
+@wp.kernel(enable_backward=False)
+def gather_rows_vec3(
+    src: wp.array2d(dtype=wp.vec3), order: wp.array(dtype=int), dst: wp.array2d(dtype=wp.vec3)
+):
+    i, k = wp.tid()
+    dst[i, k] = src[order[i], k]

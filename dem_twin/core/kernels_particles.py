@@ -1,0 +1,128 @@
+"""Kernels that insert, remove and reset particles between steps."""
+
+import warp as wp
+
+from .types import PARTICLE_ACTIVE
+
+
+@wp.kernel(enable_backward=False)
+def scatter_particles(
+    slots: wp.array(dtype=int),
+    x_new: wp.array(dtype=wp.vec3),
+    v_new: wp.array(dtype=wp.vec3),
+    w_new: wp.array(dtype=wp.vec3),
+    radius_new: wp.array(dtype=float),
+    material_new: wp.array(dtype=int),
+    id_new: wp.array(dtype=int),
+    density: wp.array(dtype=float),
+    x: wp.array(dtype=wp.vec3),
+    v: wp.array(dtype=wp.vec3),
+    w: wp.array(dtype=wp.vec3),
+    radius: wp.array(dtype=float),
+    mass: wp.array(dtype=float),
+    inertia: wp.array(dtype=float),
+    material: wp.array(dtype=int),
+    ids: wp.array(dtype=int),
+    flags: wp.array(dtype=int),
+    wall_slot_wall: wp.array2d(dtype=int),
+    neighbour_count: wp.array(dtype=int),
+    wall_candidate_count: wp.array(dtype=int),
+):
+    k = wp.tid()
+    i = slots[k]
+    r = radius_new[k]
+    m = (4.0 / 3.0) * wp.pi * r * r * r * density[material_new[k]]
+    x[i] = x_new[k]
+    v[i] = v_new[k]
+    w[i] = w_new[k]
+    radius[i] = r
+    mass[i] = m
+    inertia[i] = 0.4 * m * r * r
+    material[i] = material_new[k]
+    ids[i] = id_new[k]
+    flags[i] = PARTICLE_ACTIVE
+    neighbour_count[i] = 0
+    wall_candidate_count[i] = 0
+    for h in range(wall_slot_wall.shape[1]):
+        wall_slot_wall[i, h] = -1
+
+
+@wp.kernel(enable_backward=False)
+def remove_at_outlets(
+    x: wp.array(dtype=wp.vec3),
+    mass: wp.array(dtype=float),
+    flags: wp.array(dtype=int),
+    outlet_lower: wp.array(dtype=wp.vec3),
+    outlet_upper: wp.array(dtype=wp.vec3),
+    outlet_count: int,
+    domain_lower: wp.vec3,
+    domain_upper: wp.vec3,
+    outlet_mass: wp.array(dtype=float),
+    outlet_number: wp.array(dtype=int),
+):
+    """Free the slots of particles inside an outlet box or outside the domain.
+
+    ``outlet_mass[k]``/``outlet_number[k]`` accumulate the mass [kg] and count removed by
+    outlet k; index ``outlet_count`` counts particles that left the domain (lost).
+    """
+    i = wp.tid()
+    if flags[i] != PARTICLE_ACTIVE:
+        return
+    p = x[i]
+    for k in range(outlet_count):
+        lo = outlet_lower[k]
+        hi = outlet_upper[k]
+        if p[0] >= lo[0] and p[1] >= lo[1] and p[2] >= lo[2]:
+            if p[0] <= hi[0] and p[1] <= hi[1] and p[2] <= hi[2]:
+                flags[i] = 0
+                wp.atomic_add(outlet_mass, k, mass[i])
+                wp.atomic_add(outlet_number, k, 1)
+                return
+    inside = p[0] >= domain_lower[0] and p[1] >= domain_lower[1] and p[2] >= domain_lower[2]
+    inside = inside and p[0] <= domain_upper[0] and p[1] <= domain_upper[1]
+    if not (inside and p[2] <= domain_upper[2]):
+        flags[i] = 0
+        wp.atomic_add(outlet_mass, outlet_count, mass[i])
+        wp.atomic_add(outlet_number, outlet_count, 1)
+
+
+@wp.kernel(enable_backward=False)
+def deactivate(slots: wp.array(dtype=int), flags: wp.array(dtype=int)):
+    flags[slots[wp.tid()]] = 0
+
+
+@wp.kernel(enable_backward=False)
+def move_triangles(
+    tri_wall: wp.array(dtype=int),
+    velocity: wp.array(dtype=wp.vec3),
+    angular_velocity: wp.array(dtype=wp.vec3),
+    origin: wp.array(dtype=wp.vec3),
+    dt: float,
+    tri_a: wp.array(dtype=wp.vec3),
+    tri_b: wp.array(dtype=wp.vec3),
+    tri_c: wp.array(dtype=wp.vec3),
+    tri_normal: wp.array(dtype=wp.vec3),
+    points: wp.array(dtype=wp.vec3),
+):
+    """Advance the triangles of rigidly moving wall bodies by one step (exact rotation)."""
+    t = wp.tid()
+    b = tri_wall[t]
+    w = angular_velocity[b]
+    u = velocity[b] * dt
+    angle = wp.length(w) * dt
+    if angle == 0.0 and wp.length(u) == 0.0:
+        return
+    q = wp.quat_identity()
+    if angle > 0.0:
+        q = wp.quat_from_axis_angle(wp.normalize(w), angle)
+    o = origin[b]
+    a = wp.quat_rotate(q, tri_a[t] - o) + o + u
+    bb = wp.quat_rotate(q, tri_b[t] - o) + o + u
+    c = wp.quat_rotate(q, tri_c[t] - o) + o + u
+    tri_a[t] = a
+    tri_b[t] = bb
+    tri_c[t] = c
+    tri_normal[t] = wp.quat_rotate(q, tri_normal[t])
+    points[3 * t + 0] = a
+    points[3 * t + 1] = bb
+    points[3 * t + 2] = c

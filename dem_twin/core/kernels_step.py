@@ -1,0 +1,351 @@
+"""The fused step kernel: contact forces of one particle, then its integration.
+
+One thread per particle gathers the forces of all its contacts and writes only its own state
+and its own contact history (no atomics on forces: deterministic, as in Warp's DEM example).
+State is double-buffered (read ``*_in``, write ``*_out``) so the step is race-free.
+
+Wall contacts of a particle are resolved in four passes:
+1. gather every wall element closer than the radius (closest point, feature, normal);
+2. match each contact to a history slot of the same wall body by normal direction; a face
+   contact whose centre crossed the (zero-thickness) wall keeps the side it had, so a fast
+   particle that overlaps past the mid-plane is pushed back, not through;
+3. drop contacts that duplicate a closer one: contact k goes if a closer contact m has
+   ``(p_k - p_m) . n_m < tol`` (k's point lies in or behind m's tangent plane). This removes
+   the shared edge or vertex of coplanar or convex neighbours (no double push, no bump when
+   rolling across an edge) and keeps both faces of a concave corner;
+4. forces, and history written back in place.
+"""
+
+from functools import lru_cache
+
+import warp as wp
+
+from .contact_laws import make_contact
+from .geometry import FEATURE_FACE, closest_point_cylinder, closest_point_triangle
+from .types import (
+    FAULT_ID_CAPACITY,
+    FLAG_FAULT_COUNT,
+    FLAG_REBUILD,
+    FLAG_WALL_CONTACT_OVERFLOW,
+    MAX_WALL_CONTACTS,
+    PARTICLE_ACTIVE,
+    Contacts,
+    PairParams,
+    Particles,
+    StepParams,
+    Walls,
+    vec8f,
+    vec8i,
+)
+
+_SIDE_MATCH = 0.7
+"""|cos| above which a wall contact continues a history slot (about 45 deg)."""
+_DEDUP_TOL = 1.0e-3
+"""Tangent-plane tolerance for duplicate wall contacts, as a fraction of the radius."""
+
+
+@wp.func
+def wall_element(walls: Walls, code: int, x: wp.vec3):
+    """Closest point, normal towards x, signed distance, feature, wall body, oriented flag.
+
+    ``oriented`` is 1 for planes and cylinders (they know their side) and 0 for triangles
+    (open shells: the side is decided from contact history).
+    """
+    if code < walls.triangle_count:
+        p, feature = closest_point_triangle(
+            x, walls.tri_a[code], walls.tri_b[code], walls.tri_c[code]
+        )
+        d = wp.length(x - p)
+        n = walls.tri_normal[code]
+        if d > 1.0e-12:
+            n = (x - p) / d
+        return p, n, d, feature, walls.tri_wall[code], 0
+    k = code - walls.triangle_count
+    if k < walls.plane_count:
+        n = walls.plane_normal[k]
+        d = wp.dot(x - walls.plane_point[k], n)
+        return x - n * d, n, d, FEATURE_FACE, walls.plane_wall[k], 1
+    c = k - walls.plane_count
+    p, n, d, feature = closest_point_cylinder(
+        x,
+        walls.cyl_centre[c],
+        walls.cyl_axis[c],
+        walls.cyl_radius[c],
+        walls.cyl_half_length[c],
+        walls.cyl_inside[c],
+    )
+    return p, n, d, feature, walls.cyl_wall[c], 1
+
+
+@wp.func
+def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
+    """Velocity [m/s] of wall body w's surface at point p (rigid motion plus belt travel)."""
+    v = walls.velocity[w] + wp.cross(walls.angular_velocity[w], p - walls.origin[w])
+    d = walls.belt_direction[w]
+    t = d - n * wp.dot(d, n)
+    lt = wp.length(t)
+    if lt > 1.0e-6:
+        v += t * (walls.belt_speed[w] / lt)
+    return v
+
+
+@lru_cache(maxsize=None)
+def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
+    """The step kernel specialised to a scene's contact models and wall presence."""
+    contact = make_contact(normal_model, rolling_model)
+    wall_slots_static = has_walls
+
+    @wp.func
+    def wall_contacts(
+        params: StepParams,
+        pairs: PairParams,
+        walls: Walls,
+        contacts: Contacts,
+        i: int,
+        x: wp.vec3,
+        v: wp.vec3,
+        w: wp.vec3,
+        r: float,
+        m: float,
+        inertia: float,
+        mat: int,
+    ):
+        # Pass 1: gather.
+        dist = vec8f()
+        px = vec8f()
+        py = vec8f()
+        pz = vec8f()
+        nx = vec8f()
+        ny = vec8f()
+        nz = vec8f()
+        body = vec8i()
+        oriented = vec8i()
+        slot = vec8i()
+        keep = vec8i()
+        nc = int(0)
+        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[1])
+        for q in range(n_cand):
+            p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[i, q], x)
+            if d < r:
+                if nc < MAX_WALL_CONTACTS:
+                    dist[nc] = d
+                    px[nc] = p[0]
+                    py[nc] = p[1]
+                    pz[nc] = p[2]
+                    nx[nc] = n[0]
+                    ny[nc] = n[1]
+                    nz[nc] = n[2]
+                    body[nc] = wb
+                    oriented[nc] = ori
+                    if feature == FEATURE_FACE and ori == 0:
+                        # Face of an open shell: use its normal, side decided in pass 2.
+                        fn = walls.tri_normal[contacts.wall_candidate[i, q]]
+                        if wp.dot(fn, n) < 0.0:
+                            fn = -fn
+                        nx[nc] = fn[0]
+                        ny[nc] = fn[1]
+                        nz[nc] = fn[2]
+                    nc += 1
+                else:
+                    wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
+
+        # Pass 2: match history slots; keep the side of thin walls.
+        n_slots = contacts.wall_slot_wall.shape[1]
+        for c in range(nc):
+            n = wp.vec3(nx[c], ny[c], nz[c])
+            best = int(-1)
+            best_dot = float(_SIDE_MATCH)
+            for h in range(n_slots):
+                if contacts.wall_slot_wall[i, h] == body[c]:
+                    dd = wp.abs(wp.dot(n, contacts.wall_slot_normal[i, h]))
+                    if dd > best_dot:
+                        best_dot = dd
+                        best = h
+            slot[c] = best
+            if best >= 0 and oriented[c] == 0:
+                if wp.dot(n, contacts.wall_slot_normal[i, best]) < 0.0:
+                    # Centre crossed the wall's mid-surface: push back to the original side.
+                    nx[c] = -n[0]
+                    ny[c] = -n[1]
+                    nz[c] = -n[2]
+                    dist[c] = -dist[c]
+
+        # Pass 3: drop duplicates of closer contacts (shared edges and vertices).
+        tol = _DEDUP_TOL * r
+        for c in range(nc):
+            keep[c] = 1
+            pc = wp.vec3(px[c], py[c], pz[c])
+            for o in range(nc):
+                closer = dist[o] < dist[c] or (dist[o] == dist[c] and o < c)
+                if o != c and closer:
+                    no = wp.vec3(nx[o], ny[o], nz[o])
+                    if wp.dot(pc - wp.vec3(px[o], py[o], pz[o]), no) < tol:
+                        keep[c] = 0
+
+        # Pass 4: forces and history.
+        force = wp.vec3(0.0)
+        torque = wp.vec3(0.0)
+        max_ratio = float(0.0)
+        claimed = int(0)
+        for c in range(nc):
+            if keep[c] == 1 and slot[c] >= 0:
+                bit = int(1) << slot[c]
+                if (claimed & bit) != 0:
+                    slot[c] = -1
+                else:
+                    claimed = claimed | bit
+        for c in range(nc):
+            if keep[c] == 1:
+                n = wp.vec3(nx[c], ny[c], nz[c])
+                p = wp.vec3(px[c], py[c], pz[c])
+                overlap = r - dist[c]
+                wb = body[c]
+                lever = r - 0.5 * overlap
+                v_rel = v - wp.cross(w, n) * lever - wall_surface_velocity(walls, wb, p, n)
+                k = mat * pairs.material_count + walls.material[wb]
+                h = slot[c]
+                st = wp.vec3(0.0)
+                sr = wp.vec3(0.0)
+                if h >= 0:
+                    st = contacts.wall_slot_spring_t[i, h]
+                    sr = contacts.wall_slot_spring_r[i, h]
+                else:
+                    for hh in range(n_slots):
+                        if h < 0 and (claimed & (int(1) << hh)) == 0:
+                            h = hh
+                    if h >= 0:
+                        claimed = claimed | (int(1) << h)
+                    else:
+                        wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
+                f, tq, st, sr, f_normal = contact(
+                    n, overlap, v_rel, w - walls.angular_velocity[wb], lever, r, m,
+                    inertia + m * lever * lever, pairs.e_star[k], pairs.g_star[k],
+                    pairs.damping[k], pairs.friction[k], pairs.rolling_friction[k],
+                    params.v_char, params.eta_r, params.dt, st, sr,
+                )  # fmt: skip
+                force += f
+                torque += tq
+                max_ratio = wp.max(max_ratio, overlap / r)
+                if h >= 0:
+                    contacts.wall_slot_wall[i, h] = wb
+                    contacts.wall_slot_normal[i, h] = n
+                    contacts.wall_slot_spring_t[i, h] = st
+                    contacts.wall_slot_spring_r[i, h] = sr
+        for h in range(n_slots):
+            if (claimed & (int(1) << h)) == 0 and contacts.wall_slot_wall[i, h] >= 0:
+                contacts.wall_slot_wall[i, h] = -1
+                contacts.wall_slot_spring_t[i, h] = wp.vec3(0.0)
+                contacts.wall_slot_spring_r[i, h] = wp.vec3(0.0)
+        return force, torque, max_ratio
+
+    @wp.kernel(enable_backward=False, module="unique")
+    def step(
+        # Model:
+        params: StepParams,
+        pairs: PairParams,
+        particles: Particles,
+        walls: Walls,
+        # State in:
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        # Contacts (this particle's rows, updated in place):
+        contacts: Contacts,
+        # State out:
+        x_out: wp.array(dtype=wp.vec3),
+        v_out: wp.array(dtype=wp.vec3),
+        w_out: wp.array(dtype=wp.vec3),
+    ):
+        i = wp.tid()
+        if particles.flags[i] != PARTICLE_ACTIVE:
+            x_out[i] = x_in[i]
+            v_out[i] = v_in[i]
+            w_out[i] = w_in[i]
+            return
+        x = x_in[i]
+        v = v_in[i]
+        w = w_in[i]
+        r = particles.radius[i]
+        m = particles.mass[i]
+        inertia = particles.inertia[i]
+        mat = particles.material[i]
+        dt = params.dt
+        force = params.gravity * m
+        torque = wp.vec3(0.0)
+        max_ratio = float(0.0)
+
+        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[1])
+        for s in range(count):
+            j = contacts.neighbour[i, s]
+            live = contacts.touching[i, s]
+            overlap = float(-1.0)
+            xj = wp.vec3(0.0)
+            if particles.flags[j] == PARTICLE_ACTIVE:
+                xj = x_in[j]
+                overlap = r + particles.radius[j] - wp.length(x - xj)
+            if overlap > 0.0:
+                rj = particles.radius[j]
+                mj = particles.mass[j]
+                n = wp.normalize(x - xj)
+                lever_i = r - 0.5 * overlap
+                lever_j = rj - 0.5 * overlap
+                wj = w_in[j]
+                v_rel = v - v_in[j] - wp.cross(w * lever_i + wj * lever_j, n)
+                r_eff = r * rj / (r + rj)
+                m_eff = m * mj / (m + mj)
+                ia = inertia + m * lever_i * lever_i
+                ib = particles.inertia[j] + mj * lever_j * lever_j
+                i_roll = ia * ib / (ia + ib)
+                k = mat * pairs.material_count + particles.material[j]
+                st = wp.vec3(0.0)
+                sr = wp.vec3(0.0)
+                if live == 1:
+                    st = contacts.spring_t[i, s]
+                    if wp.static(rolling_model == 2):
+                        sr = contacts.spring_r[i, s]
+                f, tq, st, sr, f_normal = contact(
+                    n, overlap, v_rel, w - wj, lever_i, r_eff, m_eff, i_roll,
+                    pairs.e_star[k], pairs.g_star[k], pairs.damping[k], pairs.friction[k],
+                    pairs.rolling_friction[k], params.v_char, params.eta_r, dt, st, sr,
+                )  # fmt: skip
+                force += f
+                torque += tq
+                contacts.spring_t[i, s] = st
+                if wp.static(rolling_model == 2):
+                    contacts.spring_r[i, s] = sr
+                contacts.touching[i, s] = 1
+                max_ratio = wp.max(max_ratio, overlap / r)
+            elif live == 1:
+                contacts.touching[i, s] = 0
+                contacts.spring_t[i, s] = wp.vec3(0.0)
+                if wp.static(rolling_model == 2):
+                    contacts.spring_r[i, s] = wp.vec3(0.0)
+
+        if wp.static(wall_slots_static):
+            f, tq, ratio = wall_contacts(params, pairs, walls, contacts, i, x, v, w, r, m,
+                                         inertia, mat)  # fmt: skip
+            force += f
+            torque += tq
+            max_ratio = wp.max(max_ratio, ratio)
+
+        v_new = v + force * (dt / m)
+        w_new = w + torque * (dt / inertia)
+        x_new = x + v_new * dt
+        finite = wp.isfinite(x_new) and wp.isfinite(v_new) and wp.isfinite(w_new)
+        if not finite:
+            # Never propagate a non-finite state: keep the old one and report the particle.
+            slot = wp.atomic_add(contacts.flags, FLAG_FAULT_COUNT, 1)
+            if slot < FAULT_ID_CAPACITY:
+                contacts.fault_ids[slot] = i
+            x_new = x
+            v_new = wp.vec3(0.0)
+            w_new = wp.vec3(0.0)
+        x_out[i] = x_new
+        v_out[i] = v_new
+        w_out[i] = w_new
+        if wp.length(x_new - contacts.position_at_build[i]) > params.half_skin:
+            contacts.flags[FLAG_REBUILD] = 1
+        if max_ratio > 0.0:
+            wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
+
+    return step

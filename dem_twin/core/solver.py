@@ -1,0 +1,516 @@
+"""The solver: particle state on a device, neighbour lists, and the step loop.
+
+Host wrappers only: every kernel lives in a ``kernels_*`` module. A step is one launch of the
+fused step kernel (forces and integration) plus, when some particle moved more than half the
+skin since the last build, a neighbour rebuild. On CUDA a batch of steps can be captured once
+as a graph, with the rebuild as a conditional node (``wp.capture_if``), so the host neither
+launches nor synchronises per step.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import warp as wp
+
+from . import kernels_neighbors as kn
+from . import kernels_particles as kp
+from .kernels_step import make_step_kernel
+from .model import Model
+from .types import (
+    FAULT_ID_CAPACITY,
+    FLAG_COUNT,
+    FLAG_FAULT_COUNT,
+    FLAG_NEIGHBOUR_OVERFLOW,
+    FLAG_REBUILD,
+    FLAG_WALL_CANDIDATE_OVERFLOW,
+    FLAG_WALL_CONTACT_OVERFLOW,
+    Contacts,
+    Particles,
+    StepParams,
+)
+
+
+class ContactOverflowError(RuntimeError):
+    """A fixed-capacity contact buffer overflowed and could not be grown."""
+
+
+class NonFiniteStateError(RuntimeError):
+    """Some particles reached a non-finite state (they were frozen and deactivated)."""
+
+    def __init__(self, message: str, particle_ids: list[int]):
+        super().__init__(message)
+        self.particle_ids = particle_ids
+
+
+@dataclass
+class SolverOptions:
+    dt: float
+    """Time step [s]."""
+    skin: float
+    """Neighbour-list skin [m]: pairs closer than r_i + r_j + skin are listed."""
+    max_radius: float
+    """Largest particle radius the scene can hold [m] (sets the cell size)."""
+    neighbour_capacity: int = 24
+    wall_candidate_capacity: int = 16
+    wall_slots: int = 6
+    sort_interval: int = 50
+    """Spatially sort particles every this many neighbour rebuilds (0: never)."""
+    domain_lower: tuple = (-1e3, -1e3, -1e3)
+    """Particles leaving this box [m] are removed and counted as lost."""
+    domain_upper: tuple = (1e3, 1e3, 1e3)
+    outlets: tuple = ()
+    """Outlet boxes ((lower xyz), (upper xyz)) [m] that remove particles."""
+
+
+class Solver:
+    """Particles in fixed-capacity slots on one device, advanced by ``step``."""
+
+    def __init__(self, model: Model, capacity: int, options: SolverOptions):
+        if capacity < 1:
+            raise ValueError("particle capacity must be at least 1")
+        self.model = model
+        self.options = options
+        self.capacity = capacity
+        self.device = model.device
+        self.time = 0.0
+        self.step_count = 0
+        self.rebuild_count = 0
+        self._next_id = 0
+        self._rebuilds_since_sort = 0
+        self._kernel = make_step_kernel(model.normal_model, model.rolling_model, model.has_walls)
+        self._moving_mesh = self._has_moving_mesh()
+        self._allocate_particles()
+        self._allocate_contacts(options.neighbour_capacity, options.wall_candidate_capacity)
+        self._allocate_grid()
+        self._allocate_outlets()
+        self.params = StepParams()
+        self.params.dt = options.dt
+        self.params.gravity = wp.vec3(*model.spec.gravity)
+        self.params.half_skin = 0.5 * options.skin
+        self.params.v_char = model.spec.characteristic_velocity
+        self.params.eta_r = model.spec.rolling_damping
+        self._graph = None
+        self._graph_steps = 0
+
+    # ----------------------------------------------------------------------------- allocation
+    def _zeros(self, shape, dtype):
+        return wp.zeros(shape, dtype=dtype, device=self.device)
+
+    def _allocate_particles(self) -> None:
+        n = self.capacity
+        self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
+        self.v = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
+        self.w = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
+        self.particles = Particles()
+        self.particles.radius = self._zeros(n, float)
+        self.particles.mass = self._zeros(n, float)
+        self.particles.inertia = self._zeros(n, float)
+        self.particles.material = self._zeros(n, int)
+        self.particles.flags = self._zeros(n, int)
+        self.ids = self._zeros(n, int)
+        self._density = wp.array(self.model.material_density, dtype=float, device=self.device)
+
+    def _allocate_contacts(self, m: int, q: int) -> None:
+        n, h = self.capacity, self.options.wall_slots
+        rolling_c = self.model.rolling_model == 2
+        c = Contacts()
+        c.neighbour = self._zeros((n, m), int)
+        c.neighbour_count = self._zeros(n, int)
+        c.touching = self._zeros((n, m), int)
+        c.spring_t = self._zeros((n, m), wp.vec3)
+        c.spring_r = self._zeros((n, m) if rolling_c else (1, 1), wp.vec3)
+        c.wall_candidate = self._zeros((n, q), int)
+        c.wall_candidate_count = self._zeros(n, int)
+        c.wall_slot_wall = wp.full((n, h), -1, dtype=int, device=self.device)
+        c.wall_slot_normal = self._zeros((n, h), wp.vec3)
+        c.wall_slot_spring_t = self._zeros((n, h), wp.vec3)
+        c.wall_slot_spring_r = self._zeros((n, h), wp.vec3)
+        c.position_at_build = self._zeros(n, wp.vec3)
+        c.flags = self._zeros(FLAG_COUNT, int)
+        c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
+        c.max_overlap_ratio = self._zeros(1, float)
+        self.contacts = c
+        # History as it was before a rebuild (the rebuild reads it to carry springs over).
+        self._prev = {
+            "neighbour": self._zeros((n, m), int),
+            "count": self._zeros(n, int),
+            "touching": self._zeros((n, m), int),
+            "spring_t": self._zeros((n, m), wp.vec3),
+            "spring_r": self._zeros(c.spring_r.shape, wp.vec3),
+        }
+        self._row_identity = wp.array(np.arange(n, dtype=np.int32), dtype=int, device=self.device)
+        self._row_of = self._row_identity
+        self._id_before_sort = self.ids
+        self._rebuild_flag = c.flags[FLAG_REBUILD : FLAG_REBUILD + 1]
+
+    def _allocate_grid(self) -> None:
+        n = self.capacity
+        self.cell_size = 2.0 * self.options.max_radius + self.options.skin
+        table = 1
+        while table < 2 * n:
+            table *= 2
+        self._table_mask = table - 1
+        self._grid_origin = wp.vec3(0.0, 0.0, 0.0)
+        self._keys = self._zeros(2 * n, int)
+        self._order = self._zeros(2 * n, int)
+        self._cells = self._zeros(n, wp.vec3i)
+        self._cell_start = self._zeros(table, int)
+        self._cell_end = self._zeros(table, int)
+
+    def _allocate_outlets(self) -> None:
+        boxes = self.options.outlets
+        lower = np.array([b[0] for b in boxes] or [(0, 0, 0)], dtype=np.float32)
+        upper = np.array([b[1] for b in boxes] or [(0, 0, 0)], dtype=np.float32)
+        self._outlet_lower = wp.array(lower, dtype=wp.vec3, device=self.device)
+        self._outlet_upper = wp.array(upper, dtype=wp.vec3, device=self.device)
+        self.outlet_mass = self._zeros(len(boxes) + 1, float)
+        self.outlet_number = self._zeros(len(boxes) + 1, int)
+
+    def _has_moving_mesh(self) -> bool:
+        spec = self.model.spec
+        moving = {
+            k
+            for k, b in enumerate(spec.walls)
+            if np.any(np.asarray(b.velocity) != 0) or np.any(np.asarray(b.angular_velocity) != 0)
+        }
+        return bool(moving & set(np.asarray(spec.triangle_wall).tolist()))
+
+    # ----------------------------------------------------------------------------- particles
+    def free_slots(self) -> np.ndarray:
+        """Indices of unused particle slots."""
+        return np.flatnonzero(self.particles.flags.numpy() == 0)
+
+    def add_particles(self, position, velocity, angular_velocity, radius, material) -> np.ndarray:
+        """Insert particles into free slots; returns their ids.
+
+        Args:
+            position, velocity, angular_velocity: shape [k, 3] [m], [m/s], [rad/s].
+            radius: shape [k] [m].
+            material: shape [k] material indices.
+        """
+        position = np.asarray(position, dtype=np.float32).reshape(-1, 3)
+        k = len(position)
+        if k == 0:
+            return np.zeros(0, dtype=np.int64)
+        radius = np.asarray(radius, dtype=np.float32).reshape(k)
+        material = np.asarray(material, dtype=np.int32).reshape(k)
+        if np.any(radius <= 0) or np.any(radius > self.options.max_radius * (1 + 1e-6)):
+            raise ValueError(f"particle radii must be in (0, {self.options.max_radius}] m")
+        if np.any(material < 0) or np.any(material >= self.model.material_count):
+            raise ValueError("particle material index out of range")
+        free = self.free_slots()
+        if len(free) < k:
+            raise RuntimeError(f"particle capacity {self.capacity} exhausted ({k} to insert)")
+        slots = free[:k].astype(np.int32)
+        ids = np.arange(self._next_id, self._next_id + k, dtype=np.int32)
+        self._next_id += k
+        d = self.device
+
+        def arr(a, dtype):
+            return wp.array(np.ascontiguousarray(a), dtype=dtype, device=d)
+
+        wp.launch(
+            kp.scatter_particles,
+            dim=k,
+            inputs=[
+                arr(slots, int), arr(position, wp.vec3),
+                arr(np.asarray(velocity, np.float32).reshape(k, 3), wp.vec3),
+                arr(np.asarray(angular_velocity, np.float32).reshape(k, 3), wp.vec3),
+                arr(radius, float), arr(material, int), arr(ids, int), self._density,
+                self.x[0], self.v[0], self.w[0], self.particles.radius, self.particles.mass,
+                self.particles.inertia, self.particles.material, self.ids, self.particles.flags,
+                self.contacts.wall_slot_wall, self.contacts.neighbour_count,
+                self.contacts.wall_candidate_count,
+            ],
+            device=d,
+        )  # fmt: skip
+        self.request_rebuild()
+        return ids.astype(np.int64)
+
+    def remove_particles(self, slots) -> None:
+        """Free the given particle slots."""
+        slots = np.asarray(slots, dtype=np.int32).reshape(-1)
+        if len(slots):
+            wp.launch(
+                kp.deactivate,
+                dim=len(slots),
+                inputs=[wp.array(slots, dtype=int, device=self.device), self.particles.flags],
+                device=self.device,
+            )
+
+    def request_rebuild(self) -> None:
+        self._rebuild_flag.fill_(1)
+
+    # ----------------------------------------------------------------------------- neighbours
+    def _compute_order(self) -> None:
+        n = self.capacity
+        wp.launch(
+            kn.cell_keys,
+            dim=n,
+            inputs=[self.x[0], self.particles.flags, self._grid_origin, 1.0 / self.cell_size,
+                    self._table_mask, self._keys, self._order, self._cells],
+            device=self.device,
+        )  # fmt: skip
+        wp.utils.radix_sort_pairs(self._keys, self._order, n)
+
+    def _rebuild(self) -> None:
+        """Rebuild cell list, neighbour lists (carrying history) and wall candidates."""
+        c, p = self.contacts, self._prev
+        wp.copy(p["neighbour"], c.neighbour)
+        wp.copy(p["count"], c.neighbour_count)
+        wp.copy(p["touching"], c.touching)
+        wp.copy(p["spring_t"], c.spring_t)
+        wp.copy(p["spring_r"], c.spring_r)
+        self._build_lists()
+
+    def _build_lists(self) -> None:
+        """Build lists from positions, carrying history from ``_prev`` (rows ``_row_of``)."""
+        n, c, p = self.capacity, self.contacts, self._prev
+        self._compute_order()
+        self._cell_start.zero_()
+        self._cell_end.zero_()
+        wp.launch(
+            kn.cell_ranges,
+            dim=n,
+            inputs=[self._keys, n, self._table_mask, self._cell_start, self._cell_end],
+            device=self.device,
+        )
+        wp.launch(
+            kn.build_neighbour_lists,
+            dim=n,
+            inputs=[
+                self.x[0], self.particles.radius, self.particles.flags, self._cells,
+                self._order, self._cell_start, self._cell_end, self._table_mask,
+                self.options.skin, self._row_of, self._id_before_sort, self.ids,
+                p["neighbour"], p["count"], p["touching"], p["spring_t"], p["spring_r"],
+                c.neighbour, c.neighbour_count, c.touching, c.spring_t, c.spring_r,
+                c.position_at_build, c.flags,
+            ],
+            device=self.device,
+        )  # fmt: skip
+        if self.model.has_walls:
+            wp.launch(
+                kn.build_wall_candidates,
+                dim=n,
+                inputs=[self.x[0], self.particles.radius, self.particles.flags,
+                        self.model.walls, self.options.skin, c.wall_candidate,
+                        c.wall_candidate_count, c.flags],
+                device=self.device,
+            )  # fmt: skip
+        self._rebuild_flag.zero_()
+
+    def _sort(self) -> None:
+        """Reorder particle slots along the cell hash so neighbours sit close in memory."""
+        n, d = self.capacity, self.device
+        self._compute_order()
+        order = self._order[:n]
+        for buffers in (self.x, self.v, self.w):
+            wp.launch(kn.gather_vec3, dim=n, inputs=[buffers[0], order, buffers[1]], device=d)
+            buffers[0], buffers[1] = buffers[1], buffers[0]
+        pa = self.particles
+        for name, kernel in (
+            ("radius", kn.gather_float), ("mass", kn.gather_float),
+            ("inertia", kn.gather_float), ("material", kn.gather_int), ("flags", kn.gather_int),
+        ):  # fmt: skip
+            src = getattr(pa, name)
+            dst = wp.empty_like(src)
+            wp.launch(kernel, dim=n, inputs=[src, order, dst], device=d)
+            setattr(pa, name, dst)
+        ids_before = self.ids
+        self.ids = wp.empty_like(ids_before)
+        wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
+        c = self.contacts
+        for name, kernel in (
+            ("wall_slot_wall", kn.gather_rows_int), ("wall_slot_normal", kn.gather_rows_vec3),
+            ("wall_slot_spring_t", kn.gather_rows_vec3),
+            ("wall_slot_spring_r", kn.gather_rows_vec3),
+        ):  # fmt: skip
+            src = getattr(c, name)
+            dst = wp.empty_like(src)
+            wp.launch(kernel, dim=src.shape, inputs=[src, order, dst], device=d)
+            setattr(c, name, dst)
+        # The rebuild that follows maps the old rows' history onto the new rows.
+        self._row_of = wp.clone(order)
+        self._id_before_sort = ids_before
+        self._rebuild()
+        self._row_of = self._row_identity
+        self._id_before_sort = self.ids
+        self._rebuilds_since_sort = 0
+        self._graph = None  # arrays were replaced
+
+    def _maybe_rebuild(self) -> None:
+        if self._rebuild_flag.numpy()[0] != 0:
+            self._rebuild()
+            self.rebuild_count += 1
+            self._rebuilds_since_sort += 1
+
+    # ----------------------------------------------------------------------------- stepping
+    def _launch_step(self) -> None:
+        wp.launch(
+            self._kernel,
+            dim=self.capacity,
+            inputs=[self.params, self.model.pairs, self.particles, self.model.walls,
+                    self.x[0], self.v[0], self.w[0], self.contacts,
+                    self.x[1], self.v[1], self.w[1]],
+            device=self.device,
+        )  # fmt: skip
+        for buffers in (self.x, self.v, self.w):
+            buffers[0], buffers[1] = buffers[1], buffers[0]
+
+    def _move_walls(self) -> None:
+        walls = self.model.walls
+        wp.launch(
+            kp.move_triangles,
+            dim=walls.triangle_count,
+            inputs=[walls.tri_wall, walls.velocity, walls.angular_velocity, walls.origin,
+                    self.options.dt, walls.tri_a, walls.tri_b, walls.tri_c, walls.tri_normal,
+                    self.model._mesh.points],
+            device=self.device,
+        )  # fmt: skip
+        origin = walls.origin.numpy() + walls.velocity.numpy() * self.options.dt
+        walls.origin.assign(origin)
+        self.model._mesh.refit()
+        # Moving geometry invalidates wall candidates: rebuild every step it moves.
+        self.request_rebuild()
+
+    def _remove_outside(self) -> None:
+        o = self.options
+        wp.launch(
+            kp.remove_at_outlets,
+            dim=self.capacity,
+            inputs=[self.x[0], self.particles.mass, self.particles.flags, self._outlet_lower,
+                    self._outlet_upper, len(o.outlets), wp.vec3(*o.domain_lower),
+                    wp.vec3(*o.domain_upper), self.outlet_mass, self.outlet_number],
+            device=self.device,
+        )  # fmt: skip
+
+    def step(self, count: int = 1, use_graph: bool | None = None) -> None:
+        """Advance ``count`` steps of ``dt``.
+
+        Args:
+            count: number of steps.
+            use_graph: capture the batch as a CUDA graph (default: on CUDA, when no mesh moves).
+        """
+        if count <= 0:
+            return
+        if (
+            self.options.sort_interval
+            and self._rebuilds_since_sort >= self.options.sort_interval
+        ):
+            self._sort()
+        if use_graph is None:
+            use_graph = self.device.is_cuda and not self._moving_mesh
+        if use_graph:
+            self._step_graph(count)
+        else:
+            for _ in range(count):
+                self._maybe_rebuild()
+                self._launch_step()
+                if self._moving_mesh:
+                    self._move_walls()
+                self._remove_outside()
+        self.step_count += count
+        self.time += count * self.options.dt
+        self.check()
+
+    def _step_graph(self, count: int) -> None:
+        if self._graph is None or self._graph_steps != count:
+            # Capture an even number of steps so the double buffers end where they began.
+            if count % 2:
+                for _ in range(count):
+                    self._maybe_rebuild()
+                    self._launch_step()
+                    self._remove_outside()
+                return
+            self._maybe_rebuild()
+            with wp.ScopedCapture(device=self.device) as capture:
+                for _ in range(count):
+                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
+                    self._launch_step()
+                    self._remove_outside()
+            self._graph = capture.graph
+            self._graph_steps = count
+            # Capturing recorded the launches without running them: run once now.
+        wp.capture_launch(self._graph)
+
+    # ----------------------------------------------------------------------------- checks
+    def flags(self) -> dict:
+        """Device-side counters (overflows, faults) as a dict of ints."""
+        f = self.contacts.flags.numpy()
+        return {
+            "neighbour_overflow": int(f[FLAG_NEIGHBOUR_OVERFLOW]),
+            "wall_candidate_overflow": int(f[FLAG_WALL_CANDIDATE_OVERFLOW]),
+            "wall_contact_overflow": int(f[FLAG_WALL_CONTACT_OVERFLOW]),
+            "faults": int(f[FLAG_FAULT_COUNT]),
+        }
+
+    def check(self) -> None:
+        """Grow overflowing contact buffers; report non-finite particles.
+
+        A neighbour or wall-candidate overflow means the last build dropped entries: the
+        buffers are grown to fit and rebuilt at once, and ``overflow_events`` records it (the
+        steps since that build may have missed contacts: never silently).
+        """
+        f = self.flags()
+        if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
+            self.overflow_events = getattr(self, "overflow_events", 0) + 1
+            m = max(self.contacts.neighbour.shape[1], int(1.25 * f["neighbour_overflow"]) + 1)
+            q = max(
+                self.contacts.wall_candidate.shape[1],
+                int(1.25 * f["wall_candidate_overflow"]) + 1,
+            )
+            self._grow_contacts(m, q)
+        if f["wall_contact_overflow"]:
+            self.overflow_events = getattr(self, "overflow_events", 0) + 1
+            self.contacts.flags[FLAG_WALL_CONTACT_OVERFLOW : FLAG_WALL_CONTACT_OVERFLOW + 1].zero_()
+        if f["faults"]:
+            ids_slots = self.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
+            self.remove_particles(ids_slots)
+            ids = self.ids.numpy()[ids_slots].tolist()
+            self.contacts.flags[FLAG_FAULT_COUNT : FLAG_FAULT_COUNT + 1].zero_()
+            raise NonFiniteStateError(
+                f"{f['faults']} particle(s) reached a non-finite state at t={self.time:.6g} s "
+                f"and were removed; particle ids {ids}",
+                ids,
+            )
+
+    def _grow_contacts(self, m: int, q: int) -> None:
+        """Reallocate neighbour and wall-candidate buffers and rebuild, keeping history."""
+        old = self.contacts
+        self._allocate_contacts(m, q)
+        c, p = self.contacts, self._prev
+        c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
+        c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
+        # Old rows become a prefix of the wider history the rebuild reads.
+        for key, src in (("neighbour", old.neighbour), ("touching", old.touching),
+                         ("spring_t", old.spring_t), ("spring_r", old.spring_r)):  # fmt: skip
+            wide = np.zeros_like(p[key].numpy())
+            wide[: src.shape[0], : src.shape[1]] = src.numpy()
+            p[key].assign(wide)
+        wp.copy(p["count"], old.neighbour_count)
+        self._build_lists()
+        self._graph = None
+        f = self.flags()
+        if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
+            raise ContactOverflowError(f"contact buffers still overflow after growing: {f}")
+
+    # ----------------------------------------------------------------------------- output
+    def particle_arrays(self) -> dict[str, np.ndarray]:
+        """Host copies of the active particles' state."""
+        active = self.particles.flags.numpy() == 1
+        return {
+            "position": self.x[0].numpy()[active].astype(np.float64),
+            "velocity": self.v[0].numpy()[active].astype(np.float64),
+            "angular_velocity": self.w[0].numpy()[active].astype(np.float64),
+            "radius": self.particles.radius.numpy()[active].astype(np.float64),
+            "mass": self.particles.mass.numpy()[active].astype(np.float64),
+            "material": self.particles.material.numpy()[active].astype(np.int64),
+            "id": self.ids.numpy()[active].astype(np.int64),
+        }
+
+    def max_overlap_ratio(self, reset: bool = True) -> float:
+        """Largest overlap / radius since the last reset."""
+        value = float(self.contacts.max_overlap_ratio.numpy()[0])
+        if reset:
+            self.contacts.max_overlap_ratio.zero_()
+        return value

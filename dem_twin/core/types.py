@@ -1,0 +1,155 @@
+"""Device-side data of the solver, grouped as Warp structs so kernels take few arguments.
+
+Shapes: N = particle capacity, M = neighbour capacity per particle, Q = wall-candidate
+capacity per particle, H = wall-contact slots per particle.
+"""
+
+import warp as wp
+
+PARTICLE_ACTIVE = wp.constant(1)
+
+MAX_WALL_CONTACTS = 8
+"""Wall contacts one particle can carry in one step (more raises the overflow flag)."""
+vec8f = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.float32)
+vec8i = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.int32)
+
+# Indices into Contacts.flags, the solver's device-side error and event counters.
+FLAG_REBUILD = 0
+"""1 when some particle moved more than half the skin since the last neighbour build."""
+FLAG_NEIGHBOUR_OVERFLOW = 1
+"""Largest neighbour count seen above capacity M (0 when none overflowed)."""
+FLAG_WALL_CANDIDATE_OVERFLOW = 2
+"""Largest wall-candidate count seen above capacity Q."""
+FLAG_WALL_CONTACT_OVERFLOW = 3
+"""Count of wall contacts that found no history slot or exceeded MAX_WALL_CONTACTS."""
+FLAG_FAULT_COUNT = 4
+"""Particles whose new state was non-finite (state not written, id logged)."""
+FLAG_COUNT = 5
+FAULT_ID_CAPACITY = 64
+
+
+@wp.struct
+class PairParams:
+    """Contact parameters per material pair, flattened ``a * material_count + b``."""
+
+    material_count: int
+    e_star: wp.array(dtype=float)
+    """Effective Young's modulus E* [Pa]."""
+    g_star: wp.array(dtype=float)
+    """Effective shear modulus G* [Pa]."""
+    damping: wp.array(dtype=float)
+    """Hertz beta or linear zeta [-] for the pair's restitution."""
+    friction: wp.array(dtype=float)
+    """Sliding friction mu [-]."""
+    rolling_friction: wp.array(dtype=float)
+    """Rolling friction mu_r [-]."""
+
+
+@wp.struct
+class Particles:
+    """Per-particle arrays that do not change within a step."""
+
+    radius: wp.array(dtype=float)
+    """Radius [m], shape [N]."""
+    mass: wp.array(dtype=float)
+    """Mass [kg], shape [N]."""
+    inertia: wp.array(dtype=float)
+    """Moment of inertia 2/5 m r^2 [kg m^2], shape [N]."""
+    material: wp.array(dtype=int)
+    """Material index, shape [N]."""
+    flags: wp.array(dtype=int)
+    """PARTICLE_ACTIVE for live slots, 0 for free slots, shape [N]."""
+
+
+@wp.struct
+class Walls:
+    """Wall bodies and their elements (triangles, planes, cylinders)."""
+
+    material: wp.array(dtype=int)
+    """Material index per wall body, shape [W]."""
+    velocity: wp.array(dtype=wp.vec3)
+    """Linear velocity of the body [m/s], shape [W]."""
+    angular_velocity: wp.array(dtype=wp.vec3)
+    """Angular velocity about ``origin`` [rad/s], shape [W]."""
+    origin: wp.array(dtype=wp.vec3)
+    """Reference point of the rotation [m], shape [W]."""
+    belt_direction: wp.array(dtype=wp.vec3)
+    """Unit direction of belt travel (zero for non-belts), shape [W]."""
+    belt_speed: wp.array(dtype=float)
+    """Belt surface speed [m/s] (a live input), shape [W]."""
+    triangle_count: int
+    tri_a: wp.array(dtype=wp.vec3)
+    """Triangle vertices [m], shape [T]."""
+    tri_b: wp.array(dtype=wp.vec3)
+    tri_c: wp.array(dtype=wp.vec3)
+    tri_normal: wp.array(dtype=wp.vec3)
+    """Unit face normal (orientation irrelevant: open shells are allowed), shape [T]."""
+    tri_wall: wp.array(dtype=int)
+    """Wall body of each triangle, shape [T]."""
+    mesh: wp.uint64
+    """Warp BVH over all triangles (0 when there are none)."""
+    plane_count: int
+    plane_point: wp.array(dtype=wp.vec3)
+    """A point on each one-sided plane [m], shape [P]."""
+    plane_normal: wp.array(dtype=wp.vec3)
+    """Unit normal towards the particle side, shape [P]."""
+    plane_wall: wp.array(dtype=int)
+    cylinder_count: int
+    cyl_centre: wp.array(dtype=wp.vec3)
+    """Cylinder centre (mid-length on the axis) [m], shape [C]."""
+    cyl_axis: wp.array(dtype=wp.vec3)
+    """Unit axis, shape [C]."""
+    cyl_radius: wp.array(dtype=float)
+    """Radius [m], shape [C]."""
+    cyl_half_length: wp.array(dtype=float)
+    """Half length [m], shape [C]."""
+    cyl_inside: wp.array(dtype=int)
+    """1: particles inside an open drum; 0: outside a solid roll, shape [C]."""
+    cyl_wall: wp.array(dtype=int)
+
+
+@wp.struct
+class Contacts:
+    """Neighbour lists with per-entry contact history, wall candidates and wall history."""
+
+    neighbour: wp.array2d(dtype=int)
+    """Neighbour particle index, shape [N, M]."""
+    neighbour_count: wp.array(dtype=int)
+    """Neighbours found at the last build (may exceed M: then FLAG_NEIGHBOUR_OVERFLOW)."""
+    touching: wp.array2d(dtype=int)
+    """1 when the entry was in contact at the last step (its springs are live), [N, M]."""
+    spring_t: wp.array2d(dtype=wp.vec3)
+    """Tangential spring displacement [m], shape [N, M]."""
+    spring_r: wp.array2d(dtype=wp.vec3)
+    """Rolling spring torque [N m] (type C only, else shape [1, 1])."""
+    wall_candidate: wp.array2d(dtype=int)
+    """Wall element codes near each particle: triangle t, then T + plane, T + P + cylinder."""
+    wall_candidate_count: wp.array(dtype=int)
+    wall_slot_wall: wp.array2d(dtype=int)
+    """Wall body of each wall-contact history slot, -1 when free, shape [N, H]."""
+    wall_slot_normal: wp.array2d(dtype=wp.vec3)
+    """Contact normal at the last step (keeps the side of thin walls), shape [N, H]."""
+    wall_slot_spring_t: wp.array2d(dtype=wp.vec3)
+    wall_slot_spring_r: wp.array2d(dtype=wp.vec3)
+    position_at_build: wp.array(dtype=wp.vec3)
+    """Positions [m] at the last neighbour build (for the displacement trigger)."""
+    flags: wp.array(dtype=int)
+    """Error and event counters, indexed by the FLAG_* constants."""
+    fault_ids: wp.array(dtype=int)
+    """Ids of particles with non-finite state (first FAULT_ID_CAPACITY)."""
+    max_overlap_ratio: wp.array(dtype=float)
+    """Largest overlap / radius seen since the last reset, shape [1]."""
+
+
+@wp.struct
+class StepParams:
+    dt: float
+    """Time step [s]."""
+    gravity: wp.vec3
+    """Gravitational acceleration [m/s^2]."""
+    half_skin: float
+    """Half the neighbour-list skin [m]: the displacement that triggers a rebuild."""
+    v_char: float
+    """Characteristic impact speed for the linear stiffness [m/s]."""
+    eta_r: float
+    """Rolling viscous damping ratio for type C [-]."""

@@ -1,0 +1,96 @@
+"""STL (and other trimesh formats) to wall triangles in metres.
+
+CAD exports carry no units: each mesh entry of a scene says ``units`` (mm by default, the CAD
+convention). Open shells are fine (walls need no inside). Repairs, each reported:
+degenerate (zero-area) triangles are dropped and duplicate faces merged. Refused with an error
+naming the file: a missing or unreadable file, no triangles, non-finite vertices.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from .reader import SceneError
+
+UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "in": 0.0254, "ft": 0.3048}
+
+
+@dataclass
+class LoadedMesh:
+    triangles: np.ndarray
+    """Triangle vertices [m], shape [T, 3, 3]."""
+    repairs: list[str] = field(default_factory=list)
+    """What was repaired, for the log."""
+
+
+def rotation_matrix(rpy_deg: tuple) -> np.ndarray:
+    """Rotation from roll, pitch, yaw [deg] about fixed x, y, z (REP 103 order)."""
+    r, p, y = np.radians(rpy_deg)
+    rx = np.array([[1, 0, 0], [0, np.cos(r), -np.sin(r)], [0, np.sin(r), np.cos(r)]])
+    ry = np.array([[np.cos(p), 0, np.sin(p)], [0, 1, 0], [-np.sin(p), 0, np.cos(p)]])
+    rz = np.array([[np.cos(y), -np.sin(y), 0], [np.sin(y), np.cos(y), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def load_mesh(path: Path, units: str, translate=(0, 0, 0), rotate_deg=(0, 0, 0)) -> LoadedMesh:
+    """Load a mesh file, convert to metres, then rotate and translate it [m]."""
+    if not path.is_file():
+        raise SceneError(f"{path}: mesh file not found")
+    try:
+        mesh = trimesh.load_mesh(path, process=False)
+    except Exception as exc:  # trimesh raises many types for corrupt files
+        raise SceneError(f"{path}: cannot read mesh ({type(exc).__name__}: {exc})") from exc
+    if isinstance(mesh, trimesh.Scene):
+        geometries = list(mesh.geometry.values())
+        if not geometries:
+            raise SceneError(f"{path}: file holds no triangles")
+        mesh = trimesh.util.concatenate(geometries)
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    if len(faces) == 0:
+        raise SceneError(f"{path}: file holds no triangles")
+    tris = vertices[faces]
+    bad = ~np.all(np.isfinite(tris), axis=(1, 2))
+    if bad.any():
+        raise SceneError(
+            f"{path}: {bad.sum()} triangle(s) have non-finite vertices (first: face {np.argmax(bad)})"
+        )
+    return _finish(tris * UNITS[units], path, translate, rotate_deg)
+
+
+def _finish(tris: np.ndarray, path, translate, rotate_deg) -> LoadedMesh:
+    repairs = []
+    area = 0.5 * np.linalg.norm(np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]), axis=1)
+    scale = max(float(np.ptp(tris.reshape(-1, 3), axis=0).max()), 1e-12)
+    degenerate = area <= 1e-12 * scale * scale
+    if degenerate.any():
+        repairs.append(f"{path}: dropped {degenerate.sum()} zero-area triangle(s)")
+        tris = tris[~degenerate]
+    if len(tris) == 0:
+        raise SceneError(f"{path}: every triangle has zero area")
+    # Same three vertices in any order is the same triangle.
+    key = np.round(tris / (1e-9 * scale)).astype(np.int64)
+    order = np.lexsort((key[..., 2], key[..., 1], key[..., 0]), axis=1)
+    key = np.take_along_axis(key, order[..., None], axis=1).reshape(len(tris), 9)
+    _, unique = np.unique(key, axis=0, return_index=True)
+    if len(unique) < len(tris):
+        repairs.append(f"{path}: merged {len(tris) - len(unique)} duplicate triangle(s)")
+        tris = tris[np.sort(unique)]
+    rot = rotation_matrix(rotate_deg)
+    tris = tris @ rot.T + np.asarray(translate, dtype=np.float64)
+    return LoadedMesh(tris, repairs)
+
+
+def rectangle(centre, length_axis, width_axis, length: float, width: float) -> np.ndarray:
+    """Two triangles of a rectangle [m] (a flat belt strip or a plate)."""
+    c = np.asarray(centre, float)
+    u = np.asarray(length_axis, float)
+    u = u / np.linalg.norm(u)
+    v = np.asarray(width_axis, float)
+    v = v - u * np.dot(u, v)
+    v = v / np.linalg.norm(v)
+    a, b = 0.5 * length * u, 0.5 * width * v
+    p = [c - a - b, c + a - b, c + a + b, c - a + b]
+    return np.array([[p[0], p[1], p[2]], [p[0], p[2], p[3]]])

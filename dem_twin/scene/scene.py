@@ -1,0 +1,390 @@
+"""Scene files (YAML) to a validated ``Scene``: materials, walls, feeders, particles, solver.
+
+The format is documented in config/README.md. All numbers are SI (m, kg, s, Pa) except mesh
+files, which are in the entry's ``units`` (mm by default), and mass flows, in t/h as plants
+quote them.
+"""
+
+import copy
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..core.distributions import SizeDistribution
+from ..core.materials import Material, PairOverride
+from .meshes import UNITS, load_mesh, rectangle
+from .reader import Section, SceneError, each
+
+TONNES_PER_HOUR = 1000.0 / 3600.0
+"""kg/s per t/h."""
+
+
+@dataclass
+class SolverConfig:
+    contact_model: str = "hertz"
+    rolling_model: str = "none"
+    time_step: float | None = None
+    """Time step [s]; None: derived from the stiffest contact."""
+    time_step_factor: float = 0.05
+    """Derived time step as a fraction of the shortest contact time."""
+    characteristic_velocity: float = 5.0
+    """Impact speed [m/s] the time step and the linear stiffness are sized for."""
+    skin: float | None = None
+    """Neighbour skin [m]; None: half the smallest radius."""
+    particle_capacity: int | None = None
+    sort_interval: int = 50
+    rolling_damping: float = 0.3
+    neighbour_capacity: int = 24
+
+
+@dataclass
+class WallEntry:
+    name: str
+    kind: str
+    """"mesh", "belt", "plane" or "cylinder"."""
+    material: int
+    triangles: np.ndarray | None = None
+    """[T, 3, 3] [m] for meshes and belts."""
+    belt_direction: tuple = (0.0, 0.0, 0.0)
+    belt_speed: float = 0.0
+    """[m/s]"""
+    velocity: tuple = (0.0, 0.0, 0.0)
+    """[m/s]"""
+    angular_velocity: tuple = (0.0, 0.0, 0.0)
+    """[rad/s]"""
+    origin: tuple = (0.0, 0.0, 0.0)
+    """[m]"""
+    point: tuple = (0.0, 0.0, 0.0)
+    normal: tuple = (0.0, 0.0, 1.0)
+    centre: tuple = (0.0, 0.0, 0.0)
+    axis: tuple = (1.0, 0.0, 0.0)
+    radius: float = 0.0
+    length: float = 0.0
+    inside: bool = False
+    follow_belt: str | None = None
+    """Cylinder whose surface speed follows this belt's speed (a head pulley)."""
+    repairs: list[str] = field(default_factory=list)
+
+
+@dataclass
+class FeederEntry:
+    name: str
+    material: int
+    mass_flow: float
+    """[kg/s]"""
+    lower: tuple
+    upper: tuple
+    velocity: tuple
+    sizes: SizeDistribution
+    on_belt: str | None
+    start: float
+    stop: float
+    seed: int
+
+
+@dataclass
+class Scene:
+    name: str
+    source: Path | None
+    """The scene file (None for a scene given as a dict)."""
+    data: dict
+    """The scene as read (for recordings)."""
+    gravity: tuple
+    solver: SolverConfig
+    materials: list[Material]
+    pair_overrides: dict[tuple[str, str], PairOverride]
+    walls: list[WallEntry]
+    feeders: list[FeederEntry]
+    outlets: list[tuple[str, tuple, tuple]]
+    particles: dict[str, np.ndarray]
+    domain: tuple[tuple, tuple]
+    mesh_files: list[Path] = field(default_factory=list)
+
+    def material_index(self, name: str) -> int:
+        return [m.name for m in self.materials].index(name)
+
+    def wall(self, name: str) -> WallEntry:
+        for w in self.walls:
+            if w.name == name:
+                return w
+        raise KeyError(name)
+
+
+def load_scene(path_or_dict) -> Scene:
+    """Read and validate a scene from a YAML file path or a dict.
+
+    Raises:
+        SceneError: naming the file, the key and what was expected.
+    """
+    if isinstance(path_or_dict, dict):
+        data, source, base = copy.deepcopy(path_or_dict), None, Path.cwd()
+        label = "<scene dict>"
+    else:
+        source = Path(path_or_dict)
+        label, base = str(source), source.parent
+        try:
+            data = yaml.safe_load(source.read_text())
+        except FileNotFoundError:
+            raise SceneError(f"{source}: scene file not found") from None
+        except yaml.YAMLError as exc:
+            raise SceneError(f"{source}: not valid YAML ({exc})") from None
+    root = Section(data, "", label)
+    name = root.string("name", "scene")
+    gravity = root.vector("gravity", [0.0, 0.0, -9.81])
+    materials = _materials(root)
+    names = [m.name for m in materials]
+    solver = _solver(root.section("solver", {}))
+    overrides = {}
+    for item in root.sections("interactions"):
+        pair = item.raw("materials")
+        item.check(
+            "materials",
+            isinstance(pair, list) and len(pair) == 2 and all(p in names for p in pair),
+            f"expected two material names from {names}, got {pair!r}",
+        )
+        overrides[tuple(pair)] = PairOverride(
+            restitution=item.number("restitution", None, 0.0, 1.0, low_open=True),
+            friction=item.number("friction", None, 0.0),
+            rolling_friction=item.number("rolling_friction", None, 0.0),
+        )
+        item.finish()
+    scene_files: list[Path] = []
+    walls = _walls(root, names, base, scene_files)
+    belts = {w.name for w in walls if w.kind == "belt"}
+    for w in walls:
+        if w.follow_belt is not None and w.follow_belt not in belts:
+            raise SceneError(f"{label}: cylinder {w.name!r}: follow_belt {w.follow_belt!r} "
+                             f"is not a belt (belts: {sorted(belts)})")  # fmt: skip
+    feeders = each(root.sections("feeders"), lambda s: _feeder(s, names, belts))
+    outlets = each(root.sections("outlets"), lambda s: _box(s, with_name=True))
+    particles = _particles(root, names)
+    domain_section = root.section("domain", None)
+    domain = _box(domain_section) if domain_section else None
+    if domain_section:
+        domain_section.finish()
+    root.finish()
+    lengths = set(map(len, particles.values()))
+    scene = Scene(name, source, data, gravity, solver, materials, overrides, walls, feeders,
+                  outlets, particles, domain or ((0, 0, 0), (0, 0, 0)), scene_files)  # fmt: skip
+    if not (len(lengths) <= 1):
+        raise SceneError(f"{label}: particles: inconsistent array lengths")
+    if domain is None:
+        scene.domain = _default_domain(scene)
+    return scene
+
+
+def _materials(root: Section) -> list[Material]:
+    sec = root.section("materials")
+    out = []
+    for name in sec.data:
+        m = sec.section(name)
+        try:
+            out.append(Material(
+                name=name,
+                density=m.number("density", low=0.0, low_open=True, what=" [kg/m^3]"),
+                youngs_modulus=m.number("youngs_modulus", low=0.0, low_open=True, what=" [Pa]"),
+                poisson_ratio=m.number("poisson_ratio", low=0.0, high=0.499),
+                restitution=m.number("restitution", low=0.0, high=1.0, low_open=True),
+                friction=m.number("friction", low=0.0),
+                rolling_friction=m.number("rolling_friction", 0.0, low=0.0),
+                moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
+            ))  # fmt: skip
+        except ValueError as exc:
+            raise m.error("", str(exc)) from None
+        m.finish()
+    sec.check("", bool(out), "at least one material is required")
+    return out
+
+
+def _solver(sec: Section) -> SolverConfig:
+    cfg = SolverConfig(
+        contact_model=sec.string("contact_model", "hertz", ("hertz", "linear")),
+        rolling_model=sec.string("rolling_model", "none", ("none", "constant_torque", "epsd")),
+        time_step_factor=sec.number("time_step_factor", 0.05, 0.0, 0.5, low_open=True),
+        characteristic_velocity=sec.number("characteristic_velocity", 5.0, 0.0, low_open=True),
+        sort_interval=sec.integer("sort_interval", 50, low=0),
+        rolling_damping=sec.number("rolling_damping", 0.3, 0.0),
+        neighbour_capacity=sec.integer("neighbour_capacity", 24, low=4),
+    )
+    step = sec.raw("time_step", "auto")
+    if step != "auto":
+        cfg.time_step = sec.number("time_step", low=0.0, low_open=True, what=" [s] or 'auto'")
+    skin = sec.raw("skin", "auto")
+    if skin != "auto":
+        cfg.skin = sec.number("skin", low=0.0, low_open=True, what=" [m] or 'auto'")
+    cap = sec.raw("particle_capacity", "auto")
+    if cap != "auto":
+        cfg.particle_capacity = sec.integer("particle_capacity", low=1)
+    sec.finish()
+    return cfg
+
+
+def _material(sec: Section, names: list[str]) -> int:
+    return names.index(sec.string("material", choices=tuple(names)))
+
+
+def _motion(sec: Section, entry: WallEntry) -> None:
+    motion = sec.section("motion", None)
+    if motion is None:
+        return
+    entry.velocity = motion.vector("velocity", [0, 0, 0])
+    entry.angular_velocity = motion.vector("angular_velocity", [0, 0, 0])
+    entry.origin = motion.vector("origin", [0, 0, 0])
+    motion.finish()
+
+
+def _mesh_triangles(sec: Section, base: Path, files: list[Path]) -> tuple[np.ndarray, list]:
+    path = base / sec.string("file")
+    files.append(path)
+    units = sec.string("units", "mm", tuple(UNITS))
+    mesh = load_mesh(
+        path, units, sec.vector("translate", [0, 0, 0]), sec.vector("rotate_deg", [0, 0, 0])
+    )
+    return mesh.triangles, mesh.repairs
+
+
+def _walls(root: Section, names: list[str], base: Path, files: list[Path]) -> list[WallEntry]:
+    walls: list[WallEntry] = []
+    for sec in root.sections("meshes"):
+        e = WallEntry(sec.string("name"), "mesh", _material(sec, names))
+        e.triangles, e.repairs = _mesh_triangles(sec, base, files)
+        _motion(sec, e)
+        walls.append(e)
+        sec.finish()
+    for sec in root.sections("belts"):
+        e = WallEntry(sec.string("name"), "belt", _material(sec, names))
+        e.belt_direction = sec.vector("direction", unit=True)
+        e.belt_speed = sec.number("speed", 0.0, what=" [m/s]")
+        if sec.has("file"):
+            e.triangles, e.repairs = _mesh_triangles(sec, base, files)
+        else:
+            e.triangles = rectangle(
+                sec.vector("centre"), e.belt_direction, sec.vector("width_axis", [0, 1, 0]),
+                sec.number("length", low=0.0, low_open=True), sec.number("width", low=0.0, low_open=True),
+            )  # fmt: skip
+        walls.append(e)
+        sec.finish()
+    for sec in root.sections("planes"):
+        e = WallEntry(sec.string("name"), "plane", _material(sec, names))
+        e.point = sec.vector("point")
+        e.normal = sec.vector("normal", unit=True)
+        walls.append(e)
+        sec.finish()
+    for sec in root.sections("cylinders"):
+        e = WallEntry(sec.string("name"), "cylinder", _material(sec, names))
+        e.centre = sec.vector("centre")
+        e.axis = sec.vector("axis", unit=True)
+        e.radius = sec.number("radius", low=0.0, low_open=True, what=" [m]")
+        e.length = sec.number("length", low=0.0, low_open=True, what=" [m]")
+        e.inside = sec.boolean("inside", False)
+        e.origin = e.centre
+        if sec.has("follow_belt"):
+            e.follow_belt = sec.string("follow_belt")
+        else:
+            rpm = sec.number("rpm", 0.0, what=" [rev/min]")
+            e.angular_velocity = tuple(a * rpm * 2 * math.pi / 60 for a in e.axis)
+        walls.append(e)
+        sec.finish()
+    seen = set()
+    for w in walls:
+        if w.name in seen:
+            raise SceneError(f"{root.source}: wall name {w.name!r} is used twice")
+        seen.add(w.name)
+    return walls
+
+
+def _sizes(sec: Section) -> SizeDistribution:
+    kind = sec.string("distribution", choices=("fixed", "uniform", "normal", "sieve"))
+    pos = dict(low=0.0, low_open=True, what=" [m]")
+    try:
+        if kind == "fixed":
+            return SizeDistribution("fixed", mean=sec.number("diameter", **pos))
+        if kind == "uniform":
+            return SizeDistribution("uniform", minimum=sec.number("min", **pos),
+                                    maximum=sec.number("max", **pos))  # fmt: skip
+        if kind == "normal":
+            return SizeDistribution("normal", mean=sec.number("mean", **pos),
+                                    std=sec.number("std", low=0.0), minimum=sec.number("min", **pos),
+                                    maximum=sec.number("max", **pos))  # fmt: skip
+        sizes, passing = sec.raw("sizes"), sec.raw("passing")
+        sec.check("sizes", isinstance(sizes, list) and isinstance(passing, list),
+                  "sizes [m] and passing [0..1] must be lists")  # fmt: skip
+        return SizeDistribution("sieve", sizes=tuple(sizes), passing=tuple(passing))
+    except (ValueError, TypeError) as exc:
+        raise sec.error("distribution", str(exc)) from None
+
+
+def _feeder(sec: Section, names: list[str], belts: set[str]) -> FeederEntry:
+    region = sec.section("region")
+    lower, upper = _box(region)
+    region.finish()
+    on_belt = sec.raw("on_belt", None)
+    if on_belt is not None:
+        sec.check("on_belt", on_belt in belts, f"expected a belt name from {sorted(belts)}")
+    size = sec.section("size")
+    sizes = _sizes(size)
+    size.finish()
+    return FeederEntry(
+        name=sec.string("name"),
+        material=_material(sec, names),
+        mass_flow=sec.number("mass_flow", low=0.0, what=" [t/h]") * TONNES_PER_HOUR,
+        lower=lower,
+        upper=upper,
+        velocity=sec.vector("velocity", [0, 0, 0]),
+        sizes=sizes,
+        on_belt=on_belt,
+        start=sec.number("start", 0.0, low=0.0),
+        stop=_or_inf(sec.number("stop", None, low=0.0)),
+        seed=sec.integer("seed", 0, low=0),
+    )
+
+
+def _or_inf(value: float | None) -> float:
+    return math.inf if value is None else value
+
+
+def _box(sec: Section, with_name: bool = False):
+    lower, upper = sec.vector("lower"), sec.vector("upper")
+    sec.check("upper", all(u > lo for u, lo in zip(upper, lower, strict=True)),
+              f"every component must exceed lower {list(lower)}")  # fmt: skip
+    return (sec.string("name"), lower, upper) if with_name else (lower, upper)
+
+
+def _particles(root: Section, names: list[str]) -> dict[str, np.ndarray]:
+    rows = root.sections("particles")
+    out = {k: [] for k in ("position", "velocity", "angular_velocity", "radius", "material")}
+    for sec in rows:
+        out["position"].append(sec.vector("position"))
+        out["velocity"].append(sec.vector("velocity", [0, 0, 0]))
+        out["angular_velocity"].append(sec.vector("angular_velocity", [0, 0, 0]))
+        out["radius"].append(sec.number("radius", low=0.0, low_open=True, what=" [m]"))
+        out["material"].append(_material(sec, names))
+        sec.finish()
+    return {
+        "position": np.array(out["position"], float).reshape(-1, 3),
+        "velocity": np.array(out["velocity"], float).reshape(-1, 3),
+        "angular_velocity": np.array(out["angular_velocity"], float).reshape(-1, 3),
+        "radius": np.array(out["radius"], float),
+        "material": np.array(out["material"], np.int64),
+    }
+
+
+def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
+    """Bounding box of walls, feeders and particles, grown by 10 % and at least 0.5 m."""
+    pts = [w.triangles.reshape(-1, 3) for w in scene.walls if w.triangles is not None]
+    pts += [np.array([w.centre]) + np.array([[-1], [1]]) * (w.radius + 0.5 * w.length)
+            for w in scene.walls if w.kind == "cylinder"]  # fmt: skip
+    pts += [np.array([f.lower, f.upper]) for f in scene.feeders]
+    pts += [np.array([b[1], b[2]]) for b in scene.outlets]
+    if len(scene.particles["position"]):
+        pts.append(scene.particles["position"])
+    if not pts or any(w.kind == "plane" for w in scene.walls):
+        # Planes are unbounded: without an explicit domain, keep a wide one.
+        return ((-1e3,) * 3, (1e3,) * 3)
+    allp = np.concatenate(pts)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    margin = np.maximum(0.1 * (hi - lo), 0.5)
+    return tuple((lo - margin).tolist()), tuple((hi + margin).tolist())

@@ -1,0 +1,263 @@
+"""The twin: owns device, model and state; takes live inputs; advances simulated time.
+
+No ROS here. The ROS node, the CLI and the offline tools all drive this class.
+"""
+
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+import warp as wp
+
+from .core.feeders import Feeder, FeederSpec
+from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
+from .core.solver import Solver, SolverOptions
+from .core.timestep import TimeStepReport, check_time_step, time_step_limits
+from .scene import Scene, load_scene
+from .scene.scene import TONNES_PER_HOUR
+
+log = logging.getLogger(__name__)
+
+DEFAULT_FEED_CAPACITY = 20000
+"""Particle slots a scene with feeders gets when it names no capacity."""
+
+
+def _model_spec(scene: Scene) -> ModelSpec:
+    walls, tris, tri_wall, planes, cylinders = [], [], [], [], []
+    for k, w in enumerate(scene.walls):
+        walls.append(WallBody(w.name, w.material, w.velocity, w.angular_velocity, w.origin,
+                              w.belt_direction, w.belt_speed))  # fmt: skip
+        if w.triangles is not None:
+            tris.append(w.triangles)
+            tri_wall.append(np.full(len(w.triangles), k, dtype=np.int32))
+        elif w.kind == "plane":
+            planes.append(Plane(w.point, w.normal, k))
+        elif w.kind == "cylinder":
+            cylinders.append(Cylinder(w.centre, w.axis, w.radius, w.length, k, w.inside))
+    cfg = scene.solver
+    return ModelSpec(
+        materials=scene.materials,
+        pair_overrides=scene.pair_overrides,
+        normal_model=cfg.contact_model,
+        rolling_model=cfg.rolling_model,
+        gravity=scene.gravity,
+        walls=walls,
+        triangles=np.concatenate(tris) if tris else np.zeros((0, 3, 3)),
+        triangle_wall=np.concatenate(tri_wall) if tri_wall else np.zeros(0, dtype=np.int32),
+        planes=planes,
+        cylinders=cylinders,
+        characteristic_velocity=cfg.characteristic_velocity,
+        rolling_damping=cfg.rolling_damping,
+    )
+
+
+class Twin:
+    """A running simulation of one scene on one device.
+
+    Args:
+        scene: a ``Scene``, a scene file path or a scene dict.
+        device: "cpu" or "cuda" (or "cuda:N").
+    """
+
+    def __init__(self, scene, device: str = "cpu"):
+        wp.config.quiet = True
+        wp.init()
+        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        for wall in self.scene.walls:
+            for line in wall.repairs:
+                log.warning("mesh repaired: %s", line)
+        self.model = Model(_model_spec(self.scene), device)
+        self.feeders = [self._feeder(f) for f in self.scene.feeders]
+        radii = self._radius_ranges()
+        r_min = min(lo for lo, _ in radii.values()) if radii else 0.01
+        r_max = max(hi for _, hi in radii.values()) if radii else 0.01
+        cfg = self.scene.solver
+        self.time_step_report = self._time_step_report(radii)
+        dt = cfg.time_step if cfg.time_step is not None else self.time_step_report.recommended
+        check_time_step(dt, self.time_step_report)
+        explicit = len(self.scene.particles["radius"])
+        capacity = cfg.particle_capacity or max(
+            explicit + (DEFAULT_FEED_CAPACITY if self.feeders else 0), 1
+        )
+        options = SolverOptions(
+            dt=dt,
+            skin=cfg.skin if cfg.skin is not None else 0.5 * r_min,
+            max_radius=r_max,
+            neighbour_capacity=cfg.neighbour_capacity,
+            sort_interval=cfg.sort_interval,
+            domain_lower=self.scene.domain[0],
+            domain_upper=self.scene.domain[1],
+            outlets=tuple((lo, hi) for _, lo, hi in self.scene.outlets),
+        )
+        self.solver = Solver(self.model, capacity, options)
+        self.insertion_shortfall = 0
+        p = self.scene.particles
+        if explicit:
+            self.solver.add_particles(p["position"], p["velocity"], p["angular_velocity"],
+                                      p["radius"], p["material"])  # fmt: skip
+        self.graph_steps = 50 if self.model.device.is_cuda else 0
+        for w in self.scene.walls:
+            if w.follow_belt is not None:
+                self._follow(w)
+
+    # ----------------------------------------------------------------------------- set-up
+    def _feeder(self, f) -> Feeder:
+        density = self.scene.materials[f.material].density
+        return Feeder(FeederSpec(f.name, f.material, f.mass_flow, f.lower, f.upper, f.velocity,
+                                 f.sizes, density, f.start, f.stop, f.seed))  # fmt: skip
+
+    def _radius_ranges(self) -> dict[int, tuple[float, float]]:
+        out: dict[int, tuple[float, float]] = {}
+
+        def add(mat, lo, hi):
+            old = out.get(mat, (math.inf, 0.0))
+            out[mat] = (min(old[0], lo), max(old[1], hi))
+
+        p = self.scene.particles
+        for mat in np.unique(p["material"]):
+            r = p["radius"][p["material"] == mat]
+            add(int(mat), float(r.min()), float(r.max()))
+        for f in self.feeders:
+            add(f.spec.material, 0.5 * f.spec.sizes.smallest, 0.5 * f.spec.sizes.largest)
+        return out
+
+    def _time_step_report(self, radii) -> TimeStepReport:
+        mats = self.scene.materials
+        shear = np.array([m.youngs_modulus / (2 * (1 + m.poisson_ratio)) for m in mats])
+        return time_step_limits(
+            self.model.pair_table,
+            self.scene.solver.contact_model,
+            radii or {0: (0.01, 0.01)},
+            {w.material for w in self.scene.walls},
+            np.array([m.density for m in mats]),
+            np.array([m.poisson_ratio for m in mats]),
+            shear,
+            self.scene.solver.characteristic_velocity,
+            self.scene.solver.time_step_factor,
+        )
+
+    # ----------------------------------------------------------------------------- inputs
+    def set_belt_speed(self, speed: float, belt: str | None = None) -> None:
+        """Set the surface speed [m/s] of one belt, or of every belt (and the pulleys that
+        follow it). Negative speeds run the belt backwards."""
+        if not math.isfinite(speed):
+            raise ValueError(f"belt speed must be finite, got {speed}")
+        for k, w in enumerate(self.scene.walls):
+            if w.kind == "belt" and belt in (None, w.name):
+                w.belt_speed = float(speed)
+                self.model.set_belt_speed(k, speed)
+        for w in self.scene.walls:
+            if w.follow_belt is not None and belt in (None, w.follow_belt):
+                self._follow(w)
+
+    def _follow(self, cylinder) -> None:
+        speed = self.scene.wall(cylinder.follow_belt).belt_speed
+        omega = speed / cylinder.radius
+        k = self.scene.walls.index(cylinder)
+        self.model.set_angular_velocity(k, tuple(a * omega for a in cylinder.axis))
+
+    def set_feed_rate(self, tonnes_per_hour: float, feeder: str | None = None) -> None:
+        """Set the mass flow [t/h] of one feeder or of all."""
+        for f in self.feeders:
+            if feeder in (None, f.spec.name):
+                f.set_mass_flow(tonnes_per_hour * TONNES_PER_HOUR)
+
+    # ----------------------------------------------------------------------------- time
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return self.solver.time
+
+    @property
+    def dt(self) -> float:
+        """Time step [s]."""
+        return self.solver.options.dt
+
+    def run(self, duration: float) -> None:
+        """Advance ``duration`` simulated seconds (rounded to whole steps)."""
+        if not (math.isfinite(duration) and duration >= 0):
+            raise ValueError(f"duration must be a finite number of seconds >= 0, got {duration}")
+        self.step(int(round(duration / self.dt)))
+
+    def step(self, count: int = 1) -> None:
+        """Advance ``count`` steps, inserting feeder material on the way."""
+        remaining = int(count)
+        while remaining > 0:
+            chunk = remaining
+            if self.graph_steps:
+                chunk = min(remaining, self.graph_steps)
+            for f in self.feeders:
+                if f.next_time < math.inf and f.next_time > self.time:
+                    chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))
+            self._feed()
+            self.solver.step(chunk)
+            remaining -= chunk
+
+    def _feed(self) -> None:
+        due = [f for f in self.feeders if f.due(self.time + 0.5 * self.dt)]
+        if not due:
+            return
+        s = self.solver
+        active = s.particles.flags.numpy() == 1
+        centres = s.x[0].numpy()[active]
+        radii = s.particles.radius.numpy()[active]
+        for f in due:
+            velocity = None
+            if f.spec.name in self._belt_feeders:
+                belt = self.scene.wall(self._belt_feeders[f.spec.name])
+                velocity = np.asarray(f.spec.velocity) + belt.belt_speed * np.asarray(
+                    belt.belt_direction
+                )
+            pos, rad, vel = f.plan(self.time, centres, radii, velocity)
+            free = len(s.free_slots())
+            if len(pos) > free:
+                self.insertion_shortfall += len(pos) - free
+                log.warning("feeder %s: capacity full, %d particle(s) not inserted",
+                            f.spec.name, len(pos) - free)  # fmt: skip
+                pos, rad, vel = pos[:free], rad[:free], vel[:free]
+            if len(pos):
+                s.add_particles(pos, vel, np.zeros_like(vel), rad,
+                                np.full(len(pos), f.spec.material))  # fmt: skip
+                centres = np.concatenate([centres, pos])
+                radii = np.concatenate([radii, rad])
+
+    @property
+    def _belt_feeders(self) -> dict[str, str]:
+        return {f.name: f.on_belt for f in self.scene.feeders if f.on_belt is not None}
+
+    # ----------------------------------------------------------------------------- outputs
+    def particles(self) -> dict[str, np.ndarray]:
+        """Host copies of the active particles: position [m], velocity [m/s],
+        angular_velocity [rad/s], radius [m], mass [kg], material (index), id."""
+        return self.solver.particle_arrays()
+
+    def diagnostics(self) -> dict:
+        """Solver health: kinetic energy [J], momentum [kg m/s], max overlap / radius, counts."""
+        p = self.particles()
+        m = p["mass"]
+        inertia = 0.4 * m * p["radius"] ** 2
+        outlet_mass = self.solver.outlet_mass.numpy()
+        return {
+            "time": self.time,
+            "particle_count": int(len(m)),
+            "kinetic_energy": float(
+                0.5 * np.sum(m * np.sum(p["velocity"] ** 2, axis=1))
+                + 0.5 * np.sum(inertia * np.sum(p["angular_velocity"] ** 2, axis=1))
+            ),
+            "momentum": (m[:, None] * p["velocity"]).sum(axis=0).tolist(),
+            "max_overlap_ratio": self.solver.max_overlap_ratio(reset=True),
+            "rebuilds": self.solver.rebuild_count,
+            "overflow_events": getattr(self.solver, "overflow_events", 0),
+            "outlet_mass": {name: float(outlet_mass[k])
+                            for k, (name, _, _) in enumerate(self.scene.outlets)},  # fmt: skip
+            "lost_mass": float(outlet_mass[-1]),
+            "feeder_mass_owed": {f.spec.name: f.mass_owed for f in self.feeders},
+            "insertion_shortfall": self.insertion_shortfall,
+        }
+
+
+def scene_path(name: str) -> Path:
+    """Path of a scene shipped in config/scenes (source tree or installed share/)."""
+    here = Path(__file__).resolve().parent.parent / "config" / "scenes" / name
+    return here

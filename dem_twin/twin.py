@@ -184,13 +184,13 @@ class Twin:
         """Advance ``count`` steps, inserting feeder material on the way."""
         remaining = int(count)
         while remaining > 0:
+            self._feed()
             chunk = remaining
             if self.graph_steps:
                 chunk = min(remaining, self.graph_steps)
             for f in self.feeders:
                 if f.next_time < math.inf and f.next_time > self.time:
                     chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))
-            self._feed()
             self.solver.step(chunk)
             remaining -= chunk
 

@@ -3,7 +3,7 @@
 Three figures per contact pair of the scene, evaluated for the smallest particles:
 
 * the contact duration ``t_c`` at the characteristic impact speed V (Hertz:
-  ``t_c = 2.868 (m*^2 / (R* E*^2 V))^(1/5)``; linear: ``pi / omega_d``), which sets the
+  ``t_c = 2.868 (m*^2 / (R* E*^2 V))^(1/5)``; linear: ``pi / omega_0``, undamped), which sets the
   recommended step ``dt = factor * t_c`` (about 1/factor steps resolve each impact);
 * the Rayleigh time ``t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)`` (reported);
 * the stability limit of the symplectic Euler integrator for the stiffest oscillator of the
@@ -48,8 +48,8 @@ def _pair_limits(normal_model, e_star, g_star, damping, r_eff, m_eff, v):
         a = np.sqrt(r_eff) * e_star
         k_n = 16.0 / 15.0 * a * (15.0 * m_eff * v**2 / (16.0 * a)) ** 0.2
         k_t = 2.0 / 7.0 * k_n
-        w0 = np.sqrt(k_n / m_eff)
-        t_c = np.pi / (w0 * np.sqrt(max(1.0 - damping**2, 1e-6)))
+        # Undamped duration: heavy (even over-critical) damping must not lengthen the step.
+        t_c = np.pi / np.sqrt(k_n / m_eff)
     omega = max(np.sqrt(k_n / m_eff), np.sqrt(3.5 * k_t / m_eff))
     stable = 2.0 / omega * (np.sqrt(1.0 + damping**2) - damping)
     return t_c, stable

@@ -1,0 +1,78 @@
+"""Neighbour lists equal brute force, before and after spatial sorting; CPU determinism."""
+
+import numpy as np
+
+from .helpers import make
+
+ROCK = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
+        "friction": 0.5}  # fmt: skip
+
+
+def _random_cloud(count, seed):
+    rng = np.random.default_rng(seed)
+    r = rng.uniform(0.002, 0.006, count)
+    x = rng.uniform(-0.05, 0.05, (count, 3))
+    return [{"position": x[k].tolist(), "velocity": rng.normal(0, 0.5, 3).tolist(),
+             "radius": float(r[k]), "material": "rock"} for k in range(count)]  # fmt: skip
+
+
+def _lists_by_id(twin):
+    s = twin.solver
+    ids = s.ids.numpy()
+    flags = s.particles.flags.numpy()
+    nbr, count = s.contacts.neighbour.numpy(), s.contacts.neighbour_count.numpy()
+    pairs = set()
+    for i in np.flatnonzero(flags == 1):
+        assert count[i] <= nbr.shape[1]
+        for j in nbr[i, : count[i]]:
+            pairs.add((int(ids[i]), int(ids[j])))
+    return pairs
+
+
+def _brute_force(twin):
+    s = twin.solver
+    flags = s.particles.flags.numpy() == 1
+    x = s.contacts.position_at_build.numpy()[flags].astype(np.float64)
+    r = s.particles.radius.numpy()[flags]
+    ids = s.ids.numpy()[flags]
+    d = np.linalg.norm(x[:, None] - x[None], axis=2)
+    cut = r[:, None] + r[None] + s.options.skin
+    i, j = np.nonzero((d < cut) & ~np.eye(len(x), dtype=bool))
+    return {(int(ids[a]), int(ids[b])) for a, b in zip(i, j, strict=True)}
+
+
+def _scene(particles, sort_interval):
+    return {"gravity": [0, 0, 0], "materials": {"rock": ROCK}, "particles": particles,
+            "solver": {"time_step_factor": 0.1, "sort_interval": sort_interval,
+                       "skin": 0.002}}  # fmt: skip
+
+
+def test_neighbour_lists_equal_brute_force():
+    twin = make(_scene(_random_cloud(600, 1), sort_interval=3))
+    for _ in range(6):
+        twin.step(40)
+        twin.solver._rebuild()  # lists from the current positions
+        assert _lists_by_id(twin) == _brute_force(twin)
+    assert twin.solver.rebuild_count > 3  # the displacement trigger fired and sorts ran
+
+
+def test_contact_history_survives_sorting():
+    """A sorted run and an unsorted run of the same scene give the same trajectories."""
+    runs = []
+    for sort_interval in (0, 1):
+        twin = make(_scene(_random_cloud(300, 2), sort_interval))
+        twin.step(400)
+        p = twin.particles()
+        order = np.argsort(p["id"])
+        runs.append(p["position"][order])
+    np.testing.assert_allclose(runs[0], runs[1], atol=1e-6)
+
+
+def test_same_scene_twice_is_bit_identical():
+    out = []
+    for _ in range(2):
+        twin = make(_scene(_random_cloud(300, 3), sort_interval=2))
+        twin.step(300)
+        p = twin.particles()
+        out.append(np.concatenate([p["position"], p["velocity"], p["angular_velocity"]]))
+    assert np.array_equal(out[0], out[1])

@@ -1,0 +1,98 @@
+"""Time-step limits, feeders (mass flow, no overlaps), outlets (slots reused), diagnostics."""
+
+import numpy as np
+import pytest
+
+from dem_twin.core.timestep import UnstableTimeStepError
+
+from .helpers import RIGID, floor, make
+
+ROCK = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
+        "friction": 0.5}  # fmt: skip
+
+
+def _drop(dt):
+    return {"gravity": [0, 0, -9.81],
+            "materials": {"rock": ROCK, "wall": {**RIGID, "restitution": 0.5, "friction": 0.5}},
+            "planes": [floor()],
+            "particles": [{"position": [0, 0, 0.0101], "velocity": [0, 0, -5.0],
+                           "radius": 0.01, "material": "rock"}],
+            "solver": {"time_step": dt, "characteristic_velocity": 5.0}}  # fmt: skip
+
+
+def test_time_step_above_stable_limit_refused_and_just_below_runs():
+    limit = make(_drop("auto")).time_step_report.stable_limit
+    with pytest.raises(UnstableTimeStepError, match="stability limit"):
+        make(_drop(1.01 * limit))
+    twin = make(_drop(0.99 * limit))
+    twin.run(0.02)
+    v = twin.particles()["velocity"][0]
+    assert np.all(np.isfinite(v)) and np.linalg.norm(v) < 5.0  # bounced, lost energy
+
+
+def _feed_scene(tph=10.0, outlet=True):
+    s = {
+        "gravity": [0, 0, -9.81],
+        "materials": {"rock": ROCK, "wall": {**RIGID, "restitution": 0.3, "friction": 0.5}},
+        "planes": [floor(z=-0.5)],
+        "feeders": [{"name": "feed", "material": "rock", "mass_flow": tph,
+                     "region": {"lower": [-0.05, -0.05, 0.0], "upper": [0.05, 0.05, 0.05]},
+                     "velocity": [0, 0, -2.0],
+                     "size": {"distribution": "uniform", "min": 0.006, "max": 0.01},
+                     "seed": 4}],
+        "domain": {"lower": [-1, -1, -1], "upper": [1, 1, 1]},
+        "solver": {"time_step_factor": 0.1, "particle_capacity": 3000},
+    }  # fmt: skip
+    if outlet:
+        s["outlets"] = [{"name": "exit", "lower": [-1, -1, -0.45], "upper": [1, 1, -0.3]}]
+    return s
+
+
+def test_feeder_mass_flow_and_no_overlap():
+    tph = 10.0
+    twin = make(_feed_scene(tph, outlet=False))
+    twin.run(0.3)
+    p = twin.particles()
+    f = twin.feeders[0]
+    inserted = f.mass_inserted
+    # Mass is owed at each insertion event for the time since the last one.
+    expected = tph * 1000 / 3600 * (f.last_time - f.spec.start)
+    assert f.last_time > twin.time - f.period - twin.dt
+    np.testing.assert_allclose(inserted, expected, rtol=0.02)
+    assert f.mass_owed < 0.02 * expected  # the region was never blocked
+    np.testing.assert_allclose(p["mass"].sum(), inserted, rtol=1e-5)
+    # Freshly inserted particles never overlap: check the positions right after an event.
+    pos, rad, _ = f.plan(twin.time + f.period, p["position"], p["radius"])
+    allp, allr = np.concatenate([p["position"], pos]), np.concatenate([p["radius"], rad])
+    new = np.arange(len(p["radius"]), len(allr))
+    d = np.linalg.norm(allp[new, None] - allp[None], axis=2)
+    d[np.arange(len(new)), new] = np.inf
+    assert np.all(d >= allr[new, None] + allr[None] - 1e-9)
+
+
+def test_outlet_removes_and_slots_are_reused():
+    twin = make(_feed_scene(20.0))
+    twin.run(1.0)
+    diag = twin.diagnostics()
+    assert diag["outlet_mass"]["exit"] > 0
+    assert diag["lost_mass"] == 0
+    inserted = twin.feeders[0].mass_inserted
+    np.testing.assert_allclose(diag["outlet_mass"]["exit"] + twin.particles()["mass"].sum(),
+                               inserted, rtol=1e-4)  # fmt: skip
+    assert twin.feeders[0].count_inserted > twin.solver.capacity / 10
+    assert twin.solver.step_count > 0 and len(twin.solver.free_slots()) > 0
+
+
+def test_size_distributions():
+    from dem_twin.core.distributions import SizeDistribution
+
+    rng = np.random.default_rng(0)
+    sieve = SizeDistribution("sieve", sizes=(0.005, 0.01, 0.02), passing=(0.0, 0.5, 1.0))
+    d = sieve.sample(rng, 200000)
+    mass = d**3
+    # Half the mass below 10 mm, as the sieve table says.
+    np.testing.assert_allclose(mass[d < 0.01].sum() / mass.sum(), 0.5, atol=0.01)
+    normal = SizeDistribution("normal", mean=0.01, std=0.002, minimum=0.006, maximum=0.014)
+    d = normal.sample(rng, 100000)
+    assert d.min() >= 0.006 and d.max() <= 0.014
+    np.testing.assert_allclose(d.mean(), 0.01, rtol=0.01)

@@ -1,0 +1,174 @@
+"""Walls: mesh edges and vertices, thin single-sided walls at 30 m/s, drums, belts, motion.
+
+References: an analytic plane (a tessellated floor must give the same trajectory: no bump at
+edges, no double push at shared vertices); geometry (a particle shot at a wall ends on the side
+it came from); no-slip kinematics (a contact point that stops slipping moves with the surface).
+"""
+
+import numpy as np
+import pytest
+import trimesh
+
+from .helpers import RIGID, make
+
+LIME = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
+        "friction": 0.0}  # fmt: skip
+STEEL = {**RIGID, "restitution": 0.5, "friction": 0.0}
+
+
+def _grid_floor(path, size=0.4, cells=8, z=0.0):
+    """A flat square of cells x cells squares, each split into two triangles [mm]."""
+    xs = np.linspace(-size / 2, size / 2, cells + 1) * 1000.0
+    vx, vy = np.meshgrid(xs, xs, indexing="ij")
+    vertices = np.stack([vx.ravel(), vy.ravel(), np.full(vx.size, z * 1000.0)], axis=1)
+    faces = []
+    for i in range(cells):
+        for j in range(cells):
+            a, b = i * (cells + 1) + j, (i + 1) * (cells + 1) + j
+            faces += [[a, b, b + 1], [a, b + 1, a + 1]]
+    trimesh.Trimesh(vertices, faces, process=False).export(path)
+    return str(path)
+
+
+def _scene(particles, walls, gravity=(0, 0, -9.81), **solver):
+    return {"gravity": list(gravity), "materials": {"lime": dict(LIME), "steel": dict(STEEL)},
+            "particles": particles, **walls,
+            "solver": {"sort_interval": 0, "time_step_factor": 0.1, **solver}}  # fmt: skip
+
+
+def _slide(walls, r=0.01, steps=8000):
+    # Diagonal path through shared vertices (x = y) of the grid; no friction: pure sliding.
+    part = {"position": [-0.15, -0.15, r * 0.999], "velocity": [0.5, 0.5, 0], "radius": r,
+            "material": "lime"}  # fmt: skip
+    twin = make(_scene([part], walls))
+    z = []
+    for _ in range(steps // 20):
+        twin.step(20)
+        z.append(twin.particles()["position"][0, 2])
+    return np.array(z), twin
+
+
+def test_sliding_across_edges_and_vertices_matches_plane(tmp_path):
+    mesh = {"meshes": [{"name": "floor", "file": _grid_floor(tmp_path / "floor.stl"),
+                        "units": "mm", "material": "steel"}]}  # fmt: skip
+    plane = {"planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1],
+                         "material": "steel"}]}  # fmt: skip
+    z_mesh, twin = _slide(mesh)
+    z_plane, _ = _slide(plane)
+    assert twin.particles()["position"][0, 0] > 0.05  # crossed several cells and the centre
+    static_overlap = 0.01 - z_plane[-1]
+    assert static_overlap > 0
+    np.testing.assert_allclose(z_mesh, z_plane, atol=1e-3 * static_overlap)
+
+
+def test_resting_on_shared_vertex_not_pushed_twice(tmp_path):
+    """Centred on a vertex shared by six triangles: same equilibrium as on a plane."""
+    r = 0.01
+    part = [{"position": [0.0, 0.0, r], "radius": r, "material": "lime"}]
+    mesh = {"meshes": [{"name": "floor", "file": _grid_floor(tmp_path / "f.stl", cells=4),
+                        "units": "mm", "material": "steel"}]}  # fmt: skip
+    plane = {"planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1],
+                         "material": "steel"}]}  # fmt: skip
+    ends = []
+    for walls in (mesh, plane):
+        twin = make(_scene(part, walls, time_step_factor=0.1))
+        twin.run(0.3)
+        ends.append(twin.particles()["position"][0, 2])
+    np.testing.assert_allclose(r - ends[0], r - ends[1], rtol=1e-3)
+
+
+def _plate(path):
+    """A 0.2 m square plate at z = 0 of four triangles sharing the centre vertex [mm]."""
+    v = np.array([[-100, -100, 0], [100, -100, 0], [100, 100, 0], [-100, 100, 0], [0, 0, 0]])
+    faces = [[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]
+    trimesh.Trimesh(v, faces, process=False).export(path)
+    return str(path)
+
+
+@pytest.mark.parametrize("youngs_modulus", [5e7, 5e6])
+def test_30_m_per_s_impacts_on_thin_wall_do_not_escape(tmp_path, youngs_modulus):
+    """30 m/s shots from both sides at a zero-thickness plate: at the centre vertex, on the
+    shared edges and on faces, at 0-70 deg. With E = 5 MPa the overlap exceeds the radius."""
+    r = 0.005
+    parts, side = [], []
+    targets = [(0, 0), (0.03, 0.03), (0.04, 0.0), (-0.05, 0.02)]  # vertex, edge, edge, face
+    for sgn in (1, -1):
+        for tx, ty in targets:
+            for angle in (0, 30, 50, 70):
+                a = np.radians(angle)
+                v = 30.0 * np.array([np.sin(a), 0.0, -sgn * np.cos(a)])
+                start = np.array([tx, ty, 0.0]) - v / 30.0 * 1.5 * r
+                parts.append({"position": start.tolist(), "velocity": v.tolist(), "radius": r,
+                              "material": "lime"})  # fmt: skip
+                side.append(sgn)
+    walls = {"meshes": [{"name": "plate", "file": _plate(tmp_path / "plate.stl"),
+                         "units": "mm", "material": "steel"}]}  # fmt: skip
+    lime = dict(LIME, youngs_modulus=youngs_modulus)
+    s = _scene([], walls, gravity=(0, 0, 0), characteristic_velocity=30.0)
+    s["materials"]["lime"] = lime
+    ends = []
+    for p, sgn in zip(parts, side, strict=True):  # one shot per run: no particle collisions
+        twin = make({**s, "particles": [p]})
+        twin.run(0.004)
+        ends.append(twin.particles()["position"][0, 2] * sgn)
+    assert min(ends) > 0.0, f"{sum(e <= 0 for e in ends)} of {len(ends)} escaped"
+
+
+def test_drum_surface_speed_delivered():
+    """A sphere at the bottom of a rotating drum ends rolling without slip on its surface."""
+    r, radius, surface_speed = 0.01, 0.2, 1.0
+    rpm = surface_speed / radius * 60 / (2 * np.pi)
+    walls = {"cylinders": [{"name": "drum", "centre": [0, 0, 0], "axis": [1, 0, 0],
+                            "radius": radius, "length": 0.2, "inside": True, "rpm": rpm,
+                            "material": "steel"}]}  # fmt: skip
+    part = [{"position": [0, 0, -(radius - r) * 0.9999], "radius": r, "material": "lime"}]
+    s = _scene(part, walls)
+    s["materials"]["lime"]["friction"] = 0.5
+    s["materials"]["steel"]["friction"] = 0.5
+    twin = make(s)
+    twin.run(0.6)
+    slips = []
+    for _ in range(20):
+        twin.step(10)
+        p = twin.particles()
+        x, v, w = p["position"][0], p["velocity"][0], p["angular_velocity"][0]
+        out = x / np.linalg.norm(x)  # from the axis (x = 0 line) to the sphere, y-z plane
+        out[0] = 0.0
+        out /= np.linalg.norm(out)
+        v_cp = v + np.cross(w, r * out)
+        v_surface = np.cross([2 * np.pi * rpm / 60, 0, 0], radius * out)
+        slips.append(np.linalg.norm(v_cp - v_surface))
+    assert np.mean(slips) < 0.02 * surface_speed
+
+
+def test_belt_speed_change_takes_effect():
+    """A sphere on a belt ends with its contact point moving at belt speed; changing the
+    speed mid-run moves it to the new speed."""
+    r = 0.01
+    walls = {"belts": [{"name": "belt", "centre": [0, 0, 0], "direction": [1, 0, 0],
+                        "length": 20.0, "width": 1.0, "speed": 2.0, "material": "steel"}]}
+    part = [{"position": [-5.0, 0, r * 0.9995], "radius": r, "material": "lime"}]
+    s = _scene(part, walls)
+    s["materials"]["lime"]["friction"] = 0.6
+    s["materials"]["steel"]["friction"] = 0.6
+    twin = make(s)
+    for speed in (2.0, -1.0):
+        twin.set_belt_speed(speed)
+        twin.run(0.5)
+        p = twin.particles()
+        v, w = p["velocity"][0], p["angular_velocity"][0]
+        v_cp = v[0] - r * w[1]
+        np.testing.assert_allclose(v_cp, speed, rtol=0.02)
+
+
+def test_moving_mesh_lifts_sphere(tmp_path):
+    """A plate moving up at 0.2 m/s carries a resting sphere with it (rigid mesh motion)."""
+    r = 0.01
+    walls = {"meshes": [{"name": "lift", "file": _plate(tmp_path / "lift.stl"), "units": "mm",
+                         "material": "steel", "motion": {"velocity": [0, 0, 0.2]}}]}  # fmt: skip
+    part = [{"position": [0.02, 0.01, r * 0.999], "radius": r, "material": "lime"}]
+    twin = make(_scene(part, walls))
+    twin.run(0.5)
+    p = twin.particles()
+    np.testing.assert_allclose(p["velocity"][0, 2], 0.2, rtol=0.02)
+    np.testing.assert_allclose(p["position"][0, 2], r + 0.2 * twin.time, atol=0.2 * r)

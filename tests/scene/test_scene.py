@@ -1,0 +1,100 @@
+"""Scene files: validation messages name the file and key; meshes load in their units."""
+
+import numpy as np
+import pytest
+import trimesh
+import yaml
+
+import dem_twin
+from dem_twin.scene import SceneError
+
+BASE = {
+    "materials": {"rock": {"density": 2600, "youngs_modulus": 5e7, "poisson_ratio": 0.25,
+                           "restitution": 0.5, "friction": 0.5}},
+    "particles": [{"position": [0, 0, 0.1], "radius": 0.01, "material": "rock"}],
+}  # fmt: skip
+
+
+def _with(**changes):
+    s = yaml.safe_load(yaml.safe_dump(BASE))
+    s.update(changes)
+    return s
+
+
+@pytest.mark.parametrize(
+    "scene, message",
+    [
+        (_with(gravty=[0, 0, -9.81]), r"gravty: unknown key"),
+        (_with(solver={"contact_model": "hooke"}), r"solver.contact_model: expected one of"),
+        (_with(solver={"time_step": -1}), r"solver.time_step: expected a number > 0"),
+        (_with(particles=[{"position": [0, 0], "radius": 0.01, "material": "rock"}]),
+         r"particles\[0\].position: expected a list of 3"),
+        (_with(particles=[{"position": [0, 0, 0], "radius": 0.01, "material": "sand"}]),
+         r"particles\[0\].material: expected one of \['rock'\]"),
+        (_with(materials={"rock": {"density": float("nan"), "youngs_modulus": 5e7,
+                                   "poisson_ratio": 0.25, "restitution": 0.5,
+                                   "friction": 0.5}}),
+         r"materials.rock.density: expected a finite number"),
+        (_with(materials={"rock": {"density": 2600, "youngs_modulus": 5e7,
+                                   "poisson_ratio": 0.25, "restitution": 1.5,
+                                   "friction": 0.5}}),
+         r"materials.rock.restitution: expected a number <= 1.0"),
+    ],
+)  # fmt: skip
+def test_bad_values_name_the_key(scene, message):
+    with pytest.raises(SceneError, match=message):
+        dem_twin.load_scene(scene)
+
+
+def test_bad_yaml_and_missing_file_name_the_file(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("materials: [unclosed")
+    with pytest.raises(SceneError, match="bad.yaml: not valid YAML"):
+        dem_twin.load_scene(bad)
+    with pytest.raises(SceneError, match="nope.yaml: scene file not found"):
+        dem_twin.load_scene(tmp_path / "nope.yaml")
+
+
+def _mesh_scene(path, units="mm"):
+    s = _with(meshes=[{"name": "m", "file": str(path), "units": units, "material": "rock"}])
+    return s
+
+
+def test_mesh_units_converted(tmp_path):
+    box = trimesh.creation.box(extents=[1000.0, 500.0, 200.0])
+    box.export(tmp_path / "box.stl")
+    scene = dem_twin.load_scene(_mesh_scene(tmp_path / "box.stl"))
+    tris = scene.wall("m").triangles
+    np.testing.assert_allclose(np.ptp(tris.reshape(-1, 3), axis=0), [1.0, 0.5, 0.2])
+
+
+def test_broken_meshes(tmp_path):
+    with pytest.raises(SceneError, match="missing.stl: mesh file not found"):
+        dem_twin.load_scene(_mesh_scene(tmp_path / "missing.stl"))
+    junk = tmp_path / "junk.stl"
+    junk.write_bytes(b"solid x\nfacet normal 0 0 1\n outer loop\n vertex 0 0\nendsolid")
+    with pytest.raises(SceneError, match="junk.stl"):
+        dem_twin.load_scene(_mesh_scene(junk))
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0], [np.nan, 0, 0]], float)
+    trimesh.Trimesh(v, [[0, 1, 2], [0, 1, 4]], process=False).export(tmp_path / "nan.stl")
+    with pytest.raises(SceneError, match="nan.stl: 1 triangle.*non-finite"):
+        dem_twin.load_scene(_mesh_scene(tmp_path / "nan.stl"))
+
+
+def test_degenerate_triangles_repaired_and_reported(tmp_path):
+    v = np.array([[0, 0, 0], [100, 0, 0], [0, 100, 0], [200, 0, 0]], float)
+    faces = [[0, 1, 2], [0, 1, 3], [2, 1, 0]]  # zero-area sliver, then a duplicate (reversed)
+    trimesh.Trimesh(v, faces, process=False).export(tmp_path / "d.stl")
+    wall = dem_twin.load_scene(_mesh_scene(tmp_path / "d.stl")).wall("m")
+    assert len(wall.triangles) == 1
+    assert any("zero-area" in r for r in wall.repairs)
+    assert any("duplicate" in r for r in wall.repairs)
+
+
+def test_shipped_scenes_load():
+    from pathlib import Path
+
+    scenes = sorted((Path(__file__).parents[2] / "config" / "scenes").glob("*.yaml"))
+    assert scenes
+    for path in scenes:
+        dem_twin.load_scene(path)

@@ -117,12 +117,10 @@ PAYLOADS = {
 
 def flatten(value, prefix: str = "") -> dict:
     """Flattens nested dicts/messages and lists into {"a.b": leaf, "a.0.b": leaf}."""
-    if isinstance(value, dict) or hasattr(value, "get_fields_and_field_types"):
-        names = value if isinstance(value, dict) else value.get_fields_and_field_types()
-        items = [
-            (name, value[name] if isinstance(value, dict) else getattr(value, name))
-            for name in names
-        ]
+    if hasattr(value, "get_fields_and_field_types"):  # a ROS message
+        value = {name: getattr(value, name) for name in value.get_fields_and_field_types()}
+    if isinstance(value, dict):
+        items = value.items()
     elif isinstance(value, list):
         items = [(str(index), item) for index, item in enumerate(value)]
     else:

@@ -1,4 +1,9 @@
-"""Small scenes for single-contact tests (Chung & Ooi 2011 materials)."""
+"""Small scenes for single-contact tests (Chung & Ooi 2011 materials).
+
+DEM_TWIN_TEST_DEVICE=cuda runs the core tests on a GPU (the suite runs on CPU in CI).
+"""
+
+import os
 
 import numpy as np
 
@@ -50,5 +55,8 @@ def track(twin, steps, every=1):
     return out
 
 
+DEVICE = os.environ.get("DEM_TWIN_TEST_DEVICE", "cpu")
+
+
 def make(scene_dict):
-    return dem_twin.Twin(scene_dict, device="cpu")
+    return dem_twin.Twin(scene_dict, device=DEVICE)

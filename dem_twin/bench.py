@@ -1,0 +1,183 @@
+"""``dem-twin bench``: throughput of the core on a dense granular bed.
+
+The bed: N polydisperse spheres (radius 4.8-5 mm, lime-like, E = 50 MPa) packed densely under
+gravity in a box whose floor and sides are triangle meshes, with Hertz-Mindlin normal and
+tangential contact (history), rolling resistance (type A by default) and sliding friction.
+Uses the core only (warp and numpy), so it runs on a machine without the scene layer.
+
+Prints JSON: device, N, steps, ms per step by phase, particle-steps per second, mean
+contacts per particle, memory, and whether a CUDA graph was used.
+"""
+
+import argparse
+import json
+import time
+
+import numpy as np
+import warp as wp
+
+from .core.materials import Material
+from .core.model import Model, ModelSpec, WallBody
+from .core.solver import Solver, SolverOptions
+from .core.timestep import time_step_limits
+
+RADIUS = 0.005
+"""Largest particle radius [m]."""
+
+
+def _box_triangles(lower, upper) -> np.ndarray:
+    """Floor and four side walls of an open-topped box, two triangles each [m]."""
+    (x0, y0, z0), (x1, y1, z1) = lower, upper
+    quads = [
+        [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0)],
+        [(x0, y0, z0), (x0, y1, z0), (x0, y1, z1), (x0, y0, z1)],
+        [(x1, y0, z0), (x1, y0, z1), (x1, y1, z1), (x1, y1, z0)],
+        [(x0, y0, z0), (x0, y0, z1), (x1, y0, z1), (x1, y0, z0)],
+        [(x0, y1, z0), (x1, y1, z0), (x1, y1, z1), (x0, y1, z1)],
+    ]
+    tris = [[q[0], q[1], q[2]] for q in quads] + [[q[0], q[2], q[3]] for q in quads]
+    return np.array(tris, dtype=np.float64)
+
+
+def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
+    """``count`` sites of a face-centred cubic packing (nearest neighbours ``spacing`` apart)
+    filling a square column twice as high as wide. Returns (sites [m], width [m], height [m])."""
+    a = spacing * np.sqrt(2.0)
+    cells = max(int(np.ceil((count / 8.0) ** (1.0 / 3.0))), 1)
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) * a
+    layers = int(np.ceil(count / (4 * cells * cells)))
+    grid = np.stack(np.meshgrid(np.arange(cells), np.arange(cells), np.arange(layers),
+                                indexing="ij"), axis=-1).reshape(-1, 3)  # fmt: skip
+    grid = grid[np.lexsort((grid[:, 0], grid[:, 1], grid[:, 2]))]  # fill bottom up
+    sites = (grid[:, None, :] * a + basis[None]).reshape(-1, 3)[:count]
+    return sites + 0.5 * spacing, cells * a, layers * a + spacing
+
+
+def dense_bed(count: int, device: str, rolling: str = "constant_torque", seed: int = 0):
+    """A solver holding ``count`` spheres in a dense bed (FCC sites, radii 0.96-1.0 of the
+    largest, sites 1.97 largest radii apart: about a third of the neighbour pairs start in
+    contact) in a box of triangle meshes."""
+    rng = np.random.default_rng(seed)
+    pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
+    lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
+    lime = Material("lime", 2600.0, 5e7, 0.25, 0.5, 0.5, 0.1)
+    steel = Material("steel", 7850.0, 2e11, 0.3, 0.5, 0.4, 0.1)
+    spec = ModelSpec(
+        materials=[lime, steel],
+        rolling_model=rolling,
+        walls=[WallBody("box", 1)],
+        triangles=_box_triangles(lower, upper),
+        triangle_wall=np.zeros(10, dtype=np.int32),
+        characteristic_velocity=2.0,
+    )
+    model = Model(spec, device)
+    radius = RADIUS * rng.uniform(0.96, 1.0, count)
+    report = time_step_limits(
+        model.pair_table, "hertz", {0: (radius.min(), radius.max())}, {1},
+        np.array([2600.0, 7850.0]), np.array([0.25, 0.3]), np.array([2e7, 7.7e10]), 2.0, 0.05,
+    )  # fmt: skip
+    options = SolverOptions(
+        dt=report.recommended,
+        skin=0.4 * RADIUS,
+        max_radius=radius.max(),
+        neighbour_capacity=16,
+        wall_candidate_capacity=8,
+        domain_lower=(-1.0, -1.0, -1.0),
+        domain_upper=(upper[0] + 1.0, upper[1] + 1.0, upper[2] + 1.0),
+    )
+    solver = Solver(model, count, options)
+    solver.add_particles(pos, np.zeros((count, 3)), np.zeros((count, 3)), radius,
+                         np.zeros(count, dtype=np.int32))  # fmt: skip
+    return solver
+
+
+def _synced(device) -> float:
+    wp.synchronize_device(device)
+    return time.perf_counter()
+
+
+def _array_bytes(solver: Solver) -> int:
+    seen, total = set(), 0
+
+    def add(a):
+        nonlocal total
+        if isinstance(a, wp.array) and id(a) not in seen:
+            seen.add(id(a))
+            total += a.capacity
+
+    for group in (solver.x, solver.v, solver.w):
+        for a in group:
+            add(a)
+    for obj in (solver.particles, solver.contacts):
+        for name in dir(obj):
+            if not name.startswith("_"):
+                add(getattr(obj, name, None))
+    for a in list(solver._prev.values()) + [solver._keys, solver._order, solver._cells,
+                                             solver._cell_start, solver._cell_end, solver.ids]:
+        add(a)
+    return total
+
+
+def run(count: int, device: str, steps: int, settle: int, rolling: str, graph: bool) -> dict:
+    """Settle a bed, then time ``steps`` steps and each phase separately."""
+    wp.init()
+    solver = dense_bed(count, device, rolling)
+    dev = solver.device
+    batch = 50
+    solver.step(batch, use_graph=graph)  # compile and capture
+    for _ in range(max(settle // batch, 0)):
+        solver.step(batch, use_graph=graph)
+    rebuilds0 = solver.rebuild_count
+    t0 = _synced(dev)
+    for _ in range(max(steps // batch, 1)):
+        solver.step(batch, use_graph=graph)
+    t1 = _synced(dev)
+    timed = max(steps // batch, 1) * batch
+    # Phases, timed alone: the fused step kernel, and one neighbour rebuild.
+    t2 = _synced(dev)
+    for _ in range(timed):
+        solver._launch_step()
+    t3 = _synced(dev)
+    for _ in range(10):
+        solver._rebuild()
+    t4 = _synced(dev)
+    touching = solver.contacts.touching.numpy().sum()
+    total = t1 - t0
+    return {
+        "device": dev.name if dev.is_cuda else "cpu (1 thread)",
+        "device_alias": dev.alias,
+        "particles": count,
+        "steps": timed,
+        "dt_s": solver.options.dt,
+        "cuda_graph": bool(graph and dev.is_cuda),
+        "rolling_model": rolling,
+        "ms_per_step": 1e3 * total / timed,
+        "ms_per_step_by_phase": {
+            "step_kernel": 1e3 * (t3 - t2) / timed,
+            "rebuild_each": 1e3 * (t4 - t3) / 10,
+            "rebuilds_per_step": (solver.rebuild_count - rebuilds0) / timed,
+        },
+        "particle_steps_per_s": count * timed / total,
+        "contacts_per_particle": float(touching) / count,
+        "device_array_bytes": _array_bytes(solver),
+        "bytes_per_particle": _array_bytes(solver) / count,
+    }
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="dem-twin bench", description=__doc__.split("\n")[0])
+    parser.add_argument("--particles", "-n", type=int, nargs="+", default=[10000])
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--settle", type=int, default=1000)
+    parser.add_argument("--rolling", default="constant_torque",
+                        choices=["none", "constant_torque", "epsd"])  # fmt: skip
+    parser.add_argument("--no-graph", action="store_true", help="launch every step (CUDA)")
+    args = parser.parse_args(argv)
+    for n in args.particles:
+        result = run(n, args.device, args.steps, args.settle, args.rolling, not args.no_graph)
+        print(json.dumps(result), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -46,8 +46,9 @@ def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
     cells = max(int(np.ceil((count / 8.0) ** (1.0 / 3.0))), 1)
     basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) * a
     layers = int(np.ceil(count / (4 * cells * cells)))
-    grid = np.stack(np.meshgrid(np.arange(cells), np.arange(cells), np.arange(layers),
-                                indexing="ij"), axis=-1).reshape(-1, 3)  # fmt: skip
+    grid = np.stack(
+        np.meshgrid(np.arange(cells), np.arange(cells), np.arange(layers), indexing="ij"), axis=-1
+    ).reshape(-1, 3)
     grid = grid[np.lexsort((grid[:, 0], grid[:, 1], grid[:, 2]))]  # fill bottom up
     sites = (grid[:, None, :] * a + basis[None]).reshape(-1, 3)[:count]
     return sites + 0.5 * spacing, cells * a, layers * a + spacing
@@ -73,9 +74,16 @@ def dense_bed(count: int, device: str, rolling: str = "constant_torque", seed: i
     model = Model(spec, device)
     radius = RADIUS * rng.uniform(0.96, 1.0, count)
     report = time_step_limits(
-        model.pair_table, "hertz", {0: (radius.min(), radius.max())}, {1},
-        np.array([2600.0, 7850.0]), np.array([0.25, 0.3]), np.array([2e7, 7.7e10]), 2.0, 0.05,
-    )  # fmt: skip
+        model.pair_table,
+        "hertz",
+        {0: (radius.min(), radius.max())},
+        {1},
+        np.array([2600.0, 7850.0]),
+        np.array([0.25, 0.3]),
+        np.array([2e7, 7.7e10]),
+        2.0,
+        0.05,
+    )
     options = SolverOptions(
         dt=report.recommended,
         skin=0.4 * RADIUS,
@@ -86,8 +94,9 @@ def dense_bed(count: int, device: str, rolling: str = "constant_torque", seed: i
         domain_upper=(upper[0] + 1.0, upper[1] + 1.0, upper[2] + 1.0),
     )
     solver = Solver(model, count, options)
-    solver.add_particles(pos, np.zeros((count, 3)), np.zeros((count, 3)), radius,
-                         np.zeros(count, dtype=np.int32))  # fmt: skip
+    solver.add_particles(
+        pos, np.zeros((count, 3)), np.zeros((count, 3)), radius, np.zeros(count, dtype=np.int32)
+    )
     return solver
 
 
@@ -112,8 +121,14 @@ def _array_bytes(solver: Solver) -> int:
         for name in dir(obj):
             if not name.startswith("_"):
                 add(getattr(obj, name, None))
-    for a in list(solver._prev.values()) + [solver._keys, solver._order, solver._cells,
-                                             solver._cell_start, solver._cell_end, solver.ids]:
+    for a in list(solver._prev.values()) + [
+        solver._keys,
+        solver._order,
+        solver._cells,
+        solver._cell_start,
+        solver._cell_end,
+        solver.ids,
+    ]:
         add(a)
     return total
 
@@ -170,8 +185,9 @@ def main(argv=None) -> None:
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--settle", type=int, default=1000)
-    parser.add_argument("--rolling", default="constant_torque",
-                        choices=["none", "constant_torque", "epsd"])  # fmt: skip
+    parser.add_argument(
+        "--rolling", default="constant_torque", choices=["none", "constant_torque", "epsd"]
+    )
     parser.add_argument("--no-graph", action="store_true", help="launch every step (CUDA)")
     args = parser.parse_args(argv)
     for n in args.particles:

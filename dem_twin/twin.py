@@ -26,8 +26,17 @@ DEFAULT_FEED_CAPACITY = 20000
 def _model_spec(scene: Scene) -> ModelSpec:
     walls, tris, tri_wall, planes, cylinders = [], [], [], [], []
     for k, w in enumerate(scene.walls):
-        walls.append(WallBody(w.name, w.material, w.velocity, w.angular_velocity, w.origin,
-                              w.belt_direction, w.belt_speed))  # fmt: skip
+        walls.append(
+            WallBody(
+                w.name,
+                w.material,
+                w.velocity,
+                w.angular_velocity,
+                w.origin,
+                w.belt_direction,
+                w.belt_speed,
+            )
+        )
         if w.triangles is not None:
             tris.append(w.triangles)
             tri_wall.append(np.full(len(w.triangles), k, dtype=np.int32))
@@ -94,8 +103,9 @@ class Twin:
         self.insertion_shortfall = 0
         p = self.scene.particles
         if explicit:
-            self.solver.add_particles(p["position"], p["velocity"], p["angular_velocity"],
-                                      p["radius"], p["material"])  # fmt: skip
+            self.solver.add_particles(
+                p["position"], p["velocity"], p["angular_velocity"], p["radius"], p["material"]
+            )
         self.graph_steps = 50 if self.model.device.is_cuda else 0
         for w in self.scene.walls:
             if w.follow_belt is not None:
@@ -104,8 +114,21 @@ class Twin:
     # ----------------------------------------------------------------------------- set-up
     def _feeder(self, f) -> Feeder:
         density = self.scene.materials[f.material].density
-        return Feeder(FeederSpec(f.name, f.material, f.mass_flow, f.lower, f.upper, f.velocity,
-                                 f.sizes, density, f.start, f.stop, f.seed))  # fmt: skip
+        return Feeder(
+            FeederSpec(
+                f.name,
+                f.material,
+                f.mass_flow,
+                f.lower,
+                f.upper,
+                f.velocity,
+                f.sizes,
+                density,
+                f.start,
+                f.stop,
+                f.seed,
+            )
+        )
 
     def _radius_ranges(self) -> dict[int, tuple[float, float]]:
         out: dict[int, tuple[float, float]] = {}
@@ -213,12 +236,16 @@ class Twin:
             free = len(s.free_slots())
             if len(pos) > free:
                 self.insertion_shortfall += len(pos) - free
-                log.warning("feeder %s: capacity full, %d particle(s) not inserted",
-                            f.spec.name, len(pos) - free)  # fmt: skip
+                log.warning(
+                    "feeder %s: capacity full, %d particle(s) not inserted",
+                    f.spec.name,
+                    len(pos) - free,
+                )
                 pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
-                s.add_particles(pos, vel, np.zeros_like(vel), rad,
-                                np.full(len(pos), f.spec.material))  # fmt: skip
+                s.add_particles(
+                    pos, vel, np.zeros_like(vel), rad, np.full(len(pos), f.spec.material)
+                )
                 centres = np.concatenate([centres, pos])
                 radii = np.concatenate([radii, rad])
 
@@ -249,8 +276,9 @@ class Twin:
             "max_overlap_ratio": self.solver.max_overlap_ratio(reset=True),
             "rebuilds": self.solver.rebuild_count,
             "overflow_events": getattr(self.solver, "overflow_events", 0),
-            "outlet_mass": {name: float(outlet_mass[k])
-                            for k, (name, _, _) in enumerate(self.scene.outlets)},  # fmt: skip
+            "outlet_mass": {
+                name: float(outlet_mass[k]) for k, (name, _, _) in enumerate(self.scene.outlets)
+            },
             "lost_mass": float(outlet_mass[-1]),
             "feeder_mass_owed": {f.spec.name: f.mass_owed for f in self.feeders},
             "insertion_shortfall": self.insertion_shortfall,

@@ -37,9 +37,14 @@ class SizeDistribution:
         elif self.kind == "sieve":
             s, p = np.asarray(self.sizes, float), np.asarray(self.passing, float)
             ok = (
-                len(s) >= 2 and len(s) == len(p) and np.all(s > 0) and np.all(np.diff(s) > 0)
-                and np.all(np.diff(p) >= 0) and p[0] >= 0 and abs(p[-1] - 1.0) < 1e-9
-            )  # fmt: skip
+                len(s) >= 2
+                and len(s) == len(p)
+                and np.all(s > 0)
+                and np.all(np.diff(s) > 0)
+                and np.all(np.diff(p) >= 0)
+                and p[0] >= 0
+                and abs(p[-1] - 1.0) < 1e-9
+            )
         else:
             raise ValueError(f"unknown size distribution {self.kind!r}")
         if not ok:

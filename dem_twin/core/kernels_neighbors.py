@@ -174,9 +174,13 @@ def build_wall_candidates(
         rho = wp.length(rel - walls.cyl_axis[k] * h)
         near = False
         if walls.cyl_inside[k] == 1:
-            near = walls.cyl_radius[k] - rho < reach and wp.abs(h) < walls.cyl_half_length[k] + reach
+            near = (
+                walls.cyl_radius[k] - rho < reach and wp.abs(h) < walls.cyl_half_length[k] + reach
+            )
         else:
-            near = rho - walls.cyl_radius[k] < reach and wp.abs(h) - walls.cyl_half_length[k] < reach
+            near = (
+                rho - walls.cyl_radius[k] < reach and wp.abs(h) - walls.cyl_half_length[k] < reach
+            )
         if near:
             if n < capacity:
                 candidate[i, n] = walls.triangle_count + walls.plane_count + k
@@ -187,13 +191,17 @@ def build_wall_candidates(
 
 
 @wp.kernel(enable_backward=False)
-def gather_vec3(src: wp.array(dtype=wp.vec3), order: wp.array(dtype=int), dst: wp.array(dtype=wp.vec3)):
+def gather_vec3(
+    src: wp.array(dtype=wp.vec3), order: wp.array(dtype=int), dst: wp.array(dtype=wp.vec3)
+):
     i = wp.tid()
     dst[i] = src[order[i]]
 
 
 @wp.kernel(enable_backward=False)
-def gather_float(src: wp.array(dtype=float), order: wp.array(dtype=int), dst: wp.array(dtype=float)):
+def gather_float(
+    src: wp.array(dtype=float), order: wp.array(dtype=int), dst: wp.array(dtype=float)
+):
     i = wp.tid()
     dst[i] = src[order[i]]
 

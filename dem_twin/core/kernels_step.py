@@ -16,7 +16,7 @@ Wall contacts of a particle are resolved in four passes:
 4. forces, and history written back in place.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import warp as wp
 
@@ -89,7 +89,7 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
     return v
 
 
-@lru_cache(maxsize=None)
+@cache
 def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
     """The step kernel specialised to a scene's contact models and wall presence."""
     contact = make_contact(normal_model, rolling_model)
@@ -218,11 +218,25 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     else:
                         wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
                 f, tq, st, sr, f_normal = contact(
-                    n, overlap, v_rel, w - walls.angular_velocity[wb], lever, r, m,
-                    inertia + m * lever * lever, pairs.e_star[k], pairs.g_star[k],
-                    pairs.damping[k], pairs.friction[k], pairs.rolling_friction[k],
-                    params.v_char, params.eta_r, params.dt, st, sr,
-                )  # fmt: skip
+                    n,
+                    overlap,
+                    v_rel,
+                    w - walls.angular_velocity[wb],
+                    lever,
+                    r,
+                    m,
+                    inertia + m * lever * lever,
+                    pairs.e_star[k],
+                    pairs.g_star[k],
+                    pairs.damping[k],
+                    pairs.friction[k],
+                    pairs.rolling_friction[k],
+                    params.v_char,
+                    params.eta_r,
+                    params.dt,
+                    st,
+                    sr,
+                )
                 force += f
                 torque += tq
                 max_ratio = wp.max(max_ratio, overlap / r)
@@ -304,10 +318,25 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     if wp.static(rolling_model == 2):
                         sr = contacts.spring_r[i, s]
                 f, tq, st, sr, f_normal = contact(
-                    n, overlap, v_rel, w - wj, lever_i, r_eff, m_eff, i_roll,
-                    pairs.e_star[k], pairs.g_star[k], pairs.damping[k], pairs.friction[k],
-                    pairs.rolling_friction[k], params.v_char, params.eta_r, dt, st, sr,
-                )  # fmt: skip
+                    n,
+                    overlap,
+                    v_rel,
+                    w - wj,
+                    lever_i,
+                    r_eff,
+                    m_eff,
+                    i_roll,
+                    pairs.e_star[k],
+                    pairs.g_star[k],
+                    pairs.damping[k],
+                    pairs.friction[k],
+                    pairs.rolling_friction[k],
+                    params.v_char,
+                    params.eta_r,
+                    dt,
+                    st,
+                    sr,
+                )
                 force += f
                 torque += tq
                 contacts.spring_t[i, s] = st
@@ -322,8 +351,9 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     contacts.spring_r[i, s] = wp.vec3(0.0)
 
         if wp.static(wall_slots_static):
-            f, tq, ratio = wall_contacts(params, pairs, walls, contacts, i, x, v, w, r, m,
-                                         inertia, mat)  # fmt: skip
+            f, tq, ratio = wall_contacts(
+                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat
+            )
             force += f
             torque += tq
             max_ratio = wp.max(max_ratio, ratio)

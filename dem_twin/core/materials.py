@@ -119,8 +119,10 @@ def build_pair_table(
             )
             over = overrides.get((mi.name, mj.name)) or overrides.get((mj.name, mi.name))
             over = over or PairOverride()
-            e = over.restitution if over.restitution is not None else (
-                0.5 * (mi.restitution + mj.restitution)
+            e = (
+                over.restitution
+                if over.restitution is not None
+                else (0.5 * (mi.restitution + mj.restitution))
             )
             table["e"][k] = e
             table["beta"][k] = damping_for_restitution(normal_model, e)

@@ -138,7 +138,7 @@ class Model:
 
     def _build_walls(self) -> Walls:
         spec, d = self.spec, self.device
-        for k, body in enumerate(spec.walls):
+        for body in spec.walls:
             if not 0 <= body.material < self.material_count:
                 raise ValueError(f"wall {body.name!r}: material index {body.material} unknown")
         walls = Walls()

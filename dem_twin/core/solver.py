@@ -213,17 +213,29 @@ class Solver:
             kp.scatter_particles,
             dim=k,
             inputs=[
-                arr(slots, int), arr(position, wp.vec3),
+                arr(slots, int),
+                arr(position, wp.vec3),
                 arr(np.asarray(velocity, np.float32).reshape(k, 3), wp.vec3),
                 arr(np.asarray(angular_velocity, np.float32).reshape(k, 3), wp.vec3),
-                arr(radius, float), arr(material, int), arr(ids, int), self._density,
-                self.x[0], self.v[0], self.w[0], self.particles.radius, self.particles.mass,
-                self.particles.inertia, self.particles.material, self.ids, self.particles.flags,
-                self.contacts.wall_slot_wall, self.contacts.neighbour_count,
+                arr(radius, float),
+                arr(material, int),
+                arr(ids, int),
+                self._density,
+                self.x[0],
+                self.v[0],
+                self.w[0],
+                self.particles.radius,
+                self.particles.mass,
+                self.particles.inertia,
+                self.particles.material,
+                self.ids,
+                self.particles.flags,
+                self.contacts.wall_slot_wall,
+                self.contacts.neighbour_count,
                 self.contacts.wall_candidate_count,
             ],
             device=d,
-        )  # fmt: skip
+        )
         self.request_rebuild()
         return ids.astype(np.int64)
 
@@ -247,10 +259,18 @@ class Solver:
         wp.launch(
             kn.cell_keys,
             dim=n,
-            inputs=[self.x[0], self.particles.flags, self._grid_origin, 1.0 / self.cell_size,
-                    self._table_mask, self._keys, self._order, self._cells],
+            inputs=[
+                self.x[0],
+                self.particles.flags,
+                self._grid_origin,
+                1.0 / self.cell_size,
+                self._table_mask,
+                self._keys,
+                self._order,
+                self._cells,
+            ],
             device=self.device,
-        )  # fmt: skip
+        )
         wp.utils.radix_sort_pairs(self._keys, self._order, n)
 
     def _rebuild(self) -> None:
@@ -279,24 +299,49 @@ class Solver:
             kn.build_neighbour_lists,
             dim=n,
             inputs=[
-                self.x[0], self.particles.radius, self.particles.flags, self._cells,
-                self._order, self._cell_start, self._cell_end, self._table_mask,
-                self.options.skin, self._row_of, self._id_before_sort, self.ids,
-                p["neighbour"], p["count"], p["touching"], p["spring_t"], p["spring_r"],
-                c.neighbour, c.neighbour_count, c.touching, c.spring_t, c.spring_r,
-                c.position_at_build, c.flags,
+                self.x[0],
+                self.particles.radius,
+                self.particles.flags,
+                self._cells,
+                self._order,
+                self._cell_start,
+                self._cell_end,
+                self._table_mask,
+                self.options.skin,
+                self._row_of,
+                self._id_before_sort,
+                self.ids,
+                p["neighbour"],
+                p["count"],
+                p["touching"],
+                p["spring_t"],
+                p["spring_r"],
+                c.neighbour,
+                c.neighbour_count,
+                c.touching,
+                c.spring_t,
+                c.spring_r,
+                c.position_at_build,
+                c.flags,
             ],
             device=self.device,
-        )  # fmt: skip
+        )
         if self.model.has_walls:
             wp.launch(
                 kn.build_wall_candidates,
                 dim=n,
-                inputs=[self.x[0], self.particles.radius, self.particles.flags,
-                        self.model.walls, self.options.skin, c.wall_candidate,
-                        c.wall_candidate_count, c.flags],
+                inputs=[
+                    self.x[0],
+                    self.particles.radius,
+                    self.particles.flags,
+                    self.model.walls,
+                    self.options.skin,
+                    c.wall_candidate,
+                    c.wall_candidate_count,
+                    c.flags,
+                ],
                 device=self.device,
-            )  # fmt: skip
+            )
         self._rebuild_flag.zero_()
 
     def _sort(self) -> None:
@@ -309,9 +354,12 @@ class Solver:
             buffers[0], buffers[1] = buffers[1], buffers[0]
         pa = self.particles
         for name, kernel in (
-            ("radius", kn.gather_float), ("mass", kn.gather_float),
-            ("inertia", kn.gather_float), ("material", kn.gather_int), ("flags", kn.gather_int),
-        ):  # fmt: skip
+            ("radius", kn.gather_float),
+            ("mass", kn.gather_float),
+            ("inertia", kn.gather_float),
+            ("material", kn.gather_int),
+            ("flags", kn.gather_int),
+        ):
             src = getattr(pa, name)
             dst = wp.empty_like(src)
             wp.launch(kernel, dim=n, inputs=[src, order, dst], device=d)
@@ -321,10 +369,11 @@ class Solver:
         wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
         c = self.contacts
         for name, kernel in (
-            ("wall_slot_wall", kn.gather_rows_int), ("wall_slot_normal", kn.gather_rows_vec3),
+            ("wall_slot_wall", kn.gather_rows_int),
+            ("wall_slot_normal", kn.gather_rows_vec3),
             ("wall_slot_spring_t", kn.gather_rows_vec3),
             ("wall_slot_spring_r", kn.gather_rows_vec3),
-        ):  # fmt: skip
+        ):
             src = getattr(c, name)
             dst = wp.empty_like(src)
             wp.launch(kernel, dim=src.shape, inputs=[src, order, dst], device=d)
@@ -349,11 +398,21 @@ class Solver:
         wp.launch(
             self._kernel,
             dim=self.capacity,
-            inputs=[self.params, self.model.pairs, self.particles, self.model.walls,
-                    self.x[0], self.v[0], self.w[0], self.contacts,
-                    self.x[1], self.v[1], self.w[1]],
+            inputs=[
+                self.params,
+                self.model.pairs,
+                self.particles,
+                self.model.walls,
+                self.x[0],
+                self.v[0],
+                self.w[0],
+                self.contacts,
+                self.x[1],
+                self.v[1],
+                self.w[1],
+            ],
             device=self.device,
-        )  # fmt: skip
+        )
         for buffers in (self.x, self.v, self.w):
             buffers[0], buffers[1] = buffers[1], buffers[0]
 
@@ -362,11 +421,20 @@ class Solver:
         wp.launch(
             kp.move_triangles,
             dim=walls.triangle_count,
-            inputs=[walls.tri_wall, walls.velocity, walls.angular_velocity, walls.origin,
-                    self.options.dt, walls.tri_a, walls.tri_b, walls.tri_c, walls.tri_normal,
-                    self.model._mesh.points],
+            inputs=[
+                walls.tri_wall,
+                walls.velocity,
+                walls.angular_velocity,
+                walls.origin,
+                self.options.dt,
+                walls.tri_a,
+                walls.tri_b,
+                walls.tri_c,
+                walls.tri_normal,
+                self.model._mesh.points,
+            ],
             device=self.device,
-        )  # fmt: skip
+        )
         origin = walls.origin.numpy() + walls.velocity.numpy() * self.options.dt
         walls.origin.assign(origin)
         self.model._mesh.refit()
@@ -378,11 +446,20 @@ class Solver:
         wp.launch(
             kp.remove_at_outlets,
             dim=self.capacity,
-            inputs=[self.x[0], self.particles.mass, self.particles.flags, self._outlet_lower,
-                    self._outlet_upper, len(o.outlets), wp.vec3(*o.domain_lower),
-                    wp.vec3(*o.domain_upper), self.outlet_mass, self.outlet_number],
+            inputs=[
+                self.x[0],
+                self.particles.mass,
+                self.particles.flags,
+                self._outlet_lower,
+                self._outlet_upper,
+                len(o.outlets),
+                wp.vec3(*o.domain_lower),
+                wp.vec3(*o.domain_upper),
+                self.outlet_mass,
+                self.outlet_number,
+            ],
             device=self.device,
-        )  # fmt: skip
+        )
 
     def step(self, count: int = 1, use_graph: bool | None = None) -> None:
         """Advance ``count`` steps of ``dt``.
@@ -393,10 +470,7 @@ class Solver:
         """
         if count <= 0:
             return
-        if (
-            self.options.sort_interval
-            and self._rebuilds_since_sort >= self.options.sort_interval
-        ):
+        if self.options.sort_interval and self._rebuilds_since_sort >= self.options.sort_interval:
             self._sort()
         if use_graph is None:
             use_graph = self.device.is_cuda and not self._moving_mesh
@@ -462,7 +536,9 @@ class Solver:
             self._grow_contacts(m, q)
         if f["wall_contact_overflow"]:
             self.overflow_events = getattr(self, "overflow_events", 0) + 1
-            self.contacts.flags[FLAG_WALL_CONTACT_OVERFLOW : FLAG_WALL_CONTACT_OVERFLOW + 1].zero_()
+            self.contacts.flags[
+                FLAG_WALL_CONTACT_OVERFLOW : FLAG_WALL_CONTACT_OVERFLOW + 1
+            ].zero_()
         if f["faults"]:
             ids_slots = self.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
             self.remove_particles(ids_slots)
@@ -482,8 +558,12 @@ class Solver:
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
         # Old rows become a prefix of the wider history the rebuild reads.
-        for key, src in (("neighbour", old.neighbour), ("touching", old.touching),
-                         ("spring_t", old.spring_t), ("spring_r", old.spring_r)):  # fmt: skip
+        for key, src in (
+            ("neighbour", old.neighbour),
+            ("touching", old.touching),
+            ("spring_t", old.spring_t),
+            ("spring_r", old.spring_r),
+        ):
             wide = np.zeros_like(p[key].numpy())
             wide[: src.shape[0], : src.shape[1]] = src.numpy()
             p[key].assign(wide)

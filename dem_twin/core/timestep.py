@@ -97,9 +97,14 @@ def time_step_limits(
                 m_b = 4.0 / 3.0 * np.pi * r_b**3 * densities[b]
                 r_eff, m_eff = r_a * r_b / (r_a + r_b), m_a * m_b / (m_a + m_b)
             t_c, stable = _pair_limits(
-                normal_model, pairs.effective_youngs_modulus[k],
-                pairs.effective_shear_modulus[k], pairs.damping[k], r_eff, m_eff, v,
-            )  # fmt: skip
+                normal_model,
+                pairs.effective_youngs_modulus[k],
+                pairs.effective_shear_modulus[k],
+                pairs.damping[k],
+                r_eff,
+                m_eff,
+                v,
+            )
             what = f"{pairs.names[a]}-{pairs.names[b]}{' wall' if is_wall else ''} at r={r_a:g} m"
             if stable < best[1]:
                 best = (min(best[0], t_c), stable, what)

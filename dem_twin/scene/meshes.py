@@ -55,7 +55,8 @@ def load_mesh(path: Path, units: str, translate=(0, 0, 0), rotate_deg=(0, 0, 0))
     bad = ~np.all(np.isfinite(tris), axis=(1, 2))
     if bad.any():
         raise SceneError(
-            f"{path}: {bad.sum()} triangle(s) have non-finite vertices (first: face {np.argmax(bad)})"
+            f"{path}: {bad.sum()} triangle(s) have non-finite vertices "
+            f"(first: face {np.argmax(bad)})"
         )
     return _finish(tris * UNITS[units], path, translate, rotate_deg)
 

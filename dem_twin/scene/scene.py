@@ -16,7 +16,7 @@ import yaml
 from ..core.distributions import SizeDistribution
 from ..core.materials import Material, PairOverride
 from .meshes import UNITS, load_mesh, rectangle
-from .reader import Section, SceneError, each
+from .reader import SceneError, Section, each
 
 TONNES_PER_HOUR = 1000.0 / 3600.0
 """kg/s per t/h."""
@@ -156,8 +156,10 @@ def load_scene(path_or_dict) -> Scene:
     belts = {w.name for w in walls if w.kind == "belt"}
     for w in walls:
         if w.follow_belt is not None and w.follow_belt not in belts:
-            raise SceneError(f"{label}: cylinder {w.name!r}: follow_belt {w.follow_belt!r} "
-                             f"is not a belt (belts: {sorted(belts)})")  # fmt: skip
+            raise SceneError(
+                f"{label}: cylinder {w.name!r}: follow_belt {w.follow_belt!r} "
+                f"is not a belt (belts: {sorted(belts)})"
+            )
     feeders = each(root.sections("feeders"), lambda s: _feeder(s, names, belts))
     outlets = each(root.sections("outlets"), lambda s: _box(s, with_name=True))
     particles = _particles(root, names)
@@ -167,8 +169,21 @@ def load_scene(path_or_dict) -> Scene:
         domain_section.finish()
     root.finish()
     lengths = set(map(len, particles.values()))
-    scene = Scene(name, source, data, gravity, solver, materials, overrides, walls, feeders,
-                  outlets, particles, domain or ((0, 0, 0), (0, 0, 0)), scene_files)  # fmt: skip
+    scene = Scene(
+        name,
+        source,
+        data,
+        gravity,
+        solver,
+        materials,
+        overrides,
+        walls,
+        feeders,
+        outlets,
+        particles,
+        domain or ((0, 0, 0), (0, 0, 0)),
+        scene_files,
+    )
     if not (len(lengths) <= 1):
         raise SceneError(f"{label}: particles: inconsistent array lengths")
     if domain is None:
@@ -182,16 +197,20 @@ def _materials(root: Section) -> list[Material]:
     for name in sec.data:
         m = sec.section(name)
         try:
-            out.append(Material(
-                name=name,
-                density=m.number("density", low=0.0, low_open=True, what=" [kg/m^3]"),
-                youngs_modulus=m.number("youngs_modulus", low=0.0, low_open=True, what=" [Pa]"),
-                poisson_ratio=m.number("poisson_ratio", low=0.0, high=0.499),
-                restitution=m.number("restitution", low=0.0, high=1.0, low_open=True),
-                friction=m.number("friction", low=0.0),
-                rolling_friction=m.number("rolling_friction", 0.0, low=0.0),
-                moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
-            ))  # fmt: skip
+            out.append(
+                Material(
+                    name=name,
+                    density=m.number("density", low=0.0, low_open=True, what=" [kg/m^3]"),
+                    youngs_modulus=m.number(
+                        "youngs_modulus", low=0.0, low_open=True, what=" [Pa]"
+                    ),
+                    poisson_ratio=m.number("poisson_ratio", low=0.0, high=0.499),
+                    restitution=m.number("restitution", low=0.0, high=1.0, low_open=True),
+                    friction=m.number("friction", low=0.0),
+                    rolling_friction=m.number("rolling_friction", 0.0, low=0.0),
+                    moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
+                )
+            )
         except ValueError as exc:
             raise m.error("", str(exc)) from None
         m.finish()
@@ -262,9 +281,12 @@ def _walls(root: Section, names: list[str], base: Path, files: list[Path]) -> li
             e.triangles, e.repairs = _mesh_triangles(sec, base, files)
         else:
             e.triangles = rectangle(
-                sec.vector("centre"), e.belt_direction, sec.vector("width_axis", [0, 1, 0]),
-                sec.number("length", low=0.0, low_open=True), sec.number("width", low=0.0, low_open=True),
-            )  # fmt: skip
+                sec.vector("centre"),
+                e.belt_direction,
+                sec.vector("width_axis", [0, 1, 0]),
+                sec.number("length", low=0.0, low_open=True),
+                sec.number("width", low=0.0, low_open=True),
+            )
         walls.append(e)
         sec.finish()
     for sec in root.sections("planes"):
@@ -303,15 +325,23 @@ def _sizes(sec: Section) -> SizeDistribution:
         if kind == "fixed":
             return SizeDistribution("fixed", mean=sec.number("diameter", **pos))
         if kind == "uniform":
-            return SizeDistribution("uniform", minimum=sec.number("min", **pos),
-                                    maximum=sec.number("max", **pos))  # fmt: skip
+            return SizeDistribution(
+                "uniform", minimum=sec.number("min", **pos), maximum=sec.number("max", **pos)
+            )
         if kind == "normal":
-            return SizeDistribution("normal", mean=sec.number("mean", **pos),
-                                    std=sec.number("std", low=0.0), minimum=sec.number("min", **pos),
-                                    maximum=sec.number("max", **pos))  # fmt: skip
+            return SizeDistribution(
+                "normal",
+                mean=sec.number("mean", **pos),
+                std=sec.number("std", low=0.0),
+                minimum=sec.number("min", **pos),
+                maximum=sec.number("max", **pos),
+            )
         sizes, passing = sec.raw("sizes"), sec.raw("passing")
-        sec.check("sizes", isinstance(sizes, list) and isinstance(passing, list),
-                  "sizes [m] and passing [0..1] must be lists")  # fmt: skip
+        sec.check(
+            "sizes",
+            isinstance(sizes, list) and isinstance(passing, list),
+            "sizes [m] and passing [0..1] must be lists",
+        )
         return SizeDistribution("sieve", sizes=tuple(sizes), passing=tuple(passing))
     except (ValueError, TypeError) as exc:
         raise sec.error("distribution", str(exc)) from None
@@ -348,8 +378,11 @@ def _or_inf(value: float | None) -> float:
 
 def _box(sec: Section, with_name: bool = False):
     lower, upper = sec.vector("lower"), sec.vector("upper")
-    sec.check("upper", all(u > lo for u, lo in zip(upper, lower, strict=True)),
-              f"every component must exceed lower {list(lower)}")  # fmt: skip
+    sec.check(
+        "upper",
+        all(u > lo for u, lo in zip(upper, lower, strict=True)),
+        f"every component must exceed lower {list(lower)}",
+    )
     return (sec.string("name"), lower, upper) if with_name else (lower, upper)
 
 
@@ -375,8 +408,11 @@ def _particles(root: Section, names: list[str]) -> dict[str, np.ndarray]:
 def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
     """Bounding box of walls, feeders and particles, grown by 10 % and at least 0.5 m."""
     pts = [w.triangles.reshape(-1, 3) for w in scene.walls if w.triangles is not None]
-    pts += [np.array([w.centre]) + np.array([[-1], [1]]) * (w.radius + 0.5 * w.length)
-            for w in scene.walls if w.kind == "cylinder"]  # fmt: skip
+    pts += [
+        np.array([w.centre]) + np.array([[-1], [1]]) * (w.radius + 0.5 * w.length)
+        for w in scene.walls
+        if w.kind == "cylinder"
+    ]
     pts += [np.array([f.lower, f.upper]) for f in scene.feeders]
     pts += [np.array([b[1], b[2]]) for b in scene.outlets]
     if len(scene.particles["position"]):

@@ -25,9 +25,14 @@ RIGID = {"density": 1e4, "youngs_modulus": 1e20, "poisson_ratio": 0.0}
 
 def material(name, restitution=1.0, friction=0.0, rolling_friction=0.0):
     e, nu, rho = CHUNG_OOI[name]
-    return {"density": rho, "youngs_modulus": e, "poisson_ratio": nu,
-            "restitution": restitution, "friction": friction,
-            "rolling_friction": rolling_friction}  # fmt: skip
+    return {
+        "density": rho,
+        "youngs_modulus": e,
+        "poisson_ratio": nu,
+        "restitution": restitution,
+        "friction": friction,
+        "rolling_friction": rolling_friction,
+    }
 
 
 def scene(materials, particles, dt, planes=(), gravity=(0.0, 0.0, 0.0), **solver):

@@ -14,12 +14,24 @@ from .helpers import RIGID, floor, make, material, scene, track
 
 
 def _pair_history(name, radius, speed, dt, steps):
-    s = scene({name: material(name)}, [
-        {"position": [-radius * 1.0001, 0, 0], "velocity": [speed, 0, 0], "radius": radius,
-         "material": name},
-        {"position": [radius * 1.0001, 0, 0], "velocity": [-speed, 0, 0], "radius": radius,
-         "material": name},
-    ], dt)  # fmt: skip
+    s = scene(
+        {name: material(name)},
+        [
+            {
+                "position": [-radius * 1.0001, 0, 0],
+                "velocity": [speed, 0, 0],
+                "radius": radius,
+                "material": name,
+            },
+            {
+                "position": [radius * 1.0001, 0, 0],
+                "velocity": [-speed, 0, 0],
+                "radius": radius,
+                "material": name,
+            },
+        ],
+        dt,
+    )
     hist = track(make(s), steps)
     x = np.array([h["position"][:, 0] for h in hist])
     v = np.array([h["velocity"][:, 0] for h in hist])
@@ -41,12 +53,20 @@ def test_1_elastic_sphere_sphere(name, overlap, force, duration):
     np.testing.assert_allclose(v[-1], [-10.0, 10.0], rtol=0.005)
 
 
-def _wall_impact(name, radius, velocity, dt, steps, restitution=1.0, friction=0.0,
-                 spin=(0.0, 0.0, 0.0)):  # fmt: skip
-    mats = {name: material(name, restitution, friction),
-            "wall": {**RIGID, "restitution": restitution, "friction": friction}}  # fmt: skip
-    part = {"position": [0, 0, radius * 1.0001], "velocity": list(velocity),
-            "angular_velocity": list(spin), "radius": radius, "material": name}  # fmt: skip
+def _wall_impact(
+    name, radius, velocity, dt, steps, restitution=1.0, friction=0.0, spin=(0.0, 0.0, 0.0)
+):
+    mats = {
+        name: material(name, restitution, friction),
+        "wall": {**RIGID, "restitution": restitution, "friction": friction},
+    }
+    part = {
+        "position": [0, 0, radius * 1.0001],
+        "velocity": list(velocity),
+        "angular_velocity": list(spin),
+        "radius": radius,
+        "material": name,
+    }
     return track(make(scene(mats, [part], dt, planes=[floor()])), steps)
 
 
@@ -76,8 +96,18 @@ def test_3_restitution(name, e):
 
 
 # Chung & Ooi Table 4 DEM reference tangential restitution for Al oxide, mu 0.092, e 0.98.
-OBLIQUE = {5: 0.948, 10: 0.687, 20: 0.616, 30: 0.684, 40: 0.781, 50: 0.845, 60: 0.893,
-           70: 0.932, 80: 0.966, 85: 0.983}  # fmt: skip
+OBLIQUE = {
+    5: 0.948,
+    10: 0.687,
+    20: 0.616,
+    30: 0.684,
+    40: 0.781,
+    50: 0.845,
+    60: 0.893,
+    70: 0.932,
+    80: 0.966,
+    85: 0.983,
+}
 
 
 @pytest.mark.parametrize("angle", sorted(OBLIQUE))
@@ -123,12 +153,26 @@ def test_7_equal_opposite_spin_no_slip():
     no tangential force, so tangential velocity stays 0 and spins are unchanged."""
     r, w0 = 0.1, 2.0
     name = "al_alloy"
-    s = scene({name: material(name, 0.5, 0.4)}, [
-        {"position": [-r * 1.0001, 0, 0], "velocity": [0.2, 0, 0],
-         "angular_velocity": [0, 0, w0], "radius": r, "material": name},
-        {"position": [r * 1.0001, 0, 0], "velocity": [-0.2, 0, 0],
-         "angular_velocity": [0, 0, -w0], "radius": r, "material": name},
-    ], 1e-6)  # fmt: skip
+    s = scene(
+        {name: material(name, 0.5, 0.4)},
+        [
+            {
+                "position": [-r * 1.0001, 0, 0],
+                "velocity": [0.2, 0, 0],
+                "angular_velocity": [0, 0, w0],
+                "radius": r,
+                "material": name,
+            },
+            {
+                "position": [r * 1.0001, 0, 0],
+                "velocity": [-0.2, 0, 0],
+                "angular_velocity": [0, 0, -w0],
+                "radius": r,
+                "material": name,
+            },
+        ],
+        1e-6,
+    )
     hist = track(make(s), 1500)
     end = hist[-1]
     np.testing.assert_allclose(end["velocity"][:, 1], 0.0, atol=1e-6)
@@ -141,11 +185,20 @@ def test_8_different_sizes_spin():
     sliding throughout: impulse theory for two free spheres."""
     r1, r2, vn, mu, e, w0 = 0.1, 0.5, 0.2, 0.4, 0.5, 30.0
     name = "al_alloy"
-    s = scene({name: material(name, e, mu)}, [
-        {"position": [0, 0, 0], "velocity": [0, 0, 0], "radius": r2, "material": name},
-        {"position": [0, 0, (r1 + r2) * 1.00001], "velocity": [0, 0, -vn],
-         "angular_velocity": [0, w0, 0], "radius": r1, "material": name},
-    ], 1e-6)  # fmt: skip
+    s = scene(
+        {name: material(name, e, mu)},
+        [
+            {"position": [0, 0, 0], "velocity": [0, 0, 0], "radius": r2, "material": name},
+            {
+                "position": [0, 0, (r1 + r2) * 1.00001],
+                "velocity": [0, 0, -vn],
+                "angular_velocity": [0, w0, 0],
+                "radius": r1,
+                "material": name,
+            },
+        ],
+        1e-6,
+    )
     hist = track(make(s), 2000)
     m = hist[0]["mass"]
     m_eff = m[0] * m[1] / (m[0] + m[1])

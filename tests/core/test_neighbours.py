@@ -4,16 +4,28 @@ import numpy as np
 
 from .helpers import make
 
-ROCK = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
-        "friction": 0.5}  # fmt: skip
+ROCK = {
+    "density": 2600.0,
+    "youngs_modulus": 5e7,
+    "poisson_ratio": 0.25,
+    "restitution": 0.5,
+    "friction": 0.5,
+}
 
 
 def _random_cloud(count, seed):
     rng = np.random.default_rng(seed)
     r = rng.uniform(0.002, 0.006, count)
     x = rng.uniform(-0.05, 0.05, (count, 3))
-    return [{"position": x[k].tolist(), "velocity": rng.normal(0, 0.5, 3).tolist(),
-             "radius": float(r[k]), "material": "rock"} for k in range(count)]  # fmt: skip
+    return [
+        {
+            "position": x[k].tolist(),
+            "velocity": rng.normal(0, 0.5, 3).tolist(),
+            "radius": float(r[k]),
+            "material": "rock",
+        }
+        for k in range(count)
+    ]
 
 
 def _lists_by_id(twin):
@@ -42,9 +54,12 @@ def _brute_force(twin):
 
 
 def _scene(particles, sort_interval):
-    return {"gravity": [0, 0, 0], "materials": {"rock": ROCK}, "particles": particles,
-            "solver": {"time_step_factor": 0.1, "sort_interval": sort_interval,
-                       "skin": 0.002}}  # fmt: skip
+    return {
+        "gravity": [0, 0, 0],
+        "materials": {"rock": ROCK},
+        "particles": particles,
+        "solver": {"time_step_factor": 0.1, "sort_interval": sort_interval, "skin": 0.002},
+    }
 
 
 def test_neighbour_lists_equal_brute_force():

@@ -11,8 +11,18 @@ from dem_twin.core.restitution import damping_for_restitution, delivered_restitu
 
 from .helpers import RIGID, floor, make, scene, track
 
-THORNTON_H = [-6.918798, -16.41105, 146.8049, -796.4559, 2928.711, -7206.864, 11494.29,
-              -11342.18, 6276.757, -1489.915]  # fmt: skip
+THORNTON_H = [
+    -6.918798,
+    -16.41105,
+    146.8049,
+    -796.4559,
+    2928.711,
+    -7206.864,
+    11494.29,
+    -11342.18,
+    6276.757,
+    -1489.915,
+]
 
 
 def thornton_beta(e):
@@ -50,10 +60,15 @@ LIME = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "fricti
 def test_delivered_restitution_particle_wall(model, e):
     """A soft lime particle (E = 50 MPa, R = 10 mm) hits a rigid floor at 2 m/s."""
     mats = {"lime": {**LIME, "restitution": e}, "wall": {**RIGID, "restitution": e, "friction": 0}}
-    part = {"position": [0, 0, 0.01001], "velocity": [0, 0, -2.0], "radius": 0.01,
-            "material": "lime"}  # fmt: skip
-    twin = make(scene(mats, [part], "auto", planes=[floor()], contact_model=model,
-                      time_step_factor=0.02))  # fmt: skip
+    part = {
+        "position": [0, 0, 0.01001],
+        "velocity": [0, 0, -2.0],
+        "radius": 0.01,
+        "material": "lime",
+    }
+    twin = make(
+        scene(mats, [part], "auto", planes=[floor()], contact_model=model, time_step_factor=0.02)
+    )
     steps = int(4 * twin.time_step_report.contact_time / twin.dt) + 50
     hist = track(twin, steps, every=steps)
     np.testing.assert_allclose(hist[-1]["velocity"][0, 2] / 2.0, e, atol=0.01)
@@ -66,9 +81,13 @@ def test_delivered_restitution_particle_particle(model, e):
     mats = {"lime": {**LIME, "restitution": e}}
     parts = [
         {"position": [-0.0101, 0, 0], "velocity": [1.0, 0, 0], "radius": 0.01, "material": "lime"},
-        {"position": [0.00601, 0, 0], "velocity": [-1.0, 0, 0], "radius": 0.006,
-         "material": "lime"},
-    ]  # fmt: skip
+        {
+            "position": [0.00601, 0, 0],
+            "velocity": [-1.0, 0, 0],
+            "radius": 0.006,
+            "material": "lime",
+        },
+    ]
     twin = make(scene(mats, parts, "auto", contact_model=model, time_step_factor=0.02))
     steps = int(4 * twin.time_step_report.contact_time / twin.dt) + 50
     end = track(twin, steps, every=steps)[-1]

@@ -20,20 +20,28 @@ def _tilted(theta):
 
 
 def _twin(particles, mu, mu_r, model, gravity, factor=0.1):
-    return make({
-        "gravity": list(gravity),
-        "materials": {"rock": {**ROCK, "friction": mu, "rolling_friction": mu_r},
-                      "wall": {**RIGID, "restitution": 0.5, "friction": mu,
-                               "rolling_friction": mu_r}},
-        "planes": [floor()],
-        "particles": particles,
-        "solver": {"rolling_model": model, "time_step_factor": factor, "sort_interval": 0},
-    })  # fmt: skip
+    return make(
+        {
+            "gravity": list(gravity),
+            "materials": {
+                "rock": {**ROCK, "friction": mu, "rolling_friction": mu_r},
+                "wall": {**RIGID, "restitution": 0.5, "friction": mu, "rolling_friction": mu_r},
+            },
+            "planes": [floor()],
+            "particles": particles,
+            "solver": {"rolling_model": model, "time_step_factor": factor, "sort_interval": 0},
+        }
+    )
 
 
 def _settled_sphere(r, v0=0.0):
-    return {"position": [0, 0, r * 0.9995], "velocity": [v0, 0, 0],
-            "angular_velocity": [0, v0 / r, 0], "radius": r, "material": "rock"}  # fmt: skip
+    return {
+        "position": [0, 0, r * 0.9995],
+        "velocity": [v0, 0, 0],
+        "angular_velocity": [0, v0 / r, 0],
+        "radius": r,
+        "material": "rock",
+    }
 
 
 def test_type_a_deceleration_and_stop_distance():
@@ -70,8 +78,11 @@ def test_epsd_incline_rolls_above_mu_r():
 
 
 def _raft(r):
-    return [{"position": [2 * r * i, 2 * r * j, r * 0.9995], "radius": r, "material": "rock"}
-            for i in range(3) for j in range(3)]  # fmt: skip
+    return [
+        {"position": [2 * r * i, 2 * r * j, r * 0.9995], "radius": r, "material": "rock"}
+        for i in range(3)
+        for j in range(3)
+    ]
 
 
 @pytest.mark.parametrize("offset_deg", [-3.0, 3.0])

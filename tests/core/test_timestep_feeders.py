@@ -7,17 +7,30 @@ from dem_twin.core.timestep import UnstableTimeStepError
 
 from .helpers import RIGID, floor, make
 
-ROCK = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
-        "friction": 0.5}  # fmt: skip
+ROCK = {
+    "density": 2600.0,
+    "youngs_modulus": 5e7,
+    "poisson_ratio": 0.25,
+    "restitution": 0.5,
+    "friction": 0.5,
+}
 
 
 def _drop(dt):
-    return {"gravity": [0, 0, -9.81],
-            "materials": {"rock": ROCK, "wall": {**RIGID, "restitution": 0.5, "friction": 0.5}},
-            "planes": [floor()],
-            "particles": [{"position": [0, 0, 0.0101], "velocity": [0, 0, -5.0],
-                           "radius": 0.01, "material": "rock"}],
-            "solver": {"time_step": dt, "characteristic_velocity": 5.0}}  # fmt: skip
+    return {
+        "gravity": [0, 0, -9.81],
+        "materials": {"rock": ROCK, "wall": {**RIGID, "restitution": 0.5, "friction": 0.5}},
+        "planes": [floor()],
+        "particles": [
+            {
+                "position": [0, 0, 0.0101],
+                "velocity": [0, 0, -5.0],
+                "radius": 0.01,
+                "material": "rock",
+            }
+        ],
+        "solver": {"time_step": dt, "characteristic_velocity": 5.0},
+    }
 
 
 def test_time_step_above_stable_limit_refused_and_just_below_runs():
@@ -35,14 +48,20 @@ def _feed_scene(tph=10.0, outlet=True):
         "gravity": [0, 0, -9.81],
         "materials": {"rock": ROCK, "wall": {**RIGID, "restitution": 0.3, "friction": 0.5}},
         "planes": [floor(z=-0.5)],
-        "feeders": [{"name": "feed", "material": "rock", "mass_flow": tph,
-                     "region": {"lower": [-0.05, -0.05, 0.0], "upper": [0.05, 0.05, 0.05]},
-                     "velocity": [0, 0, -2.0],
-                     "size": {"distribution": "uniform", "min": 0.006, "max": 0.01},
-                     "seed": 4}],
+        "feeders": [
+            {
+                "name": "feed",
+                "material": "rock",
+                "mass_flow": tph,
+                "region": {"lower": [-0.05, -0.05, 0.0], "upper": [0.05, 0.05, 0.05]},
+                "velocity": [0, 0, -2.0],
+                "size": {"distribution": "uniform", "min": 0.006, "max": 0.01},
+                "seed": 4,
+            }
+        ],
         "domain": {"lower": [-1, -1, -1], "upper": [1, 1, 1]},
         "solver": {"time_step_factor": 0.1, "particle_capacity": 3000},
-    }  # fmt: skip
+    }
     if outlet:
         s["outlets"] = [{"name": "exit", "lower": [-1, -1, -0.45], "upper": [1, 1, -0.3]}]
     return s
@@ -77,8 +96,9 @@ def test_outlet_removes_and_slots_are_reused():
     assert diag["outlet_mass"]["exit"] > 0
     assert diag["lost_mass"] == 0
     inserted = twin.feeders[0].mass_inserted
-    np.testing.assert_allclose(diag["outlet_mass"]["exit"] + twin.particles()["mass"].sum(),
-                               inserted, rtol=1e-4)  # fmt: skip
+    np.testing.assert_allclose(
+        diag["outlet_mass"]["exit"] + twin.particles()["mass"].sum(), inserted, rtol=1e-4
+    )
     assert twin.feeders[0].count_inserted > twin.solver.capacity / 10
     assert twin.solver.step_count > 0 and len(twin.solver.free_slots()) > 0
 

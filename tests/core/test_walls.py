@@ -11,8 +11,13 @@ import trimesh
 
 from .helpers import RIGID, make
 
-LIME = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
-        "friction": 0.0}  # fmt: skip
+LIME = {
+    "density": 2600.0,
+    "youngs_modulus": 5e7,
+    "poisson_ratio": 0.25,
+    "restitution": 0.5,
+    "friction": 0.0,
+}
 STEEL = {**RIGID, "restitution": 0.5, "friction": 0.0}
 
 
@@ -31,15 +36,23 @@ def _grid_floor(path, size=0.4, cells=8, z=0.0):
 
 
 def _scene(particles, walls, gravity=(0, 0, -9.81), **solver):
-    return {"gravity": list(gravity), "materials": {"lime": dict(LIME), "steel": dict(STEEL)},
-            "particles": particles, **walls,
-            "solver": {"sort_interval": 0, "time_step_factor": 0.1, **solver}}  # fmt: skip
+    return {
+        "gravity": list(gravity),
+        "materials": {"lime": dict(LIME), "steel": dict(STEEL)},
+        "particles": particles,
+        **walls,
+        "solver": {"sort_interval": 0, "time_step_factor": 0.1, **solver},
+    }
 
 
 def _slide(walls, r=0.01, steps=8000):
     # Diagonal path through shared vertices (x = y) of the grid; no friction: pure sliding.
-    part = {"position": [-0.15, -0.15, r * 0.999], "velocity": [0.5, 0.5, 0], "radius": r,
-            "material": "lime"}  # fmt: skip
+    part = {
+        "position": [-0.15, -0.15, r * 0.999],
+        "velocity": [0.5, 0.5, 0],
+        "radius": r,
+        "material": "lime",
+    }
     twin = make(_scene([part], walls))
     z = []
     for _ in range(steps // 20):
@@ -49,10 +62,19 @@ def _slide(walls, r=0.01, steps=8000):
 
 
 def test_sliding_across_edges_and_vertices_matches_plane(tmp_path):
-    mesh = {"meshes": [{"name": "floor", "file": _grid_floor(tmp_path / "floor.stl"),
-                        "units": "mm", "material": "steel"}]}  # fmt: skip
-    plane = {"planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1],
-                         "material": "steel"}]}  # fmt: skip
+    mesh = {
+        "meshes": [
+            {
+                "name": "floor",
+                "file": _grid_floor(tmp_path / "floor.stl"),
+                "units": "mm",
+                "material": "steel",
+            }
+        ]
+    }
+    plane = {
+        "planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]
+    }
     z_mesh, twin = _slide(mesh)
     z_plane, _ = _slide(plane)
     assert twin.particles()["position"][0, 0] > 0.05  # crossed several cells and the centre
@@ -65,10 +87,19 @@ def test_resting_on_shared_vertex_not_pushed_twice(tmp_path):
     """Centred on a vertex shared by six triangles: same equilibrium as on a plane."""
     r = 0.01
     part = [{"position": [0.0, 0.0, r], "radius": r, "material": "lime"}]
-    mesh = {"meshes": [{"name": "floor", "file": _grid_floor(tmp_path / "f.stl", cells=4),
-                        "units": "mm", "material": "steel"}]}  # fmt: skip
-    plane = {"planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1],
-                         "material": "steel"}]}  # fmt: skip
+    mesh = {
+        "meshes": [
+            {
+                "name": "floor",
+                "file": _grid_floor(tmp_path / "f.stl", cells=4),
+                "units": "mm",
+                "material": "steel",
+            }
+        ]
+    }
+    plane = {
+        "planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]
+    }
     ends = []
     for walls in (mesh, plane):
         twin = make(_scene(part, walls, time_step_factor=0.1))
@@ -98,11 +129,25 @@ def test_30_m_per_s_impacts_on_thin_wall_do_not_escape(tmp_path, youngs_modulus)
                 a = np.radians(angle)
                 v = 30.0 * np.array([np.sin(a), 0.0, -sgn * np.cos(a)])
                 start = np.array([tx, ty, 0.0]) - v / 30.0 * 1.5 * r
-                parts.append({"position": start.tolist(), "velocity": v.tolist(), "radius": r,
-                              "material": "lime"})  # fmt: skip
+                parts.append(
+                    {
+                        "position": start.tolist(),
+                        "velocity": v.tolist(),
+                        "radius": r,
+                        "material": "lime",
+                    }
+                )
                 side.append(sgn)
-    walls = {"meshes": [{"name": "plate", "file": _plate(tmp_path / "plate.stl"),
-                         "units": "mm", "material": "steel"}]}  # fmt: skip
+    walls = {
+        "meshes": [
+            {
+                "name": "plate",
+                "file": _plate(tmp_path / "plate.stl"),
+                "units": "mm",
+                "material": "steel",
+            }
+        ]
+    }
     lime = dict(LIME, youngs_modulus=youngs_modulus)
     s = _scene([], walls, gravity=(0, 0, 0), characteristic_velocity=30.0)
     s["materials"]["lime"] = lime
@@ -118,9 +163,20 @@ def test_drum_surface_speed_delivered():
     """A sphere at the bottom of a rotating drum ends rolling without slip on its surface."""
     r, radius, surface_speed = 0.01, 0.2, 1.0
     rpm = surface_speed / radius * 60 / (2 * np.pi)
-    walls = {"cylinders": [{"name": "drum", "centre": [0, 0, 0], "axis": [1, 0, 0],
-                            "radius": radius, "length": 0.2, "inside": True, "rpm": rpm,
-                            "material": "steel"}]}  # fmt: skip
+    walls = {
+        "cylinders": [
+            {
+                "name": "drum",
+                "centre": [0, 0, 0],
+                "axis": [1, 0, 0],
+                "radius": radius,
+                "length": 0.2,
+                "inside": True,
+                "rpm": rpm,
+                "material": "steel",
+            }
+        ]
+    }
     part = [{"position": [0, 0, -(radius - r) * 0.9999], "radius": r, "material": "lime"}]
     s = _scene(part, walls)
     s["materials"]["lime"]["friction"] = 0.5
@@ -145,8 +201,19 @@ def test_belt_speed_change_takes_effect():
     """A sphere on a belt ends with its contact point moving at belt speed; changing the
     speed mid-run moves it to the new speed."""
     r = 0.01
-    walls = {"belts": [{"name": "belt", "centre": [0, 0, 0], "direction": [1, 0, 0],
-                        "length": 20.0, "width": 1.0, "speed": 2.0, "material": "steel"}]}
+    walls = {
+        "belts": [
+            {
+                "name": "belt",
+                "centre": [0, 0, 0],
+                "direction": [1, 0, 0],
+                "length": 20.0,
+                "width": 1.0,
+                "speed": 2.0,
+                "material": "steel",
+            }
+        ]
+    }
     part = [{"position": [-5.0, 0, r * 0.9995], "radius": r, "material": "lime"}]
     s = _scene(part, walls)
     s["materials"]["lime"]["friction"] = 0.6
@@ -164,8 +231,17 @@ def test_belt_speed_change_takes_effect():
 def test_moving_mesh_lifts_sphere(tmp_path):
     """A plate moving up at 0.2 m/s carries a resting sphere with it (rigid mesh motion)."""
     r = 0.01
-    walls = {"meshes": [{"name": "lift", "file": _plate(tmp_path / "lift.stl"), "units": "mm",
-                         "material": "steel", "motion": {"velocity": [0, 0, 0.2]}}]}  # fmt: skip
+    walls = {
+        "meshes": [
+            {
+                "name": "lift",
+                "file": _plate(tmp_path / "lift.stl"),
+                "units": "mm",
+                "material": "steel",
+                "motion": {"velocity": [0, 0, 0.2]},
+            }
+        ]
+    }
     part = [{"position": [0.02, 0.01, r * 0.999], "radius": r, "material": "lime"}]
     twin = make(_scene(part, walls))
     twin.run(0.5)

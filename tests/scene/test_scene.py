@@ -9,10 +9,17 @@ import dem_twin
 from dem_twin.scene import SceneError
 
 BASE = {
-    "materials": {"rock": {"density": 2600, "youngs_modulus": 5e7, "poisson_ratio": 0.25,
-                           "restitution": 0.5, "friction": 0.5}},
+    "materials": {
+        "rock": {
+            "density": 2600,
+            "youngs_modulus": 5e7,
+            "poisson_ratio": 0.25,
+            "restitution": 0.5,
+            "friction": 0.5,
+        }
+    },
     "particles": [{"position": [0, 0, 0.1], "radius": 0.01, "material": "rock"}],
-}  # fmt: skip
+}
 
 
 def _with(**changes):
@@ -27,20 +34,44 @@ def _with(**changes):
         (_with(gravty=[0, 0, -9.81]), r"gravty: unknown key"),
         (_with(solver={"contact_model": "hooke"}), r"solver.contact_model: expected one of"),
         (_with(solver={"time_step": -1}), r"solver.time_step: expected a number > 0"),
-        (_with(particles=[{"position": [0, 0], "radius": 0.01, "material": "rock"}]),
-         r"particles\[0\].position: expected a list of 3"),
-        (_with(particles=[{"position": [0, 0, 0], "radius": 0.01, "material": "sand"}]),
-         r"particles\[0\].material: expected one of \['rock'\]"),
-        (_with(materials={"rock": {"density": float("nan"), "youngs_modulus": 5e7,
-                                   "poisson_ratio": 0.25, "restitution": 0.5,
-                                   "friction": 0.5}}),
-         r"materials.rock.density: expected a finite number"),
-        (_with(materials={"rock": {"density": 2600, "youngs_modulus": 5e7,
-                                   "poisson_ratio": 0.25, "restitution": 1.5,
-                                   "friction": 0.5}}),
-         r"materials.rock.restitution: expected a number <= 1.0"),
+        (
+            _with(particles=[{"position": [0, 0], "radius": 0.01, "material": "rock"}]),
+            r"particles\[0\].position: expected a list of 3",
+        ),
+        (
+            _with(particles=[{"position": [0, 0, 0], "radius": 0.01, "material": "sand"}]),
+            r"particles\[0\].material: expected one of \['rock'\]",
+        ),
+        (
+            _with(
+                materials={
+                    "rock": {
+                        "density": float("nan"),
+                        "youngs_modulus": 5e7,
+                        "poisson_ratio": 0.25,
+                        "restitution": 0.5,
+                        "friction": 0.5,
+                    }
+                }
+            ),
+            r"materials.rock.density: expected a finite number",
+        ),
+        (
+            _with(
+                materials={
+                    "rock": {
+                        "density": 2600,
+                        "youngs_modulus": 5e7,
+                        "poisson_ratio": 0.25,
+                        "restitution": 1.5,
+                        "friction": 0.5,
+                    }
+                }
+            ),
+            r"materials.rock.restitution: expected a number <= 1.0",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_values_name_the_key(scene, message):
     with pytest.raises(SceneError, match=message):
         dem_twin.load_scene(scene)

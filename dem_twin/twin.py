@@ -5,6 +5,7 @@ No ROS here. The ROS node, the CLI and the offline tools all drive this class.
 
 import logging
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -285,7 +286,14 @@ class Twin:
         }
 
 
-def scene_path(name: str) -> Path:
-    """Path of a scene shipped in config/scenes (source tree or installed share/)."""
-    here = Path(__file__).resolve().parent.parent / "config" / "scenes" / name
-    return here
+def shipped_scene(name: str) -> Path:
+    """Path of a scene shipped in config/scenes: the source tree (editable installs and
+    checkouts) or ``<prefix>/share/dem_twin/config/scenes`` (installed package)."""
+    candidates = [
+        Path(__file__).resolve().parent.parent / "config" / "scenes" / name,
+        Path(sys.prefix) / "share" / "dem_twin" / "config" / "scenes" / name,
+    ]
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise FileNotFoundError(f"shipped scene {name!r} not found in {[str(c) for c in candidates]}")

@@ -62,7 +62,8 @@ class Feeder:
         self.period = max_mass / spec.mass_flow if spec.mass_flow > 0 else np.inf
         self.mass_flow = spec.mass_flow
         self.next_time = spec.start
-        self.last_time = spec.start
+        self.paid_until = spec.start
+        """Simulated time [s] up to which the feed's mass has been owed."""
         self.mass_owed = 0.0
         self.mass_inserted = 0.0
         self.count_inserted = 0
@@ -89,10 +90,10 @@ class Feeder:
             (positions [m], radii [m], velocities [m/s]) of the new particles.
             ``velocity`` [m/s] overrides the spec's (a feeder on a moving belt).
         """
-        # Owe the mass for the time actually elapsed (events may land late on step bounds).
-        self.mass_owed += self.mass_flow * max(time - self.last_time, 0.0)
-        self.last_time = time
+        # Owe the mass up to the next event, including any gap left by a late event.
         self.next_time = time + self.period
+        self.mass_owed += self.mass_flow * max(self.next_time - self.paid_until, 0.0)
+        self.paid_until = self.next_time
         free = np.ones(len(self.sites), dtype=bool)
         if len(occupied_centres):
             c = np.asarray(occupied_centres)

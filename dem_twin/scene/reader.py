@@ -49,6 +49,7 @@ class Section:
         value = self.raw(key, default)
         if value is None and default is None:
             return None
+        value = _yaml11_float(value)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(key, f"expected a number{what}, got {value!r}")
         value = float(value)
@@ -120,6 +121,16 @@ class Section:
         if unknown:
             known = sorted(self._read)
             raise self.error(unknown[0], f"unknown key (known keys here: {', '.join(known)})")
+
+
+def _yaml11_float(value: Any) -> Any:
+    """PyYAML follows YAML 1.1, which reads ``5.0e7`` (no exponent sign) as a string."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
 
 
 def each(items: list[Section], read: Callable[[Section], Any]) -> list[Any]:

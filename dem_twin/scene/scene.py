@@ -211,8 +211,10 @@ def _materials(root: Section) -> list[Material]:
                     moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
                 )
             )
+        except SceneError:
+            raise
         except ValueError as exc:
-            raise m.error("", str(exc)) from None
+            raise sec.error(name, str(exc)) from None
         m.finish()
     sec.check("", bool(out), "at least one material is required")
     return out

@@ -74,9 +74,9 @@ def test_feeder_mass_flow_and_no_overlap():
     p = twin.particles()
     f = twin.feeders[0]
     inserted = f.mass_inserted
-    # Mass is owed at each insertion event for the time since the last one.
-    expected = tph * 1000 / 3600 * (f.last_time - f.spec.start)
-    assert f.last_time > twin.time - f.period - twin.dt
+    # Each insertion event owes the mass up to the next event.
+    expected = tph * 1000 / 3600 * (f.paid_until - f.spec.start)
+    assert twin.time <= f.paid_until <= twin.time + f.period + twin.dt
     np.testing.assert_allclose(inserted, expected, rtol=0.02)
     assert f.mass_owed < 0.02 * expected  # the region was never blocked
     np.testing.assert_allclose(p["mass"].sum(), inserted, rtol=1e-5)

@@ -1,0 +1,98 @@
+"""The ``dem-twin`` command."""
+
+import argparse
+import json
+import logging
+import sys
+import time
+
+
+def _demo(args) -> int:
+    """Run the demo transfer scene on the CPU (or --device) and print a summary."""
+    from .twin import shipped_scene
+
+    path = args.scene or shipped_scene("demo_transfer.yaml")
+    return _run_scene(path, args.duration, args.device, args.report_every)
+
+
+def _run(args) -> int:
+    return _run_scene(args.scene, args.duration, args.device, args.report_every)
+
+
+def _run_scene(path, duration: float, device: str, report_every: float) -> int:
+    from . import SceneError, Twin
+
+    try:
+        twin = Twin(path, device=device)
+    except (SceneError, ValueError) as exc:
+        print(f"dem-twin: {exc}", file=sys.stderr)
+        return 2
+    r = twin.time_step_report
+    print(
+        f"scene {twin.scene.name} ({path}) on {device}: dt {twin.dt:.3e} s "
+        f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
+    )
+    total = int(round(duration / twin.dt))
+    chunk = max(int(round(report_every / twin.dt)), 1)
+    start = time.perf_counter()
+    for done in range(0, total, chunk):
+        twin.step(min(chunk, total - done))
+        d = twin.diagnostics()
+        wall = time.perf_counter() - start
+        outflow = sum(d["outlet_mass"].values())
+        print(
+            f"t {twin.time:6.2f} s | {d['particle_count']:6d} particles | "
+            f"KE {d['kinetic_energy']:8.2f} J | out {outflow:8.2f} kg | "
+            f"max overlap {d['max_overlap_ratio']:.3f} r | wall {wall:6.1f} s",
+            flush=True,
+        )
+    wall = time.perf_counter() - start
+    d = twin.diagnostics()
+    summary = {
+        "scene": twin.scene.name,
+        "device": device,
+        "simulated_s": twin.time,
+        "wall_s": wall,
+        "real_time_factor": twin.time / wall,
+        "steps": twin.solver.step_count,
+        "dt_s": twin.dt,
+        "particles": d["particle_count"],
+        "inserted_kg": sum(f.mass_inserted for f in twin.feeders),
+        "outlet_kg": d["outlet_mass"],
+        "lost_kg": d["lost_mass"],
+        "rebuilds": d["rebuilds"],
+    }
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def main(argv=None) -> int:
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    parser = argparse.ArgumentParser(prog="dem-twin", description="DEM digital twin of chutes")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, func, helptext in (
+        ("demo", _demo, "run the demo transfer point (feed belt, head chute, receiving belt)"),
+        ("run", _run, "run a scene offline for a simulated duration"),
+    ):
+        p = sub.add_parser(name, help=helptext)
+        if name == "run":
+            p.add_argument("scene", help="scene YAML file")
+        else:
+            p.add_argument("--scene", default=None, help="another scene instead of the demo")
+        p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
+        p.add_argument("--device", default="cpu", help="cpu or cuda")
+        p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
+        p.set_defaults(func=func)
+    sub.add_parser("bench", help="throughput on a dense bed (dem-twin bench -h)", add_help=False)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["bench"]:
+        from . import bench
+
+        bench.main(argv[1:])
+        return 0
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

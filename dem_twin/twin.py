@@ -13,7 +13,7 @@ import warp as wp
 
 from .core.feeders import Feeder, FeederSpec
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
-from .core.solver import Solver, SolverOptions
+from .core.solver import NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import TimeStepReport, check_time_step, time_step_limits
 from .scene import Scene, load_scene
 from .scene.scene import TONNES_PER_HOUR
@@ -102,6 +102,8 @@ class Twin:
         )
         self.solver = Solver(self.model, capacity, options)
         self.insertion_shortfall = 0
+        self.faults: list[dict] = []
+        """Non-finite events: simulated time [s] and the ids of the particles removed."""
         p = self.scene.particles
         if explicit:
             self.solver.add_particles(
@@ -215,7 +217,12 @@ class Twin:
             for f in self.feeders:
                 if f.next_time < math.inf and f.next_time > self.time:
                     chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))
-            self.solver.step(chunk)
+            try:
+                self.solver.step(chunk)
+            except NonFiniteStateError as exc:
+                # Recover: the faulty particles were frozen, never propagated, and removed.
+                log.error("%s", exc)
+                self.faults.append({"time": self.time, "particle_ids": exc.particle_ids})
             remaining -= chunk
 
     def _feed(self) -> None:
@@ -276,7 +283,8 @@ class Twin:
             "momentum": (m[:, None] * p["velocity"]).sum(axis=0).tolist(),
             "max_overlap_ratio": self.solver.max_overlap_ratio(reset=True),
             "rebuilds": self.solver.rebuild_count,
-            "overflow_events": getattr(self.solver, "overflow_events", 0),
+            "overflow_events": self.solver.overflow_events,
+            "faults": list(self.faults),
             "outlet_mass": {
                 name: float(outlet_mass[k]) for k, (name, _, _) in enumerate(self.scene.outlets)
             },

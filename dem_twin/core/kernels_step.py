@@ -337,13 +337,16 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     st,
                     sr,
                 )
-                force += f
-                torque += tq
-                contacts.spring_t[i, s] = st
-                if wp.static(rolling_model == 2):
-                    contacts.spring_r[i, s] = sr
-                contacts.touching[i, s] = 1
-                max_ratio = wp.max(max_ratio, overlap / r)
+                # A partner with a non-finite state must not poison this particle: skip it
+                # (the partner itself is caught when it integrates).
+                if wp.isfinite(f) and wp.isfinite(tq):
+                    force += f
+                    torque += tq
+                    contacts.spring_t[i, s] = st
+                    if wp.static(rolling_model == 2):
+                        contacts.spring_r[i, s] = sr
+                    contacts.touching[i, s] = 1
+                    max_ratio = wp.max(max_ratio, overlap / r)
             elif live == 1:
                 contacts.touching[i, s] = 0
                 contacts.spring_t[i, s] = wp.vec3(0.0)

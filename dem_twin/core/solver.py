@@ -91,6 +91,8 @@ class Solver:
         self.params.eta_r = model.spec.rolling_damping
         self._graph = None
         self._graph_steps = 0
+        self.overflow_events = 0
+        """Builds that overflowed a contact buffer (grown since) or wall-slot overflows."""
 
     # ----------------------------------------------------------------------------- allocation
     def _zeros(self, shape, dtype):
@@ -392,6 +394,7 @@ class Solver:
             self._rebuild()
             self.rebuild_count += 1
             self._rebuilds_since_sort += 1
+            self._grow_if_overflowed()
 
     # ----------------------------------------------------------------------------- stepping
     def _launch_step(self) -> None:
@@ -518,24 +521,30 @@ class Solver:
             "faults": int(f[FLAG_FAULT_COUNT]),
         }
 
-    def check(self) -> None:
-        """Grow overflowing contact buffers; report non-finite particles.
-
-        A neighbour or wall-candidate overflow means the last build dropped entries: the
-        buffers are grown to fit and rebuilt at once, and ``overflow_events`` records it (the
-        steps since that build may have missed contacts: never silently).
-        """
+    def _grow_if_overflowed(self) -> None:
+        """After a build that overflowed a list, grow the buffers to fit and rebuild."""
         f = self.flags()
         if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
-            self.overflow_events = getattr(self, "overflow_events", 0) + 1
+            self.overflow_events += 1
             m = max(self.contacts.neighbour.shape[1], int(1.25 * f["neighbour_overflow"]) + 1)
             q = max(
                 self.contacts.wall_candidate.shape[1],
                 int(1.25 * f["wall_candidate_overflow"]) + 1,
             )
             self._grow_contacts(m, q)
+
+    def check(self) -> None:
+        """Grow overflowing contact buffers; report non-finite particles.
+
+        A neighbour or wall-candidate overflow means a build dropped entries. Stepping without
+        a graph checks after every build, so no step runs with a truncated list; inside a CUDA
+        graph batch the check runs after the batch, and the steps since that build may have
+        missed contacts. Either way ``overflow_events`` counts it: never silently.
+        """
+        self._grow_if_overflowed()
+        f = self.flags()
         if f["wall_contact_overflow"]:
-            self.overflow_events = getattr(self, "overflow_events", 0) + 1
+            self.overflow_events += 1
             self.contacts.flags[
                 FLAG_WALL_CONTACT_OVERFLOW : FLAG_WALL_CONTACT_OVERFLOW + 1
             ].zero_()

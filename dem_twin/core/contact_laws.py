@@ -141,7 +141,9 @@ def make_contact(normal_model: int, rolling_model: int):
 
     The returned function has the signature
     ``(n, overlap, v_rel, w_rel, lever, r_eff, m_eff, i_roll, e_star, g_star, damping, mu,
-    mu_r, v_char, eta_r, dt, spring_t, spring_r) -> (force, torque, spring_t, spring_r, f_n)``
+    mu_r, v_char, eta_r, dt, spring_t, spring_r, adhesion) -> (force, torque, spring_t, spring_r,
+    f_n)`` where ``adhesion`` [N] is a cohesive force (liquid bridge) that adds to the friction
+    load
     where ``lever`` [m] is the distance from i's centre to the contact point and the torque is
     about i's centre.
     """
@@ -166,6 +168,7 @@ def make_contact(normal_model: int, rolling_model: int):
         dt: float,
         spring_t: wp.vec3,
         spring_r: wp.vec3,
+        adhesion: float,
     ):
         v_n = wp.dot(v_rel, n)
         v_t = v_rel - n * v_n
@@ -180,7 +183,8 @@ def make_contact(normal_model: int, rolling_model: int):
             f_n = linear_normal(overlap, v_n, m_eff, k_n, damping)
             k_t = (2.0 / 7.0) * k_n
         c_t = 2.0 * damping * wp.sqrt(m_eff * k_t)
-        f_t, spring_t_new = tangential_force(spring_t, v_t, n, k_t, c_t, f_n, mu, dt)
+        # Cohesion (a liquid bridge) presses the surfaces together: it adds to the friction load.
+        f_t, spring_t_new = tangential_force(spring_t, v_t, n, k_t, c_t, f_n + adhesion, mu, dt)
         torque = wp.cross(-n * lever, f_t)
         spring_r_new = spring_r
         if wp.static(rolling_model != ROLLING_NONE):

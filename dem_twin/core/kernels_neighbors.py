@@ -120,8 +120,9 @@ def build_neighbour_lists(
                                 spring_r[i, n] = wp.vec3(0.0)
                             jid = id_new[j]
                             for t in range(old_n):
-                                if touching_old[p, t] == 1 and id_old[neighbour_old[p, t]] == jid:
-                                    touching[i, n] = 1
+                                state = touching_old[p, t]
+                                if state != 0 and id_old[neighbour_old[p, t]] == jid:
+                                    touching[i, n] = state
                                     spring_t[i, n] = spring_t_old[p, t]
                                     if carry_r:
                                         spring_r[i, n] = spring_r_old[p, t]

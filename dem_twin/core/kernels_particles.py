@@ -14,6 +14,7 @@ def scatter_particles(
     radius_new: wp.array(dtype=float),
     material_new: wp.array(dtype=int),
     id_new: wp.array(dtype=int),
+    liquid_new: wp.array(dtype=float),
     density: wp.array(dtype=float),
     x: wp.array(dtype=wp.vec3),
     v: wp.array(dtype=wp.vec3),
@@ -24,6 +25,8 @@ def scatter_particles(
     material: wp.array(dtype=int),
     ids: wp.array(dtype=int),
     flags: wp.array(dtype=int),
+    liquid: wp.array(dtype=float),
+    bridges: wp.array(dtype=int),
     wall_slot_wall: wp.array2d(dtype=int),
     neighbour_count: wp.array(dtype=int),
     wall_candidate_count: wp.array(dtype=int),
@@ -41,6 +44,8 @@ def scatter_particles(
     material[i] = material_new[k]
     ids[i] = id_new[k]
     flags[i] = PARTICLE_ACTIVE
+    liquid[i] = liquid_new[k]
+    bridges[i] = 0
     neighbour_count[i] = 0
     wall_candidate_count[i] = 0
     for h in range(wall_slot_wall.shape[1]):

@@ -13,13 +13,17 @@ Wall contacts of a particle are resolved in four passes:
    ``(p_k - p_m) . n_m < tol`` (k's point lies in or behind m's tangent plane). This removes
    the shared edge or vertex of coplanar or convex neighbours (no double push, no bump when
    rolling across an edge) and keeps both faces of a concave corner;
-4. forces, and history written back in place.
+4. forces (contact and liquid bridge), and history written back in place.
+
+With a capillary model, a wall element within the largest rupture distance is gathered too, so
+that a bridge formed at contact can stretch; a bridge persists in its history slot.
 """
 
 from functools import cache
 
 import warp as wp
 
+from .capillary import CAPILLARY_NONE, make_capillary, rupture_distance
 from .contact_laws import make_contact
 from .geometry import FEATURE_FACE, closest_point_cylinder, closest_point_triangle
 from .types import (
@@ -29,6 +33,8 @@ from .types import (
     FLAG_WALL_CONTACT_OVERFLOW,
     MAX_WALL_CONTACTS,
     PARTICLE_ACTIVE,
+    TOUCH_BRIDGE,
+    TOUCH_CONTACT,
     Contacts,
     PairParams,
     Particles,
@@ -90,10 +96,13 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
 
 
 @cache
-def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
-    """The step kernel specialised to a scene's contact models and wall presence."""
+def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, capillary_model: int):
+    """The step kernel specialised to a scene's contact, rolling and capillary models and to
+    whether it has walls (no bridge or wall work where a scene has none)."""
     contact = make_contact(normal_model, rolling_model)
-    wall_slots_static = has_walls
+    capillary = make_capillary(capillary_model)
+    wet = capillary_model != CAPILLARY_NONE
+    rolling_c = rolling_model == 2
 
     @wp.func
     def wall_contacts(
@@ -109,8 +118,9 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
         m: float,
         inertia: float,
         mat: int,
+        liquid_share: float,
     ):
-        # Pass 1: gather.
+        # Pass 1: gather elements within reach (the radius, plus the bridge reach when wet).
         dist = vec8f()
         px = vec8f()
         py = vec8f()
@@ -123,10 +133,13 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
         slot = vec8i()
         keep = vec8i()
         nc = int(0)
+        reach = r
+        if wp.static(wet):
+            reach = r + params.bridge_reach
         n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[1])
         for q in range(n_cand):
             p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[i, q], x)
-            if d < r:
+            if d < reach:
                 if nc < MAX_WALL_CONTACTS:
                     dist[nc] = d
                     px[nc] = p[0]
@@ -170,7 +183,8 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     nz[c] = -n[2]
                     dist[c] = -dist[c]
 
-        # Pass 3: drop duplicates of closer contacts (shared edges and vertices).
+        # Pass 3: drop duplicates of closer contacts (shared edges and vertices), and keep
+        # only elements in contact or joined by a live bridge.
         tol = _DEDUP_TOL * r
         for c in range(nc):
             keep[c] = 1
@@ -181,11 +195,19 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     no = wp.vec3(nx[o], ny[o], nz[o])
                     if wp.dot(pc - wp.vec3(px[o], py[o], pz[o]), no) < tol:
                         keep[c] = 0
+            if dist[c] >= r:
+                held = int(0)
+                if wp.static(wet):
+                    if slot[c] >= 0:
+                        held = contacts.wall_slot_bridge[i, slot[c]]
+                if held == 0:
+                    keep[c] = 0
 
         # Pass 4: forces and history.
         force = wp.vec3(0.0)
         torque = wp.vec3(0.0)
         max_ratio = float(0.0)
+        bridges = int(0)
         claimed = int(0)
         for c in range(nc):
             if keep[c] == 1 and slot[c] >= 0:
@@ -200,15 +222,14 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                 p = wp.vec3(px[c], py[c], pz[c])
                 overlap = r - dist[c]
                 wb = body[c]
-                lever = r - 0.5 * overlap
-                v_rel = v - wp.cross(w, n) * lever - wall_surface_velocity(walls, wb, p, n)
-                k = mat * pairs.material_count + walls.material[wb]
                 h = slot[c]
                 st = wp.vec3(0.0)
                 sr = wp.vec3(0.0)
+                bridged = int(0)
                 if h >= 0:
                     st = contacts.wall_slot_spring_t[i, h]
                     sr = contacts.wall_slot_spring_r[i, h]
+                    bridged = contacts.wall_slot_bridge[i, h]
                 else:
                     for hh in range(n_slots):
                         if h < 0 and (claimed & (int(1) << hh)) == 0:
@@ -217,40 +238,69 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                         claimed = claimed | (int(1) << h)
                     else:
                         wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
-                f, tq, st, sr, f_normal = contact(
-                    n,
-                    overlap,
-                    v_rel,
-                    w - walls.angular_velocity[wb],
-                    lever,
-                    r,
-                    m,
-                    inertia + m * lever * lever,
-                    pairs.e_star[k],
-                    pairs.g_star[k],
-                    pairs.damping[k],
-                    pairs.friction[k],
-                    pairs.rolling_friction[k],
-                    params.v_char,
-                    params.eta_r,
-                    params.dt,
-                    st,
-                    sr,
-                )
-                force += f
-                torque += tq
-                max_ratio = wp.max(max_ratio, overlap / r)
+                f_cap = float(0.0)
+                if wp.static(wet):
+                    if overlap > 0.0 and liquid_share > 0.0:
+                        bridged = 1
+                    if bridged == 1:
+                        s_c = rupture_distance(liquid_share, params.contact_angle)
+                        if liquid_share <= 0.0 or -overlap > s_c:
+                            bridged = 0
+                        else:
+                            f_cap = capillary(
+                                -overlap,
+                                liquid_share,
+                                r,
+                                0.0,
+                                params.surface_tension,
+                                params.contact_angle,
+                            )
+                            force -= n * f_cap
+                            bridges += 1
+                if overlap > 0.0:
+                    lever = r - 0.5 * overlap
+                    v_rel = v - wp.cross(w, n) * lever - wall_surface_velocity(walls, wb, p, n)
+                    k = mat * pairs.material_count + walls.material[wb]
+                    f, tq, st, sr, f_normal = contact(
+                        n,
+                        overlap,
+                        v_rel,
+                        w - walls.angular_velocity[wb],
+                        lever,
+                        r,
+                        m,
+                        inertia + m * lever * lever,
+                        pairs.e_star[k],
+                        pairs.g_star[k],
+                        pairs.damping[k],
+                        pairs.friction[k],
+                        pairs.rolling_friction[k],
+                        params.v_char,
+                        params.eta_r,
+                        params.dt,
+                        st,
+                        sr,
+                        f_cap,
+                    )
+                    force += f
+                    torque += tq
+                    max_ratio = wp.max(max_ratio, overlap / r)
+                else:
+                    st = wp.vec3(0.0)
+                    sr = wp.vec3(0.0)
                 if h >= 0:
                     contacts.wall_slot_wall[i, h] = wb
                     contacts.wall_slot_normal[i, h] = n
                     contacts.wall_slot_spring_t[i, h] = st
                     contacts.wall_slot_spring_r[i, h] = sr
+                    contacts.wall_slot_bridge[i, h] = bridged
         for h in range(n_slots):
             if (claimed & (int(1) << h)) == 0 and contacts.wall_slot_wall[i, h] >= 0:
                 contacts.wall_slot_wall[i, h] = -1
                 contacts.wall_slot_spring_t[i, h] = wp.vec3(0.0)
                 contacts.wall_slot_spring_r[i, h] = wp.vec3(0.0)
-        return force, torque, max_ratio
+                contacts.wall_slot_bridge[i, h] = 0
+        return force, torque, max_ratio, bridges
 
     @wp.kernel(enable_backward=False, module="unique")
     def step(
@@ -263,18 +313,21 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
         x_in: wp.array(dtype=wp.vec3),
         v_in: wp.array(dtype=wp.vec3),
         w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
         # Contacts (this particle's rows, updated in place):
         contacts: Contacts,
         # State out:
         x_out: wp.array(dtype=wp.vec3),
         v_out: wp.array(dtype=wp.vec3),
         w_out: wp.array(dtype=wp.vec3),
+        bridges_out: wp.array(dtype=int),
     ):
         i = wp.tid()
         if particles.flags[i] != PARTICLE_ACTIVE:
             x_out[i] = x_in[i]
             v_out[i] = v_in[i]
             w_out[i] = w_in[i]
+            bridges_out[i] = 0
             return
         x = x_in[i]
         v = v_in[i]
@@ -287,20 +340,47 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
         force = params.gravity * m
         torque = wp.vec3(0.0)
         max_ratio = float(0.0)
+        bridges = int(0)
+        share_i = float(0.0)
+        if wp.static(wet):
+            share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
 
         count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[1])
         for s in range(count):
             j = contacts.neighbour[i, s]
             live = contacts.touching[i, s]
-            overlap = float(-1.0)
+            overlap = float(-1.0e30)
             xj = wp.vec3(0.0)
             if particles.flags[j] == PARTICLE_ACTIVE:
                 xj = x_in[j]
                 overlap = r + particles.radius[j] - wp.length(x - xj)
+            state = int(0)
+            f_pair = wp.vec3(0.0)
+            f_cap = float(0.0)
+            n = wp.vec3(0.0)
+            if overlap > -1.0e29:
+                n = wp.normalize(x - xj)
+            if wp.static(wet):
+                bridged = (live & TOUCH_BRIDGE) != 0 or overlap > 0.0
+                if bridged and overlap > -1.0e29:
+                    volume = share_i + particles.liquid[j] / float(wp.max(bridges_in[j], 1))
+                    if volume > 0.0 and -overlap <= rupture_distance(volume, params.contact_angle):
+                        f_cap = capillary(
+                            -overlap,
+                            volume,
+                            r,
+                            particles.radius[j],
+                            params.surface_tension,
+                            params.contact_angle,
+                        )
+                        f_pair = -n * f_cap
+                        state = TOUCH_BRIDGE
+            tq = wp.vec3(0.0)
+            st = wp.vec3(0.0)
+            sr = wp.vec3(0.0)
             if overlap > 0.0:
                 rj = particles.radius[j]
                 mj = particles.mass[j]
-                n = wp.normalize(x - xj)
                 lever_i = r - 0.5 * overlap
                 lever_j = rj - 0.5 * overlap
                 wj = w_in[j]
@@ -311,11 +391,9 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                 ib = particles.inertia[j] + mj * lever_j * lever_j
                 i_roll = ia * ib / (ia + ib)
                 k = mat * pairs.material_count + particles.material[j]
-                st = wp.vec3(0.0)
-                sr = wp.vec3(0.0)
-                if live == 1:
+                if (live & TOUCH_CONTACT) != 0:
                     st = contacts.spring_t[i, s]
-                    if wp.static(rolling_model == 2):
+                    if wp.static(rolling_c):
                         sr = contacts.spring_r[i, s]
                 f, tq, st, sr, f_normal = contact(
                     n,
@@ -336,30 +414,40 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
                     dt,
                     st,
                     sr,
+                    f_cap,
                 )
-                # A partner with a non-finite state must not poison this particle: skip it
-                # (the partner itself is caught when it integrates).
-                if wp.isfinite(f) and wp.isfinite(tq):
-                    force += f
-                    torque += tq
-                    contacts.spring_t[i, s] = st
-                    if wp.static(rolling_model == 2):
-                        contacts.spring_r[i, s] = sr
-                    contacts.touching[i, s] = 1
+                f_pair += f
+                state = state | TOUCH_CONTACT
+            # A partner with a non-finite state must not poison this particle: skip it (the
+            # partner itself is caught when it integrates).
+            if wp.isfinite(f_pair) and wp.isfinite(tq):
+                force += f_pair
+                torque += tq
+                if overlap > 0.0:
                     max_ratio = wp.max(max_ratio, overlap / r)
-            elif live == 1:
-                contacts.touching[i, s] = 0
+                if (state & TOUCH_BRIDGE) != 0:
+                    bridges += 1
+            else:
+                state = 0
+            if (state & TOUCH_CONTACT) != 0:
+                contacts.spring_t[i, s] = st
+                if wp.static(rolling_c):
+                    contacts.spring_r[i, s] = sr
+            elif (live & TOUCH_CONTACT) != 0:
                 contacts.spring_t[i, s] = wp.vec3(0.0)
-                if wp.static(rolling_model == 2):
+                if wp.static(rolling_c):
                     contacts.spring_r[i, s] = wp.vec3(0.0)
+            if state != live:
+                contacts.touching[i, s] = state
 
-        if wp.static(wall_slots_static):
-            f, tq, ratio = wall_contacts(
-                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat
+        if wp.static(has_walls):
+            f, tq, ratio, wall_bridges = wall_contacts(
+                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i
             )
             force += f
             torque += tq
             max_ratio = wp.max(max_ratio, ratio)
+            bridges += wall_bridges
 
         v_new = v + force * (dt / m)
         w_new = w + torque * (dt / inertia)
@@ -376,6 +464,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool):
         x_out[i] = x_new
         v_out[i] = v_new
         w_out[i] = w_new
+        bridges_out[i] = bridges
         if wp.length(x_new - contacts.position_at_build[i]) > params.half_skin:
             contacts.flags[FLAG_REBUILD] = 1
         if max_ratio > 0.0:

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import warp as wp
 
+from .capillary import CAPILLARY_MODELS
 from .contact_laws import NORMAL_HERTZ, NORMAL_LINEAR, ROLLING_A, ROLLING_C, ROLLING_NONE
 from .materials import Material, PairOverride, PairTable, build_pair_table
 from .types import PairParams, Walls
@@ -83,12 +84,22 @@ class ModelSpec:
     """Impact speed [m/s] the linear stiffness and the Hertz time step are sized for."""
     rolling_damping: float = 0.3
     """Viscous damping ratio eta_r of type C rolling resistance [-]."""
+    capillary_model: str = "none"
+    """Liquid bridge force law: none, willett, rabinovich or toroidal."""
+    surface_tension: float = 0.0728
+    """Liquid surface tension [N/m] (water at 20 C)."""
+    contact_angle: float = 0.0
+    """Liquid-solid contact angle [rad]."""
+    liquid_density: float = 1000.0
+    """Liquid density [kg/m^3]."""
 
     def __post_init__(self) -> None:
         if self.normal_model not in NORMAL_MODELS:
             raise ValueError(f"normal_model must be one of {sorted(NORMAL_MODELS)}")
         if self.rolling_model not in ROLLING_MODELS:
             raise ValueError(f"rolling_model must be one of {sorted(ROLLING_MODELS)}")
+        if self.capillary_model not in CAPILLARY_MODELS:
+            raise ValueError(f"capillary_model must be one of {sorted(CAPILLARY_MODELS)}")
 
 
 def _vec3_array(values, device) -> wp.array:
@@ -113,6 +124,7 @@ class Model:
         self.device = wp.get_device(device)
         self.normal_model = NORMAL_MODELS[spec.normal_model]
         self.rolling_model = ROLLING_MODELS[spec.rolling_model]
+        self.capillary_model = CAPILLARY_MODELS[spec.capillary_model]
         self.pair_table: PairTable = build_pair_table(
             spec.materials, spec.pair_overrides, spec.normal_model
         )

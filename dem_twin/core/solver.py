@@ -60,6 +60,8 @@ class SolverOptions:
     domain_upper: tuple = (1e3, 1e3, 1e3)
     outlets: tuple = ()
     """Outlet boxes ((lower xyz), (upper xyz)) [m] that remove particles."""
+    bridge_reach: float = 0.0
+    """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
 
 
 class Solver:
@@ -68,6 +70,11 @@ class Solver:
     def __init__(self, model: Model, capacity: int, options: SolverOptions):
         if capacity < 1:
             raise ValueError("particle capacity must be at least 1")
+        if options.bridge_reach > options.skin:
+            raise ValueError(
+                f"skin {options.skin} m is shorter than the bridge rupture distance "
+                f"{options.bridge_reach} m: bridges would break at neighbour rebuilds"
+            )
         self.model = model
         self.options = options
         self.capacity = capacity
@@ -77,7 +84,9 @@ class Solver:
         self.rebuild_count = 0
         self._next_id = 0
         self._rebuilds_since_sort = 0
-        self._kernel = make_step_kernel(model.normal_model, model.rolling_model, model.has_walls)
+        self._kernel = make_step_kernel(
+            model.normal_model, model.rolling_model, model.has_walls, model.capillary_model
+        )
         self._moving_mesh = self._has_moving_mesh()
         self._allocate_particles()
         self._allocate_contacts(options.neighbour_capacity, options.wall_candidate_capacity)
@@ -89,6 +98,9 @@ class Solver:
         self.params.half_skin = 0.5 * options.skin
         self.params.v_char = model.spec.characteristic_velocity
         self.params.eta_r = model.spec.rolling_damping
+        self.params.surface_tension = model.spec.surface_tension
+        self.params.contact_angle = model.spec.contact_angle
+        self.params.bridge_reach = options.bridge_reach
         self._graph = None
         self._graph_steps = 0
         self.overflow_events = 0
@@ -103,12 +115,15 @@ class Solver:
         self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
         self.v = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
         self.w = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
+        self.bridges = [self._zeros(n, int), self._zeros(n, int)]
+        """Liquid bridges per particle at the last step (double-buffered)."""
         self.particles = Particles()
         self.particles.radius = self._zeros(n, float)
         self.particles.mass = self._zeros(n, float)
         self.particles.inertia = self._zeros(n, float)
         self.particles.material = self._zeros(n, int)
         self.particles.flags = self._zeros(n, int)
+        self.particles.liquid = self._zeros(n, float)
         self.ids = self._zeros(n, int)
         self._density = wp.array(self.model.material_density, dtype=float, device=self.device)
 
@@ -127,6 +142,7 @@ class Solver:
         c.wall_slot_normal = self._zeros((n, h), wp.vec3)
         c.wall_slot_spring_t = self._zeros((n, h), wp.vec3)
         c.wall_slot_spring_r = self._zeros((n, h), wp.vec3)
+        c.wall_slot_bridge = self._zeros((n, h), int)
         c.position_at_build = self._zeros(n, wp.vec3)
         c.flags = self._zeros(FLAG_COUNT, int)
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
@@ -182,13 +198,16 @@ class Solver:
         """Indices of unused particle slots."""
         return np.flatnonzero(self.particles.flags.numpy() == 0)
 
-    def add_particles(self, position, velocity, angular_velocity, radius, material) -> np.ndarray:
+    def add_particles(
+        self, position, velocity, angular_velocity, radius, material, liquid=None
+    ) -> np.ndarray:
         """Insert particles into free slots; returns their ids.
 
         Args:
             position, velocity, angular_velocity: shape [k, 3] [m], [m/s], [rad/s].
             radius: shape [k] [m].
             material: shape [k] material indices.
+            liquid: shape [k] liquid volume each carries [m^3] (default dry).
         """
         position = np.asarray(position, dtype=np.float32).reshape(-1, 3)
         k = len(position)
@@ -222,6 +241,7 @@ class Solver:
                 arr(radius, float),
                 arr(material, int),
                 arr(ids, int),
+                arr(np.zeros(k) if liquid is None else np.asarray(liquid).reshape(k), float),
                 self._density,
                 self.x[0],
                 self.v[0],
@@ -232,6 +252,8 @@ class Solver:
                 self.particles.material,
                 self.ids,
                 self.particles.flags,
+                self.particles.liquid,
+                self.bridges[0],
                 self.contacts.wall_slot_wall,
                 self.contacts.neighbour_count,
                 self.contacts.wall_candidate_count,
@@ -354,6 +376,8 @@ class Solver:
         for buffers in (self.x, self.v, self.w):
             wp.launch(kn.gather_vec3, dim=n, inputs=[buffers[0], order, buffers[1]], device=d)
             buffers[0], buffers[1] = buffers[1], buffers[0]
+        wp.launch(kn.gather_int, dim=n, inputs=[self.bridges[0], order, self.bridges[1]], device=d)
+        self.bridges[0], self.bridges[1] = self.bridges[1], self.bridges[0]
         pa = self.particles
         for name, kernel in (
             ("radius", kn.gather_float),
@@ -361,6 +385,7 @@ class Solver:
             ("inertia", kn.gather_float),
             ("material", kn.gather_int),
             ("flags", kn.gather_int),
+            ("liquid", kn.gather_float),
         ):
             src = getattr(pa, name)
             dst = wp.empty_like(src)
@@ -375,6 +400,7 @@ class Solver:
             ("wall_slot_normal", kn.gather_rows_vec3),
             ("wall_slot_spring_t", kn.gather_rows_vec3),
             ("wall_slot_spring_r", kn.gather_rows_vec3),
+            ("wall_slot_bridge", kn.gather_rows_int),
         ):
             src = getattr(c, name)
             dst = wp.empty_like(src)
@@ -409,14 +435,16 @@ class Solver:
                 self.x[0],
                 self.v[0],
                 self.w[0],
+                self.bridges[0],
                 self.contacts,
                 self.x[1],
                 self.v[1],
                 self.w[1],
+                self.bridges[1],
             ],
             device=self.device,
         )
-        for buffers in (self.x, self.v, self.w):
+        for buffers in (self.x, self.v, self.w, self.bridges):
             buffers[0], buffers[1] = buffers[1], buffers[0]
 
     def _move_walls(self) -> None:
@@ -566,6 +594,7 @@ class Solver:
         c, p = self.contacts, self._prev
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
+        c.wall_slot_bridge = old.wall_slot_bridge
         # Old rows become a prefix of the wider history the rebuild reads.
         for key, src in (
             ("neighbour", old.neighbour),

@@ -7,6 +7,10 @@ capacity per particle, H = wall-contact slots per particle.
 import warp as wp
 
 PARTICLE_ACTIVE = wp.constant(1)
+TOUCH_CONTACT = wp.constant(1)
+"""Bit of ``Contacts.touching``: the surfaces overlapped at the last step (springs live)."""
+TOUCH_BRIDGE = wp.constant(2)
+"""Bit of ``Contacts.touching``: a liquid bridge joins the pair."""
 
 MAX_WALL_CONTACTS = 8
 """Wall contacts one particle can carry in one step (more raises the overflow flag)."""
@@ -59,6 +63,8 @@ class Particles:
     """Material index, shape [N]."""
     flags: wp.array(dtype=int)
     """PARTICLE_ACTIVE for live slots, 0 for free slots, shape [N]."""
+    liquid: wp.array(dtype=float)
+    """Liquid volume carried by the particle [m^3] (moisture), shape [N]."""
 
 
 @wp.struct
@@ -117,7 +123,7 @@ class Contacts:
     neighbour_count: wp.array(dtype=int)
     """Neighbours found at the last build (may exceed M: then FLAG_NEIGHBOUR_OVERFLOW)."""
     touching: wp.array2d(dtype=int)
-    """1 when the entry was in contact at the last step (its springs are live), [N, M]."""
+    """TOUCH_CONTACT | TOUCH_BRIDGE bits of the entry at the last step, shape [N, M]."""
     spring_t: wp.array2d(dtype=wp.vec3)
     """Tangential spring displacement [m], shape [N, M]."""
     spring_r: wp.array2d(dtype=wp.vec3)
@@ -131,6 +137,8 @@ class Contacts:
     """Contact normal at the last step (keeps the side of thin walls), shape [N, H]."""
     wall_slot_spring_t: wp.array2d(dtype=wp.vec3)
     wall_slot_spring_r: wp.array2d(dtype=wp.vec3)
+    wall_slot_bridge: wp.array2d(dtype=int)
+    """1 when a liquid bridge joins the particle to the slot's wall, shape [N, H]."""
     position_at_build: wp.array(dtype=wp.vec3)
     """Positions [m] at the last neighbour build (for the displacement trigger)."""
     flags: wp.array(dtype=int)
@@ -153,3 +161,9 @@ class StepParams:
     """Characteristic impact speed for the linear stiffness [m/s]."""
     eta_r: float
     """Rolling viscous damping ratio for type C [-]."""
+    surface_tension: float
+    """Liquid surface tension gamma [N/m]."""
+    contact_angle: float
+    """Liquid contact angle theta [rad]."""
+    bridge_reach: float
+    """Largest rupture distance of any bridge [m] (how far wall bridges are looked for)."""

@@ -3,6 +3,7 @@
 No ROS here. The ROS node, the CLI and the offline tools all drive this class.
 """
 
+import dataclasses
 import logging
 import math
 import sys
@@ -11,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
+from .core.capillary import liquid_volume
 from .core.feeders import Feeder, FeederSpec
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
 from .core.solver import NonFiniteStateError, Solver, SolverOptions
@@ -59,6 +61,10 @@ def _model_spec(scene: Scene) -> ModelSpec:
         cylinders=cylinders,
         characteristic_velocity=cfg.characteristic_velocity,
         rolling_damping=cfg.rolling_damping,
+        capillary_model=cfg.capillary_model,
+        surface_tension=scene.liquid.surface_tension,
+        contact_angle=scene.liquid.contact_angle,
+        liquid_density=scene.liquid.density,
     )
 
 
@@ -90,9 +96,12 @@ class Twin:
         capacity = cfg.particle_capacity or max(
             explicit + (DEFAULT_FEED_CAPACITY if self.feeders else 0), 1
         )
+        reach = self._bridge_reach(radii)
+        skin = cfg.skin if cfg.skin is not None else max(0.5 * r_min, 1.05 * reach)
         options = SolverOptions(
             dt=dt,
-            skin=cfg.skin if cfg.skin is not None else 0.5 * r_min,
+            skin=skin,
+            bridge_reach=reach,
             max_radius=r_max,
             neighbour_capacity=cfg.neighbour_capacity,
             sort_interval=cfg.sort_interval,
@@ -107,7 +116,12 @@ class Twin:
         p = self.scene.particles
         if explicit:
             self.solver.add_particles(
-                p["position"], p["velocity"], p["angular_velocity"], p["radius"], p["material"]
+                p["position"],
+                p["velocity"],
+                p["angular_velocity"],
+                p["radius"],
+                p["material"],
+                self._liquid(p["radius"], p["material"]),
             )
         self.graph_steps = 50 if self.model.device.is_cuda else 0
         for w in self.scene.walls:
@@ -163,7 +177,50 @@ class Twin:
             self.scene.solver.time_step_factor,
         )
 
+    def _bridge_reach(self, radii) -> float:
+        """Largest rupture distance [m]: two of the largest particles at the highest moisture
+        each giving all their liquid to one bridge."""
+        if self.model.capillary_model == 0:
+            return 0.0
+        moisture = max(self.scene.liquid.max_moisture, 0.0)
+        largest = max((hi for _, hi in radii.values()), default=0.0)
+        density = max(m.density for m in self.scene.materials)
+        mass = 4.0 / 3.0 * np.pi * largest**3 * density
+        volume = 2.0 * float(liquid_volume(mass, moisture, self.scene.liquid.density))
+        return (1.0 + 0.5 * self.scene.liquid.contact_angle) * volume ** (1.0 / 3.0)
+
+    def _liquid(self, radius, material) -> np.ndarray:
+        """Liquid volume [m^3] each new particle carries at its material's moisture."""
+        mats = self.scene.materials
+        density = np.array([mats[k].density for k in material])
+        moisture = np.array([mats[k].moisture for k in material])
+        mass = 4.0 / 3.0 * np.pi * np.asarray(radius) ** 3 * density
+        return liquid_volume(mass, moisture, self.scene.liquid.density)
+
     # ----------------------------------------------------------------------------- inputs
+    def set_moisture(self, moisture: float, material: str | None = None, existing: bool = False):
+        """Set the moisture [wt %, wet basis] of one material or of all wet-capable ones.
+
+        New material (feeders) carries the new moisture, so the bridges it forms take the new
+        volume. ``existing=True`` also re-wets the particles already in the scene.
+        """
+        if not (math.isfinite(moisture) and 0.0 <= moisture < 99.0):
+            raise ValueError(f"moisture must be in [0, 99) wt %, got {moisture}")
+        if moisture > 0 and self.model.capillary_model == 0:
+            raise ValueError("this scene has no capillary model (solver.capillary_model)")
+        if moisture > self.scene.liquid.max_moisture:
+            raise ValueError(
+                f"moisture {moisture} wt % exceeds liquid.max_moisture "
+                f"{self.scene.liquid.max_moisture} wt % the scene was sized for"
+            )
+        for k, m in enumerate(self.scene.materials):
+            if material in (None, m.name):
+                self.scene.materials[k] = dataclasses.replace(m, moisture=float(moisture))
+        if existing:
+            s = self.solver
+            radius, material_idx = s.particles.radius.numpy(), s.particles.material.numpy()
+            s.particles.liquid.assign(self._liquid(radius, material_idx).astype(np.float32))
+
     def set_belt_speed(self, speed: float, belt: str | None = None) -> None:
         """Set the surface speed [m/s] of one belt, or of every belt (and the pulleys that
         follow it). Negative speeds run the belt backwards."""
@@ -251,9 +308,8 @@ class Twin:
                 )
                 pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
-                s.add_particles(
-                    pos, vel, np.zeros_like(vel), rad, np.full(len(pos), f.spec.material)
-                )
+                mats = np.full(len(pos), f.spec.material)
+                s.add_particles(pos, vel, np.zeros_like(vel), rad, mats, self._liquid(rad, mats))
                 centres = np.concatenate([centres, pos])
                 radii = np.concatenate([radii, rad])
 

@@ -38,6 +38,20 @@ class SolverConfig:
     sort_interval: int = 50
     rolling_damping: float = 0.3
     neighbour_capacity: int = 24
+    capillary_model: str = "none"
+    """Liquid bridge law: willett (default when a material is wet), rabinovich, toroidal."""
+
+
+@dataclass
+class LiquidConfig:
+    surface_tension: float = 0.0728
+    """[N/m], water at 20 C."""
+    contact_angle: float = 0.0
+    """[rad]"""
+    density: float = 1000.0
+    """[kg/m^3]"""
+    max_moisture: float = 0.0
+    """Largest moisture [wt %] the run may be set to (sizes the bridge reach)."""
 
 
 @dataclass
@@ -102,6 +116,7 @@ class Scene:
     particles: dict[str, np.ndarray]
     domain: tuple[tuple, tuple]
     mesh_files: list[Path] = field(default_factory=list)
+    liquid: LiquidConfig = field(default_factory=LiquidConfig)
 
     def material_index(self, name: str) -> int:
         return [m.name for m in self.materials].index(name)
@@ -136,7 +151,8 @@ def load_scene(path_or_dict) -> Scene:
     gravity = root.vector("gravity", [0.0, 0.0, -9.81])
     materials = _materials(root)
     names = [m.name for m in materials]
-    solver = _solver(root.section("solver", {}))
+    solver = _solver(root.section("solver", {}), any(m.moisture > 0 for m in materials))
+    liquid = _liquid(root.section("liquid", {}), materials)
     overrides = {}
     for item in root.sections("interactions"):
         pair = item.raw("materials")
@@ -188,6 +204,7 @@ def load_scene(path_or_dict) -> Scene:
         raise SceneError(f"{label}: particles: inconsistent array lengths")
     if domain is None:
         scene.domain = _default_domain(scene)
+    scene.liquid = liquid
     return scene
 
 
@@ -220,8 +237,22 @@ def _materials(root: Section) -> list[Material]:
     return out
 
 
-def _solver(sec: Section) -> SolverConfig:
+def _liquid(sec: Section, materials: list[Material]) -> LiquidConfig:
+    wettest = max(m.moisture for m in materials)
+    cfg = LiquidConfig(
+        surface_tension=sec.number("surface_tension", 0.0728, 0.0, what=" [N/m]"),
+        contact_angle=math.radians(sec.number("contact_angle_deg", 0.0, 0.0, 90.0)),
+        density=sec.number("density", 1000.0, 0.0, low_open=True, what=" [kg/m^3]"),
+        max_moisture=sec.number("max_moisture", wettest, wettest, 99.0, what=" [wt %]"),
+    )
+    sec.finish()
+    return cfg
+
+
+def _solver(sec: Section, wet: bool) -> SolverConfig:
+    models = ("none", "willett", "rabinovich", "toroidal")
     cfg = SolverConfig(
+        capillary_model=sec.string("capillary_model", "willett" if wet else "none", models),
         contact_model=sec.string("contact_model", "hertz", ("hertz", "linear")),
         rolling_model=sec.string("rolling_model", "none", ("none", "constant_torque", "epsd")),
         time_step_factor=sec.number("time_step_factor", 0.05, 0.0, 0.5, low_open=True),

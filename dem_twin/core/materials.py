@@ -38,6 +38,9 @@ class Material:
     """Sliding (Coulomb) friction coefficient [-]."""
     rolling_friction: float = 0.0
     """Rolling friction coefficient mu_r [-] (torque = mu_r R* |F_n|)."""
+    rolling_friction_length: float = 0.0
+    """Rolling friction as a length [m] (Zhou et al.'s convention: torque = l |F_n|); adds
+    to ``rolling_friction``."""
     moisture: float = 0.0
     """Moisture content [wt %] (used by the capillary model)."""
 
@@ -49,6 +52,7 @@ class Material:
             "restitution": 0.0 < self.restitution <= 1.0,
             "friction": self.friction >= 0.0,
             "rolling_friction": self.rolling_friction >= 0.0,
+            "rolling_friction_length": self.rolling_friction_length >= 0.0,
             "moisture": self.moisture >= 0.0,
         }
         for key, ok in checks.items():
@@ -64,6 +68,7 @@ class PairOverride:
     restitution: float | None = None
     friction: float | None = None
     rolling_friction: float | None = None
+    rolling_friction_length: float | None = None
 
 
 @dataclass
@@ -83,6 +88,8 @@ class PairTable:
     """Sliding friction coefficient [-], shape [count^2]."""
     rolling_friction: np.ndarray
     """Rolling friction coefficient mu_r [-], shape [count^2]."""
+    rolling_length: np.ndarray
+    """Rolling friction length [m] (Zhou), shape [count^2]."""
     names: list[str] = field(default_factory=list)
 
 
@@ -105,7 +112,7 @@ def build_pair_table(
             if name not in names:
                 raise ValueError(f"pair override names unknown material {name!r}")
     n = len(materials)
-    table = {k: np.zeros(n * n) for k in ("E", "G", "e", "beta", "mu", "mur")}
+    table = {k: np.zeros(n * n) for k in ("E", "G", "e", "beta", "mu", "mur", "lr")}
     for i, mi in enumerate(materials):
         for j, mj in enumerate(materials):
             k = i * n + j
@@ -134,6 +141,11 @@ def build_pair_table(
                 if over.rolling_friction is not None
                 else 0.5 * (mi.rolling_friction + mj.rolling_friction)
             )
+            table["lr"][k] = (
+                over.rolling_friction_length
+                if over.rolling_friction_length is not None
+                else 0.5 * (mi.rolling_friction_length + mj.rolling_friction_length)
+            )
     return PairTable(
         count=n,
         effective_youngs_modulus=table["E"],
@@ -142,5 +154,6 @@ def build_pair_table(
         damping=table["beta"],
         friction=table["mu"],
         rolling_friction=table["mur"],
+        rolling_length=table["lr"],
         names=names,
     )

@@ -146,6 +146,7 @@ class Model:
         pairs.damping = _array(t.damping, float, d)
         pairs.friction = _array(t.friction, float, d)
         pairs.rolling_friction = _array(t.rolling_friction, float, d)
+        pairs.rolling_length = _array(t.rolling_length, float, d)
         return pairs
 
     def _build_walls(self) -> Walls:

@@ -47,6 +47,8 @@ class PairParams:
     """Sliding friction mu [-]."""
     rolling_friction: wp.array(dtype=float)
     """Rolling friction mu_r [-]."""
+    rolling_length: wp.array(dtype=float)
+    """Rolling friction length [m] (adds rolling_length / R* to mu_r)."""
 
 
 @wp.struct

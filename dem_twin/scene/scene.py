@@ -165,6 +165,7 @@ def load_scene(path_or_dict) -> Scene:
             restitution=item.number("restitution", None, 0.0, 1.0, low_open=True),
             friction=item.number("friction", None, 0.0),
             rolling_friction=item.number("rolling_friction", None, 0.0),
+            rolling_friction_length=item.number("rolling_friction_length", None, 0.0),
         )
         item.finish()
     scene_files: list[Path] = []
@@ -225,6 +226,9 @@ def _materials(root: Section) -> list[Material]:
                     restitution=m.number("restitution", low=0.0, high=1.0, low_open=True),
                     friction=m.number("friction", low=0.0),
                     rolling_friction=m.number("rolling_friction", 0.0, low=0.0),
+                    rolling_friction_length=m.number(
+                        "rolling_friction_length", 0.0, low=0.0, what=" [m]"
+                    ),
                     moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
                 )
             )

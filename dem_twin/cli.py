@@ -84,12 +84,19 @@ def main(argv=None) -> int:
         p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
         p.set_defaults(func=func)
     sub.add_parser("bench", help="throughput on a dense bed (dem-twin bench -h)", add_help=False)
+    sub.add_parser(
+        "repose", help="angle of repose of a material (dem-twin repose -h)", add_help=False
+    )
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["bench"]:
         from . import bench
 
         bench.main(argv[1:])
         return 0
+    if argv[:1] == ["repose"]:
+        from .calibration.cli import repose_main
+
+        return repose_main(argv[1:])
     args = parser.parse_args(argv)
     return args.func(args)
 

@@ -30,6 +30,9 @@ class HeapSpec:
     """Wall material (box, shelf, plate)."""
     size: dict
     """Diameter distribution as in a feeder's ``size``."""
+    particle_wall: dict = field(default_factory=dict)
+    """Particle-wall overrides (friction, rolling_friction, rolling_friction_length,
+    restitution), as in a scene's ``interactions``."""
     method: str = "box"
     particles: int = 2000
     solver: dict = field(default_factory=dict)
@@ -50,6 +53,7 @@ def load_heap_spec(path_or_dict) -> HeapSpec:
     spec = HeapSpec(
         material=sec.raw("material"),
         wall=sec.raw("wall"),
+        particle_wall=sec.raw("particle_wall", {}),
         size=sec.raw("size"),
         method=sec.string("method", "box", ("box", "plate")),
         particles=sec.integer("particles", 2000, low=50),
@@ -122,8 +126,8 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
             {"name": "shelf", "file": str(shelf), "units": "m", "material": "wall"}
         )
         region = {
-            "lower": [-1.5 * d, -half_t + 0.6 * d, 40 * d],
-            "upper": [1.5 * d, half_t - 0.6 * d, 44 * d],
+            "lower": [-1.5 * d, -half_t + 0.6 * d, 22 * d],
+            "upper": [1.5 * d, half_t - 0.6 * d, 26 * d],
         }
         geometry = HeapGeometry(shelf_h, (-shelf_w, shelf_w), half_t)
         domain = {
@@ -146,6 +150,7 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
         geometry = HeapGeometry(0.0, (-plate_r, plate_r), 2.0 * d)
         domain = {"lower": [-20 * d, -20 * d, -5 * d], "upper": [20 * d, 20 * d, 50 * d]}
     solver = {
+        "rolling_model": "epsd",  # type C holds a static heap (Ai et al. 2011)
         "time_step_factor": 0.05,
         "characteristic_velocity": 2.0,
         "particle_capacity": spec.particles + 200,
@@ -154,6 +159,9 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
     scene = {
         "name": f"repose_{spec.method}",
         "materials": {"bulk": dict(mat), "wall": dict(spec.wall)},
+        "interactions": [{"materials": ["bulk", "wall"], **spec.particle_wall}]
+        if spec.particle_wall
+        else [],
         **{k: v for k, v in walls.items() if v},
         "feeders": [
             {

@@ -19,18 +19,40 @@ HEAVY = 2.0e5  # kg/m^3: the bridge changes the separation rate by a few per cen
 
 def _bridge_run(r1, r2, moisture, theta_deg=0.0, steps=6000):
     """Two heavy spheres start just touching and separate at 50 mm/s."""
-    mats = {"w": {"density": HEAVY, "youngs_modulus": 1e9, "poisson_ratio": 0.25,
-                  "restitution": 0.5, "friction": 0.0, "moisture": moisture}}  # fmt: skip
+    mats = {
+        "w": {
+            "density": HEAVY,
+            "youngs_modulus": 1e9,
+            "poisson_ratio": 0.25,
+            "restitution": 0.5,
+            "friction": 0.0,
+            "moisture": moisture,
+        }
+    }
     gap = -1e-7  # slight overlap: the bridge forms at contact
     parts = [
-        {"position": [-r1 - 0.5 * gap, 0, 0], "velocity": [-0.025, 0, 0], "radius": r1,
-         "material": "w"},
-        {"position": [r2 + 0.5 * gap, 0, 0], "velocity": [0.025, 0, 0], "radius": r2,
-         "material": "w"},
-    ]  # fmt: skip
-    twin = make({"gravity": [0, 0, 0], "materials": mats, "particles": parts,
-                 "liquid": {"contact_angle_deg": theta_deg},
-                 "solver": {"time_step": 2e-6, "sort_interval": 0}})  # fmt: skip
+        {
+            "position": [-r1 - 0.5 * gap, 0, 0],
+            "velocity": [-0.025, 0, 0],
+            "radius": r1,
+            "material": "w",
+        },
+        {
+            "position": [r2 + 0.5 * gap, 0, 0],
+            "velocity": [0.025, 0, 0],
+            "radius": r2,
+            "material": "w",
+        },
+    ]
+    twin = make(
+        {
+            "gravity": [0, 0, 0],
+            "materials": mats,
+            "particles": parts,
+            "liquid": {"contact_angle_deg": theta_deg},
+            "solver": {"time_step": 2e-6, "sort_interval": 0},
+        }
+    )
     seps, forces = [], []
     every = 5  # velocity differences over 5 steps: float32 velocities resolve the force
     prev = twin.particles()
@@ -61,8 +83,9 @@ def test_bridge_force_follows_willett_and_ruptures_at_lian(r1, r2):
     s_c = volume ** (1 / 3)
     stretched = (seps > 0.02 * s_c) & (seps < 0.95 * s_c)
     assert stretched.sum() > 100
-    np.testing.assert_allclose(forces[stretched], _willett(seps[stretched], volume, r1, r2),
-                               rtol=0.05)  # fmt: skip
+    np.testing.assert_allclose(
+        forces[stretched], _willett(seps[stretched], volume, r1, r2), rtol=0.05
+    )
     # Rupture: the last separation that still pulls, within one step's travel of s_c.
     pulling = seps[forces > 1e-3 * forces.max()]
     np.testing.assert_allclose(pulling.max(), s_c, rtol=0.01)
@@ -136,14 +159,27 @@ def _pile(moisture, tension=GAMMA, overlap=0.0, seed=3):
         d = np.linalg.norm(pts[keep] - pts[k], axis=1)
         if np.all(d > (rad[keep] + rad[k]) * (1 - overlap)) and len(keep) < 150:
             keep.append(k)
-    mats = {"ore": {"density": 4000.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25,
-                    "restitution": 0.3, "friction": 0.5, "moisture": moisture},
-            "wall": {**RIGID, "restitution": 0.3, "friction": 0.5}}  # fmt: skip
-    return {"gravity": [0, 0, -9.81], "materials": mats, "planes": [floor()],
-            "liquid": {"surface_tension": tension},
-            "particles": [{"position": pts[k].tolist(), "radius": float(rad[k]),
-                           "material": "ore"} for k in keep],
-            "solver": {"time_step_factor": 0.1}}  # fmt: skip
+    mats = {
+        "ore": {
+            "density": 4000.0,
+            "youngs_modulus": 5e7,
+            "poisson_ratio": 0.25,
+            "restitution": 0.3,
+            "friction": 0.5,
+            "moisture": moisture,
+        },
+        "wall": {**RIGID, "restitution": 0.3, "friction": 0.5},
+    }
+    return {
+        "gravity": [0, 0, -9.81],
+        "materials": mats,
+        "planes": [floor()],
+        "liquid": {"surface_tension": tension},
+        "particles": [
+            {"position": pts[k].tolist(), "radius": float(rad[k]), "material": "ore"} for k in keep
+        ],
+        "solver": {"time_step_factor": 0.1},
+    }
 
 
 def test_wet_pile_settles_without_energy_growth():
@@ -187,8 +223,9 @@ def test_moisture_change_applies_to_new_material():
     twin.set_moisture(8.0)
     assert np.array_equal(twin.solver.particles.liquid.numpy(), before)
     mass = 4 / 3 * np.pi * 0.002**3 * 4000.0
-    np.testing.assert_allclose(twin._liquid(np.array([0.002]), np.array([0]))[0],
-                               mass * 0.08 / 0.92 / 1000.0, rtol=1e-9)  # fmt: skip
+    np.testing.assert_allclose(
+        twin._liquid(np.array([0.002]), np.array([0]))[0], mass * 0.08 / 0.92 / 1000.0, rtol=1e-9
+    )
     twin.set_moisture(8.0, existing=True)
     after = twin.solver.particles.liquid.numpy()
     np.testing.assert_allclose(after[active] / before[active], (8 / 92) / (2 / 98), rtol=1e-5)

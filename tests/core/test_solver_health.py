@@ -6,8 +6,13 @@ import trimesh
 
 from .helpers import RIGID, floor, make
 
-ROCK = {"density": 2600.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25, "restitution": 0.5,
-        "friction": 0.5}  # fmt: skip
+ROCK = {
+    "density": 2600.0,
+    "youngs_modulus": 5e7,
+    "poisson_ratio": 0.25,
+    "restitution": 0.5,
+    "friction": 0.5,
+}
 
 
 def _pile(capacity):
@@ -31,8 +36,9 @@ def test_neighbour_overflow_grows_and_matches_a_roomy_run():
     assert roomy.solver.overflow_events == 0
     assert small.solver.contacts.neighbour.shape[1] > 4
     a, b = small.particles(), roomy.particles()
-    np.testing.assert_array_equal(a["position"][np.argsort(a["id"])],
-                                  b["position"][np.argsort(b["id"])])  # fmt: skip
+    np.testing.assert_array_equal(
+        a["position"][np.argsort(a["id"])], b["position"][np.argsort(b["id"])]
+    )
 
 
 def test_non_finite_state_caught_with_id_and_contained():
@@ -60,16 +66,26 @@ def test_rotating_mesh_carries_a_sphere(tmp_path):
     v = np.array([[-300, -300, 0], [300, -300, 0], [300, 300, 0], [-300, 300, 0]], float)
     trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False).export(tmp_path / "t.stl")
     r, dist, omega = 0.01, 0.15, 2.0
-    twin = make({
-        "gravity": [0, 0, -9.81],
-        "materials": {"rock": {**ROCK, "rolling_friction": 0.3},
-                      "wall": {**RIGID, "restitution": 0.5, "friction": 0.8,
-                               "rolling_friction": 0.3}},
-        "meshes": [{"name": "table", "file": str(tmp_path / "t.stl"), "units": "mm",
-                    "material": "wall", "motion": {"angular_velocity": [0, 0, omega]}}],
-        "particles": [{"position": [dist, 0, r * 0.999], "radius": r, "material": "rock"}],
-        "solver": {"time_step_factor": 0.1, "rolling_model": "epsd"},
-    })  # fmt: skip
+    twin = make(
+        {
+            "gravity": [0, 0, -9.81],
+            "materials": {
+                "rock": {**ROCK, "rolling_friction": 0.3},
+                "wall": {**RIGID, "restitution": 0.5, "friction": 0.8, "rolling_friction": 0.3},
+            },
+            "meshes": [
+                {
+                    "name": "table",
+                    "file": str(tmp_path / "t.stl"),
+                    "units": "mm",
+                    "material": "wall",
+                    "motion": {"angular_velocity": [0, 0, omega]},
+                }
+            ],
+            "particles": [{"position": [dist, 0, r * 0.999], "radius": r, "material": "rock"}],
+            "solver": {"time_step_factor": 0.1, "rolling_model": "epsd"},
+        }
+    )
     twin.run(0.5)
     p = twin.particles()
     radius = np.linalg.norm(p["position"][0, :2])

@@ -1,0 +1,21 @@
+# Zhou et al. 1999 / seed Table 2: 10 mm glass beads in the 40 mm slot with a central shelf.
+# The seed measured 22.0 deg (by eye), Zhou's simulation 21.6 deg.
+method: box
+particles: 2000
+material:
+  density: 2500.0
+  youngs_modulus: 1.0e+6       # Pa (Zhou's soft spheres)
+  poisson_ratio: 0.3
+  restitution: 0.3
+  friction: 0.4                # particle-particle sliding (Table 2)
+  rolling_friction_length: 5.0e-5   # m: 0.05 mm (seed Table 4 base value)
+wall:
+  density: 2500.0
+  youngs_modulus: 1.0e+6
+  poisson_ratio: 0.3
+  restitution: 0.3
+  friction: 0.7
+particle_wall:
+  friction: 0.7                # particle-wall sliding (Table 2)
+  rolling_friction_length: 1.0e-4   # m: twice the particle-particle value (Table 4)
+size: {distribution: uniform, min: 0.009, max: 0.011}   # 10 mm +- 1 mm (seed 5.2.1)

@@ -93,6 +93,10 @@ def main(argv=None) -> int:
 
         bench.main(argv[1:])
         return 0
+    if argv[:1] == ["calibrate"]:
+        from .calibration.calibrate import calibrate_main
+
+        return calibrate_main(argv[1:])
     if argv[:1] == ["repose"]:
         from .calibration.cli import repose_main
 

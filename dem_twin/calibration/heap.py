@@ -3,7 +3,9 @@
 ``box``: particles fed at the top centre of a narrow slot (4 diameters thick: the seed's
 40 mm at 10 mm) onto a central shelf 20 diameters wide and 10 high; the heap that stays on the
 shelf is measured, the excess spills to the floor. ``plate``: a free heap on a round plate
-30 diameters across; material that rolls off falls away. All lengths scale with the mean
+30 diameters across with a rim one diameter high (the seed's calibration heaps: "on a plane
+surface with no other boundary constraints"); material that rolls off falls away. The plate
+heap is measured above the rim, over all azimuths. All lengths scale with the mean
 particle diameter d, so size series compare geometrically similar heaps.
 """
 
@@ -125,9 +127,10 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
         walls["meshes"].append(
             {"name": "shelf", "file": str(shelf), "units": "m", "material": "wall"}
         )
+        # Large enough (5 x 2 x 7 lattice sites) to clear between insertion events.
         region = {
-            "lower": [-1.5 * d, -half_t + 0.6 * d, 22 * d],
-            "upper": [1.5 * d, half_t - 0.6 * d, 26 * d],
+            "lower": [-3 * d, -half_t + 0.6 * d, 22 * d],
+            "upper": [3 * d, half_t - 0.6 * d, 30 * d],
         }
         geometry = HeapGeometry(shelf_h, (-shelf_w, shelf_w), half_t)
         domain = {
@@ -146,8 +149,21 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
                 "material": "wall",
             }
         )
-        region = {"lower": [-1.5 * d, -1.5 * d, 30 * d], "upper": [1.5 * d, 1.5 * d, 34 * d]}
-        geometry = HeapGeometry(0.0, (-plate_r, plate_r), 2.0 * d)
+        # A rim one diameter high keeps the first layer on the plate (a smooth plate lets
+        # the first particles roll away, so no base forms: the usual remedy in heap tests).
+        walls["cylinders"].append(
+            {
+                "name": "rim",
+                "centre": [0, 0, 0.5 * d],
+                "axis": [0, 0, 1],
+                "radius": plate_r,
+                "length": d,
+                "inside": True,
+                "material": "wall",
+            }
+        )
+        region = {"lower": [-3 * d, -3 * d, 16 * d], "upper": [3 * d, 3 * d, 20 * d]}
+        geometry = HeapGeometry(d, (-plate_r, plate_r), 2.0 * d)
         domain = {"lower": [-20 * d, -20 * d, -5 * d], "upper": [20 * d, 20 * d, 50 * d]}
     solver = {
         "rolling_model": "epsd",  # type C holds a static heap (Ai et al. 2011)
@@ -211,14 +227,24 @@ def build_heap(spec: HeapSpec, workdir: Path, device: str = "cpu") -> HeapResult
             break  # at rest: below a nanojoule per particle
     wall = time.perf_counter() - start
     p = twin.particles()
-    keep = np.abs(p["position"][:, 1]) < geometry.slab
+    pos = p["position"].copy()
+    if spec.method == "plate":
+        # Axisymmetric heap: fold every azimuth onto one section, x -> sign(x) * radius, so
+        # the whole surface (not one slice) feeds the two flank fits.
+        rho = np.hypot(pos[:, 0], pos[:, 1])
+        pos[:, 0] = np.where(pos[:, 0] < 0, -rho, rho)
+        pos[:, 1] = 0.0
+    keep = np.abs(pos[:, 1]) < geometry.slab
     lo, hi = geometry.x_range
-    keep &= (p["position"][:, 0] > lo) & (p["position"][:, 0] < hi)
-    keep &= p["position"][:, 2] > geometry.base
-    fit = fit_heap(p["position"][keep], p["radius"][keep], geometry.base, geometry.x_range)
+    keep &= (pos[:, 0] > lo) & (pos[:, 0] < hi)
+    keep &= pos[:, 2] > geometry.base
+    fed = twin.feeders[0]
+    if fed.mass_owed > 0.05 * fed.mass_inserted:
+        raise RuntimeError(f"heap feed blocked: {fed.mass_owed:.3g} kg not inserted")
+    fit = fit_heap(pos[keep], p["radius"][keep], geometry.base, geometry.x_range)
     return HeapResult(
         fit,
-        p["position"][keep],
+        pos[keep],
         p["radius"][keep],
         geometry,
         len(p["radius"]),

@@ -1,0 +1,126 @@
+"""``dem-twin calibrate --material NAME --angle DEG``: fit friction (and cohesion) to a
+measured angle of repose, and write the material into config/materials.yaml.
+
+The library entry gives the measurable properties (density, stiffness, restitution, sizes,
+moisture) and the wall the heap stands on. The search moves one friction level t in [0, 1]
+that raises sliding and rolling friction together (particle-particle sliding 0.1 + 0.8 t,
+particle-wall sliding 1.25 times that, rolling mu_r 0.02 + 0.28 t), since the heap angle grows
+with both; it bisects on t until the plate heap's angle is within the tolerance of the target.
+When the material is wet and the highest friction still falls short, cohesion is raised by
+scaling the liquid's surface tension (up to 10x), bisected the same way.
+"""
+
+import argparse
+import datetime
+import json
+from pathlib import Path
+
+import yaml
+
+from .heap import HeapSpec, build_heap
+
+SLIDING = (0.1, 0.9)
+ROLLING = (0.02, 0.30)
+WALL_FACTOR = 1.25
+"""Particle-wall sliding friction over particle-particle (the seed's pairs: 0.4/0.25,
+0.5/0.3, 0.6/0.4)."""
+
+
+def friction_at(level: float) -> dict:
+    mu = SLIDING[0] + (SLIDING[1] - SLIDING[0]) * level
+    return {
+        "friction": round(mu, 4),
+        "rolling_friction": round(ROLLING[0] + (ROLLING[1] - ROLLING[0]) * level, 4),
+        "wall_friction": round(min(WALL_FACTOR * mu, 1.0), 4),
+    }
+
+
+def _spec(entry: dict, level: float, tension_scale: float, particles: int) -> HeapSpec:
+    f = friction_at(level)
+    material = {k: entry[k] for k in ("density", "youngs_modulus", "poisson_ratio",
+                                      "restitution", "moisture")}  # fmt: skip
+    material.update(friction=f["friction"], rolling_friction=f["rolling_friction"])
+    return HeapSpec(
+        material=material,
+        wall=dict(entry["wall"]),
+        size=dict(entry["size"]),
+        particle_wall={"friction": f["wall_friction"], "rolling_friction": f["rolling_friction"]},
+        method="plate",
+        particles=particles,
+        liquid={"surface_tension": 0.0728 * tension_scale},
+    )
+
+
+def calibrate(entry: dict, target: float, tolerance: float, particles: int, workdir: Path,
+              device: str = "cpu", log=print) -> dict:  # fmt: skip
+    """Search the friction level (then cohesion) for ``target`` [deg]; returns the record."""
+    trials = []
+
+    def angle(level, scale):
+        result = build_heap(_spec(entry, level, scale, particles), workdir, device)
+        trials.append({"level": level, "tension_scale": scale, "angle_deg": result.fit.angle,
+                       "uncertainty_deg": result.fit.uncertainty})  # fmt: skip
+        log(f"  level {level:.3f} tension x{scale:.2f}: {result.fit.angle:.2f} "
+            f"+- {result.fit.uncertainty:.2f} deg")  # fmt: skip
+        return result.fit
+
+    lo, hi, scale = 0.0, 1.0, 1.0
+    best = None
+    for _ in range(7):
+        mid = 0.5 * (lo + hi)
+        fit = angle(mid, scale)
+        if best is None or abs(fit.angle - target) < abs(best[1].angle - target):
+            best = (mid, fit, scale)
+        if abs(fit.angle - target) <= tolerance:
+            break
+        lo, hi = (mid, hi) if fit.angle < target else (lo, mid)
+    if abs(best[1].angle - target) > tolerance and entry.get("moisture", 0) > 0 and lo > 0.9:
+        s_lo, s_hi = 1.0, 10.0
+        for _ in range(5):
+            scale = (s_lo * s_hi) ** 0.5
+            fit = angle(1.0, scale)
+            if abs(fit.angle - target) < abs(best[1].angle - target):
+                best = (1.0, fit, scale)
+            if abs(fit.angle - target) <= tolerance:
+                break
+            s_lo, s_hi = (scale, s_hi) if fit.angle < target else (s_lo, scale)
+    level, fit, scale = best
+    return {
+        **friction_at(level),
+        "surface_tension_scale": scale,
+        "calibration": {
+            "target_angle_deg": target,
+            "measured_angle_deg": round(fit.angle, 2),
+            "uncertainty_deg": round(fit.uncertainty, 2),
+            "within_tolerance": abs(fit.angle - target) <= tolerance,
+            "method": "plate heap, both flanks fitted over all azimuths",
+            "particles": particles,
+            "trials": trials,
+            "date": datetime.date.today().isoformat(),
+        },
+    }
+
+
+def calibrate_main(argv) -> int:
+    parser = argparse.ArgumentParser(prog="dem-twin calibrate", description=__doc__.split("\n")[0])
+    parser.add_argument("--material", required=True)
+    parser.add_argument("--angle", type=float, required=True, help="target angle [deg]")
+    parser.add_argument("--library", default="config/materials.yaml")
+    parser.add_argument("--tolerance", type=float, default=1.0, help="[deg]")
+    parser.add_argument("--particles", type=int, default=1500)
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--work", default="calibrate_work")
+    args = parser.parse_args(argv)
+    path = Path(args.library)
+    library = yaml.safe_load(path.read_text())
+    entry = library["materials"].get(args.material)
+    if entry is None:
+        print(f"dem-twin calibrate: {path}: no material {args.material!r}")
+        return 2
+    print(f"calibrating {args.material} to {args.angle} deg")
+    record = calibrate(entry, args.angle, args.tolerance, args.particles,
+                       Path(args.work) / args.material, args.device)  # fmt: skip
+    entry.update(record)
+    path.write_text(yaml.safe_dump(library, sort_keys=False))
+    print(json.dumps(record["calibration"] | {k: record[k] for k in friction_at(0)}, indent=2))
+    return 0 if record["calibration"]["within_tolerance"] else 1

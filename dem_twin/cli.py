@@ -97,6 +97,10 @@ def main(argv=None) -> int:
         from .calibration.calibrate import calibrate_main
 
         return calibrate_main(argv[1:])
+    if argv[:1] == ["repose-report"]:
+        from .calibration.report import report_main
+
+        return report_main(argv[1:])
     if argv[:1] == ["repose"]:
         from .calibration.cli import repose_main
 

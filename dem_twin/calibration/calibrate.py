@@ -37,8 +37,10 @@ def friction_at(level: float) -> dict:
 
 def _spec(entry: dict, level: float, tension_scale: float, particles: int) -> HeapSpec:
     f = friction_at(level)
-    material = {k: entry[k] for k in ("density", "youngs_modulus", "poisson_ratio",
-                                      "restitution", "moisture")}  # fmt: skip
+    material = {
+        k: entry[k]
+        for k in ("density", "youngs_modulus", "poisson_ratio", "restitution", "moisture")
+    }
     material.update(friction=f["friction"], rolling_friction=f["rolling_friction"])
     return HeapSpec(
         material=material,
@@ -51,17 +53,32 @@ def _spec(entry: dict, level: float, tension_scale: float, particles: int) -> He
     )
 
 
-def calibrate(entry: dict, target: float, tolerance: float, particles: int, workdir: Path,
-              device: str = "cpu", log=print) -> dict:  # fmt: skip
+def calibrate(
+    entry: dict,
+    target: float,
+    tolerance: float,
+    particles: int,
+    workdir: Path,
+    device: str = "cpu",
+    log=print,
+) -> dict:
     """Search the friction level (then cohesion) for ``target`` [deg]; returns the record."""
     trials = []
 
     def angle(level, scale):
         result = build_heap(_spec(entry, level, scale, particles), workdir, device)
-        trials.append({"level": level, "tension_scale": scale, "angle_deg": result.fit.angle,
-                       "uncertainty_deg": result.fit.uncertainty})  # fmt: skip
-        log(f"  level {level:.3f} tension x{scale:.2f}: {result.fit.angle:.2f} "
-            f"+- {result.fit.uncertainty:.2f} deg")  # fmt: skip
+        trials.append(
+            {
+                "level": level,
+                "tension_scale": scale,
+                "angle_deg": result.fit.angle,
+                "uncertainty_deg": result.fit.uncertainty,
+            }
+        )
+        log(
+            f"  level {level:.3f} tension x{scale:.2f}: {result.fit.angle:.2f} "
+            f"+- {result.fit.uncertainty:.2f} deg"
+        )
         return result.fit
 
     lo, hi, scale = 0.0, 1.0, 1.0
@@ -118,8 +135,14 @@ def calibrate_main(argv) -> int:
         print(f"dem-twin calibrate: {path}: no material {args.material!r}")
         return 2
     print(f"calibrating {args.material} to {args.angle} deg")
-    record = calibrate(entry, args.angle, args.tolerance, args.particles,
-                       Path(args.work) / args.material, args.device)  # fmt: skip
+    record = calibrate(
+        entry,
+        args.angle,
+        args.tolerance,
+        args.particles,
+        Path(args.work) / args.material,
+        args.device,
+    )
     entry.update(record)
     path.write_text(yaml.safe_dump(library, sort_keys=False))
     print(json.dumps(record["calibration"] | {k: record[k] for k in friction_at(0)}, indent=2))

@@ -101,12 +101,16 @@ class HeapGeometry:
     """Half-thickness [m] of the slice through the apex that is measured."""
 
 
-def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float]:
-    """A scene dict for the heap, its measuring geometry and the feed duration [s]."""
+def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float, float]:
+    """A scene dict for the heap, its measuring geometry, and the feed and settling
+    durations [s]."""
     d = _mean_diameter(spec.size)
     mat = spec.material
     mass = mat["density"] * math.pi / 6.0 * d**3
-    fill_time = max(2.0, spec.particles / 400.0)
+    # Heaps of different sizes are similar in time as well as space: times scale with
+    # sqrt(d / g), referred to 10 mm particles.
+    time_scale = math.sqrt(d / 0.01)
+    fill_time = max(2.0, spec.particles / 400.0) * time_scale
     tph = spec.particles * mass / fill_time * 3.6
     walls = {"planes": [], "meshes": [], "cylinders": []}
     if spec.method == "box":
@@ -162,7 +166,7 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
                 "material": "wall",
             }
         )
-        region = {"lower": [-3 * d, -3 * d, 16 * d], "upper": [3 * d, 3 * d, 20 * d]}
+        region = {"lower": [-3 * d, -3 * d, 16 * d], "upper": [3 * d, 3 * d, 24 * d]}
         geometry = HeapGeometry(d, (-plate_r, plate_r), 2.0 * d)
         domain = {"lower": [-20 * d, -20 * d, -5 * d], "upper": [20 * d, 20 * d, 50 * d]}
     solver = {
@@ -195,7 +199,7 @@ def heap_scene(spec: HeapSpec, workdir: Path) -> tuple[dict, HeapGeometry, float
         "solver": solver,
         "liquid": dict(spec.liquid),
     }
-    return scene, geometry, fill_time
+    return scene, geometry, fill_time, spec.settle_time * time_scale
 
 
 @dataclass
@@ -215,11 +219,11 @@ def build_heap(spec: HeapSpec, workdir: Path, device: str = "cpu") -> HeapResult
     from ..twin import Twin
 
     workdir.mkdir(parents=True, exist_ok=True)
-    scene, geometry, fill_time = heap_scene(spec, workdir)
+    scene, geometry, fill_time, settle_time = heap_scene(spec, workdir)
     twin = Twin(scene, device=device)
     start = time.perf_counter()
     twin.run(fill_time)
-    settle_end = fill_time + spec.settle_time
+    settle_end = fill_time + settle_time
     while twin.time < settle_end - 0.5 * twin.dt:
         twin.run(min(0.25, settle_end - twin.time))
         d = twin.diagnostics()

@@ -227,3 +227,9 @@ def gather_rows_vec3(
 ):
     i, k = wp.tid()
     dst[i, k] = src[order[i], k]
+
+
+@wp.kernel(enable_backward=False)
+def count_event(counters: wp.array(dtype=int), index: int):
+    """Add one to ``counters[index]`` (single thread)."""
+    counters[index] = counters[index] + 1

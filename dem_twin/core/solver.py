@@ -7,6 +7,7 @@ as a graph, with the rebuild as a conditional node (``wp.capture_if``), so the h
 launches nor synchronises per step.
 """
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,12 +23,15 @@ from .types import (
     FLAG_FAULT_COUNT,
     FLAG_NEIGHBOUR_OVERFLOW,
     FLAG_REBUILD,
+    FLAG_REBUILDS,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_CONTACT_OVERFLOW,
     Contacts,
     Particles,
     StepParams,
 )
+
+log = logging.getLogger(__name__)
 
 
 class ContactOverflowError(RuntimeError):
@@ -81,9 +85,8 @@ class Solver:
         self.device = model.device
         self.time = 0.0
         self.step_count = 0
-        self.rebuild_count = 0
         self._next_id = 0
-        self._rebuilds_since_sort = 0
+        self._rebuilds_at_sort = 0
         self._kernel = make_step_kernel(
             model.normal_model, model.rolling_model, model.has_walls, model.capillary_model
         )
@@ -103,6 +106,7 @@ class Solver:
         self.params.bridge_reach = options.bridge_reach
         self._graph = None
         self._graph_steps = 0
+        self._graphs_failed = False
         self.overflow_events = 0
         """Builds that overflowed a contact buffer (grown since) or wall-slot overflows."""
 
@@ -367,6 +371,7 @@ class Solver:
                 device=self.device,
             )
         self._rebuild_flag.zero_()
+        wp.launch(kn.count_event, dim=1, inputs=[c.flags, FLAG_REBUILDS], device=self.device)
 
     def _sort(self) -> None:
         """Reorder particle slots along the cell hash so neighbours sit close in memory."""
@@ -412,14 +417,17 @@ class Solver:
         self._rebuild()
         self._row_of = self._row_identity
         self._id_before_sort = self.ids
-        self._rebuilds_since_sort = 0
+        self._rebuilds_at_sort = self.rebuild_count
         self._graph = None  # arrays were replaced
+
+    @property
+    def rebuild_count(self) -> int:
+        """Neighbour rebuilds so far (read from the device)."""
+        return int(self.contacts.flags.numpy()[FLAG_REBUILDS])
 
     def _maybe_rebuild(self) -> None:
         if self._rebuild_flag.numpy()[0] != 0:
             self._rebuild()
-            self.rebuild_count += 1
-            self._rebuilds_since_sort += 1
             self._grow_if_overflowed()
 
     # ----------------------------------------------------------------------------- stepping
@@ -501,10 +509,12 @@ class Solver:
         """
         if count <= 0:
             return
-        if self.options.sort_interval and self._rebuilds_since_sort >= self.options.sort_interval:
+        interval = self.options.sort_interval
+        if interval and self.rebuild_count - self._rebuilds_at_sort >= interval:
             self._sort()
         if use_graph is None:
             use_graph = self.device.is_cuda and not self._moving_mesh
+        use_graph = use_graph and not self._graphs_failed
         if use_graph:
             self._step_graph(count)
         else:
@@ -528,11 +538,20 @@ class Solver:
                     self._remove_outside()
                 return
             self._maybe_rebuild()
-            with wp.ScopedCapture(device=self.device) as capture:
+            try:
+                with wp.ScopedCapture(device=self.device) as capture:
+                    for _ in range(count):
+                        wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
+                        self._launch_step()
+                        self._remove_outside()
+            except Exception as exc:  # capture is unsupported by this driver or build
+                log.warning("CUDA graph capture failed (%s); stepping without graphs", exc)
+                self._graphs_failed = True
                 for _ in range(count):
-                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
+                    self._maybe_rebuild()
                     self._launch_step()
                     self._remove_outside()
+                return
             self._graph = capture.graph
             self._graph_steps = count
             # Capturing recorded the launches without running them: run once now.
@@ -592,6 +611,9 @@ class Solver:
         old = self.contacts
         self._allocate_contacts(m, q)
         c, p = self.contacts, self._prev
+        counters = np.zeros(FLAG_COUNT, dtype=np.int32)
+        counters[FLAG_REBUILDS] = old.flags.numpy()[FLAG_REBUILDS]
+        c.flags.assign(counters)
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
         c.wall_slot_bridge = old.wall_slot_bridge

@@ -28,7 +28,9 @@ FLAG_WALL_CONTACT_OVERFLOW = 3
 """Count of wall contacts that found no history slot or exceeded MAX_WALL_CONTACTS."""
 FLAG_FAULT_COUNT = 4
 """Particles whose new state was non-finite (state not written, id logged)."""
-FLAG_COUNT = 5
+FLAG_REBUILDS = 5
+"""Neighbour rebuilds so far (counted on the device, so CUDA graphs count them too)."""
+FLAG_COUNT = 6
 FAULT_ID_CAPACITY = 64
 
 

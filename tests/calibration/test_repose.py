@@ -26,13 +26,29 @@ def test_fitter_recovers_synthetic_heap(angle):
 
 
 def _heap(moisture):
-    bead = {"density": 2500.0, "youngs_modulus": 1e6, "poisson_ratio": 0.3,
-            "restitution": 0.3, "friction": 0.3, "rolling_friction_length": 2e-5,
-            "moisture": moisture}  # fmt: skip
-    wall = {"density": 2500.0, "youngs_modulus": 1e6, "poisson_ratio": 0.3,
-            "restitution": 0.3, "friction": 0.5}  # fmt: skip
-    spec = HeapSpec(material=bead, wall=wall, size={"distribution": "uniform", "min": 0.0036,
-                    "max": 0.0044}, particles=700, settle_time=1.0)  # fmt: skip
+    bead = {
+        "density": 2500.0,
+        "youngs_modulus": 1e6,
+        "poisson_ratio": 0.3,
+        "restitution": 0.3,
+        "friction": 0.3,
+        "rolling_friction_length": 2e-5,
+        "moisture": moisture,
+    }
+    wall = {
+        "density": 2500.0,
+        "youngs_modulus": 1e6,
+        "poisson_ratio": 0.3,
+        "restitution": 0.3,
+        "friction": 0.5,
+    }
+    spec = HeapSpec(
+        material=bead,
+        wall=wall,
+        size={"distribution": "uniform", "min": 0.0036, "max": 0.0044},
+        particles=700,
+        settle_time=1.0,
+    )
     return spec
 
 

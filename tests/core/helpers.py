@@ -19,6 +19,14 @@ CHUNG_OOI = {
     "cast_iron": (1.0e11, 0.25, 7000.0),
     "steel": (2.08e11, 0.30, 7850.0),
 }
+ROCK = {
+    "density": 2600.0,
+    "youngs_modulus": 5e7,
+    "poisson_ratio": 0.25,
+    "restitution": 0.5,
+    "friction": 0.5,
+}
+"""A soft rock-like bulk material (E reduced to 50 MPa, as DEM practice does)."""
 RIGID = {"density": 1e4, "youngs_modulus": 1e20, "poisson_ratio": 0.0}
 """A wall that does not deform (E* of the pair is the sphere's alone)."""
 

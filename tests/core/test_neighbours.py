@@ -2,15 +2,7 @@
 
 import numpy as np
 
-from .helpers import make
-
-ROCK = {
-    "density": 2600.0,
-    "youngs_modulus": 5e7,
-    "poisson_ratio": 0.25,
-    "restitution": 0.5,
-    "friction": 0.5,
-}
+from .helpers import ROCK, make
 
 
 def _random_cloud(count, seed):

@@ -4,15 +4,7 @@ within one step with the particle's id and do not spread; rotating meshes carry 
 import numpy as np
 import trimesh
 
-from .helpers import RIGID, floor, make
-
-ROCK = {
-    "density": 2600.0,
-    "youngs_modulus": 5e7,
-    "poisson_ratio": 0.25,
-    "restitution": 0.5,
-    "friction": 0.5,
-}
+from .helpers import RIGID, ROCK, floor, make
 
 
 def _pile(capacity):

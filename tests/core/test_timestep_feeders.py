@@ -5,15 +5,7 @@ import pytest
 
 from dem_twin.core.timestep import UnstableTimeStepError
 
-from .helpers import RIGID, floor, make
-
-ROCK = {
-    "density": 2600.0,
-    "youngs_modulus": 5e7,
-    "poisson_ratio": 0.25,
-    "restitution": 0.5,
-    "friction": 0.5,
-}
+from .helpers import RIGID, ROCK, floor, make
 
 
 def _drop(dt):

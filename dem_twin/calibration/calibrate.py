@@ -5,9 +5,10 @@ The library entry gives the measurable properties (density, stiffness, restituti
 moisture) and the wall the heap stands on. The search moves one friction level t in [0, 1]
 that raises sliding and rolling friction together (particle-particle sliding 0.1 + 0.8 t,
 particle-wall sliding 1.25 times that, rolling mu_r 0.02 + 0.28 t), since the heap angle grows
-with both; it bisects on t until the plate heap's angle is within the tolerance of the target.
-When the material is wet and the highest friction still falls short, cohesion is raised by
-scaling the liquid's surface tension (up to 10x), bisected the same way.
+with both. A heap's angle is noisy, so the search regresses all heaps so far (see
+``calibrate``) until a plate heap lands within the tolerance of the target. When the material
+is wet and the highest friction still falls short, cohesion is raised by doubling the
+liquid's surface tension.
 """
 
 import argparse
@@ -15,6 +16,7 @@ import datetime
 import json
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from .heap import HeapSpec, build_heap
@@ -53,6 +55,19 @@ def _spec(entry: dict, level: float, tension_scale: float, particles: int) -> He
     )
 
 
+def _solve_level(trials: list[dict], target: float) -> float:
+    """Friction level where a straight line through the trials (weighted by their
+    uncertainties) reaches the target: a heap's angle is noisy (a few degrees from one
+    particle arrangement to the next), so every trial informs the next guess."""
+    x = np.array([t["level"] for t in trials])
+    y = np.array([t["angle_deg"] for t in trials])
+    w = 1.0 / np.maximum([t["uncertainty_deg"] for t in trials], 0.5)
+    slope, intercept = np.polyfit(x, y, 1, w=w)
+    if slope <= 0:
+        return float(np.clip(x[np.argmin(np.abs(y - target))], 0.0, 1.0))
+    return float(np.clip((target - intercept) / slope, 0.0, 1.0))
+
+
 def calibrate(
     entry: dict,
     target: float,
@@ -61,11 +76,17 @@ def calibrate(
     workdir: Path,
     device: str = "cpu",
     log=print,
+    evaluations: int = 8,
 ) -> dict:
-    """Search the friction level (then cohesion) for ``target`` [deg]; returns the record."""
+    """Search the friction level (then cohesion) for ``target`` [deg]; returns the record.
+
+    Three heaps span the friction range; then each new level is where a weighted line
+    through all heaps so far meets the target, until a heap lands within the tolerance or
+    the evaluations run out (the closest heap is then reported, marked as not within).
+    """
     trials = []
 
-    def angle(level, scale):
+    def run(level, scale):
         result = build_heap(_spec(entry, level, scale, particles), workdir, device)
         trials.append(
             {
@@ -79,37 +100,29 @@ def calibrate(
             f"  level {level:.3f} tension x{scale:.2f}: {result.fit.angle:.2f} "
             f"+- {result.fit.uncertainty:.2f} deg"
         )
-        return result.fit
+        return result.fit.angle
 
-    lo, hi, scale = 0.0, 1.0, 1.0
-    best = None
-    for _ in range(7):
-        mid = 0.5 * (lo + hi)
-        fit = angle(mid, scale)
-        if best is None or abs(fit.angle - target) < abs(best[1].angle - target):
-            best = (mid, fit, scale)
-        if abs(fit.angle - target) <= tolerance:
+    scale = 1.0
+    for level in (0.25, 0.5, 0.75):
+        if abs(run(level, scale) - target) <= tolerance:
             break
-        lo, hi = (mid, hi) if fit.angle < target else (lo, mid)
-    if abs(best[1].angle - target) > tolerance and entry.get("moisture", 0) > 0 and lo > 0.9:
-        s_lo, s_hi = 1.0, 10.0
-        for _ in range(5):
-            scale = (s_lo * s_hi) ** 0.5
-            fit = angle(1.0, scale)
-            if abs(fit.angle - target) < abs(best[1].angle - target):
-                best = (1.0, fit, scale)
-            if abs(fit.angle - target) <= tolerance:
-                break
-            s_lo, s_hi = (scale, s_hi) if fit.angle < target else (s_lo, scale)
-    level, fit, scale = best
+    while (
+        len(trials) < evaluations and min(abs(t["angle_deg"] - target) for t in trials) > tolerance
+    ):
+        level = _solve_level([t for t in trials if t["tension_scale"] == scale], target)
+        if level >= 1.0 and run(1.0, scale) < target - tolerance and entry.get("moisture", 0) > 0:
+            scale *= 2.0  # friction alone cannot reach it: more cohesion
+            continue
+        run(level, scale)
+    best = min(trials, key=lambda t: abs(t["angle_deg"] - target))
     return {
-        **friction_at(level),
-        "surface_tension_scale": scale,
+        **friction_at(best["level"]),
+        "surface_tension_scale": best["tension_scale"],
         "calibration": {
             "target_angle_deg": target,
-            "measured_angle_deg": round(fit.angle, 2),
-            "uncertainty_deg": round(fit.uncertainty, 2),
-            "within_tolerance": abs(fit.angle - target) <= tolerance,
+            "measured_angle_deg": round(best["angle_deg"], 2),
+            "uncertainty_deg": round(best["uncertainty_deg"], 2),
+            "within_tolerance": abs(best["angle_deg"] - target) <= tolerance,
             "method": "plate heap, both flanks fitted over all azimuths",
             "particles": particles,
             "trials": trials,

@@ -87,20 +87,16 @@ def calibrate(
     trials = []
 
     def run(level, scale):
-        result = build_heap(_spec(entry, level, scale, particles), workdir, device)
+        try:
+            fit = build_heap(_spec(entry, level, scale, particles), workdir, device).fit
+            angle, sigma = fit.angle, fit.uncertainty
+        except ValueError:  # no flank to fit: the material spread flat
+            angle, sigma = 0.0, 5.0
         trials.append(
-            {
-                "level": level,
-                "tension_scale": scale,
-                "angle_deg": result.fit.angle,
-                "uncertainty_deg": result.fit.uncertainty,
-            }
+            {"level": level, "tension_scale": scale, "angle_deg": angle, "uncertainty_deg": sigma}
         )
-        log(
-            f"  level {level:.3f} tension x{scale:.2f}: {result.fit.angle:.2f} "
-            f"+- {result.fit.uncertainty:.2f} deg"
-        )
-        return result.fit.angle
+        log(f"  level {level:.3f} tension x{scale:.2f}: {angle:.2f} +- {sigma:.2f} deg")
+        return angle
 
     scale = 1.0
     for level in (0.25, 0.5, 0.75):

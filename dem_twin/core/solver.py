@@ -538,6 +538,9 @@ class Solver:
                     self._remove_outside()
                 return
             self._maybe_rebuild()
+            # Sort once outside the capture so the radix sort's scratch memory already exists
+            # at full size: memory allocated while capturing would be baked into the graph.
+            self._compute_order()
             try:
                 with wp.ScopedCapture(device=self.device) as capture:
                     for _ in range(count):

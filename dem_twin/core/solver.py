@@ -529,6 +529,12 @@ class Solver:
         self.check()
 
     def _step_graph(self, count: int) -> None:
+        if self._graph is not None and self.x[0] is not self._graph_home:
+            # An odd plain batch left the state in the other buffer of each pair: the graph
+            # reads the buffers it was captured with, so move the state back there.
+            for buffers in (self.x, self.v, self.w, self.bridges):
+                wp.copy(buffers[1], buffers[0])
+                buffers[0], buffers[1] = buffers[1], buffers[0]
         if self._graph is None or self._graph_steps != count:
             # Capture an even number of steps so the double buffers end where they began.
             if count % 2:
@@ -557,6 +563,7 @@ class Solver:
                 return
             self._graph = capture.graph
             self._graph_steps = count
+            self._graph_home = self.x[0]
             # Capturing recorded the launches without running them: run once now.
         wp.capture_launch(self._graph)
 

@@ -5,42 +5,101 @@
 # Young's moduli are reduced to 5e7 Pa, the usual DEM practice for a longer time step.
 materials:
   iron_ore_pellets:
-    target_angle_deg: 27.0       # seed Fig. 135 (measured heap)
-    density: 3500.0              # guess: fired pellet particle density
-    youngs_modulus: 5.0e+7
+    target_angle_deg: 27.0
+    density: 3500.0
+    youngs_modulus: 50000000.0
     poisson_ratio: 0.25
-    restitution: 0.3             # guess
-    moisture: 1.0                # wt %, seed 5.3
-    size: {distribution: fixed, diameter: 0.01}   # seed 5.3 calibrated at 10 mm
-    wall: {density: 7850.0, youngs_modulus: 5.0e+7, poisson_ratio: 0.3, restitution: 0.3,
-           friction: 0.4}        # steel plate, particle-boundary friction 0.4 (seed 5.3)
+    restitution: 0.3
+    moisture: 1.0
+    size:
+      distribution: fixed
+      diameter: 0.01
+    wall:
+      density: 7850.0
+      youngs_modulus: 50000000.0
+      poisson_ratio: 0.3
+      restitution: 0.3
+      friction: 0.4
+    friction: 0.527
+    rolling_friction: 0.1695
+    wall_friction: 0.6588
+    surface_tension_scale: 1.0
+    calibration:
+      target_angle_deg: 27.0
+      measured_angle_deg: 27.81
+      uncertainty_deg: 1.4
+      within_tolerance: true
+      method: plate heap, both flanks fitted over all azimuths
+      particles: 1500
+      trials:
+      - level: 0.25
+        tension_scale: 1.0
+        angle_deg: 0.0
+        uncertainty_deg: 5.0
+      - level: 0.5
+        tension_scale: 1.0
+        angle_deg: 29.460980281324193
+        uncertainty_deg: 1.692745397129276
+      - level: 0.75
+        tension_scale: 1.0
+        angle_deg: 33.79607858621523
+        uncertainty_deg: 1.4465355404676785
+      - level: 0.533757162556552
+        tension_scale: 1.0
+        angle_deg: 27.809776579770407
+        uncertainty_deg: 1.3990240263398508
+      date: '2026-12-14'
   lime:
-    target_angle_deg: 32.0       # seed Table 7, Fig. 136
-    density: 2400.0              # seed Table 7
-    youngs_modulus: 5.0e+7
+    target_angle_deg: 32.0
+    density: 2400.0
+    youngs_modulus: 50000000.0
     poisson_ratio: 0.25
-    restitution: 0.3             # seed Table 7
-    moisture: 5.0                # wt %, seed Table 7
-    size: {distribution: normal, mean: 0.05, std: 0.01, min: 0.03, max: 0.07}  # Table 7
-    wall: {density: 7850.0, youngs_modulus: 5.0e+7, poisson_ratio: 0.3, restitution: 0.3,
-           friction: 0.5}
+    restitution: 0.3
+    moisture: 5.0
+    size:
+      distribution: normal
+      mean: 0.05
+      std: 0.01
+      min: 0.03
+      max: 0.07
+    wall:
+      density: 7850.0
+      youngs_modulus: 50000000.0
+      poisson_ratio: 0.3
+      restitution: 0.3
+      friction: 0.5
   coal:
-    target_angle_deg: 41.0       # seed Fig. 137
-    density: 1400.0              # guess: bituminous coal particle density
-    youngs_modulus: 5.0e+7
+    target_angle_deg: 41.0
+    density: 1400.0
+    youngs_modulus: 50000000.0
     poisson_ratio: 0.3
-    restitution: 0.3             # guess
-    moisture: 10.0               # wt %, seed 5.3
-    size: {distribution: fixed, diameter: 0.01}   # seed 5.3 calibrated at 10 mm
-    wall: {density: 7850.0, youngs_modulus: 5.0e+7, poisson_ratio: 0.3, restitution: 0.3,
-           friction: 0.6}
+    restitution: 0.3
+    moisture: 10.0
+    size:
+      distribution: fixed
+      diameter: 0.01
+    wall:
+      density: 7850.0
+      youngs_modulus: 50000000.0
+      poisson_ratio: 0.3
+      restitution: 0.3
+      friction: 0.6
   sinter_fines:
-    target_angle_deg: 36.0       # seed Table 7 (roll feeder / segregation plate)
-    density: 4000.0              # seed Table 7
-    youngs_modulus: 5.0e+7
+    target_angle_deg: 36.0
+    density: 4000.0
+    youngs_modulus: 50000000.0
     poisson_ratio: 0.25
-    restitution: 0.1             # seed Table 7
-    moisture: 4.0                # wt %, seed Table 7
-    size: {distribution: normal, mean: 0.008, std: 0.002, min: 0.004, max: 0.012}  # Table 7
-    wall: {density: 3900.0, youngs_modulus: 5.0e+7, poisson_ratio: 0.23, restitution: 0.1,
-           friction: 0.4}        # alumina tiles of the segregation plate (seed lines 620-715)
+    restitution: 0.1
+    moisture: 4.0
+    size:
+      distribution: normal
+      mean: 0.008
+      std: 0.002
+      min: 0.004
+      max: 0.012
+    wall:
+      density: 3900.0
+      youngs_modulus: 50000000.0
+      poisson_ratio: 0.23
+      restitution: 0.1
+      friction: 0.4

@@ -350,14 +350,21 @@ class Twin:
         }
 
 
-def shipped_scene(name: str) -> Path:
-    """Path of a scene shipped in config/scenes: the source tree (editable installs and
-    checkouts) or ``<prefix>/share/dem_twin/config/scenes`` (installed package)."""
+def shipped_config(relative: str) -> Path:
+    """Path of a file shipped in config/: the source tree (editable installs and checkouts)
+    or ``<prefix>/share/dem_twin/config`` (installed package)."""
     candidates = [
-        Path(__file__).resolve().parent.parent / "config" / "scenes" / name,
-        Path(sys.prefix) / "share" / "dem_twin" / "config" / "scenes" / name,
+        Path(__file__).resolve().parent.parent / "config" / relative,
+        Path(sys.prefix) / "share" / "dem_twin" / "config" / relative,
     ]
     for path in candidates:
         if path.is_file():
             return path
-    raise FileNotFoundError(f"shipped scene {name!r} not found in {[str(c) for c in candidates]}")
+    raise FileNotFoundError(
+        f"shipped file {relative!r} not found in {[str(c) for c in candidates]}"
+    )
+
+
+def shipped_scene(name: str) -> Path:
+    """Path of a scene shipped in config/scenes."""
+    return shipped_config(f"scenes/{name}")

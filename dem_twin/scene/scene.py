@@ -214,6 +214,8 @@ def _materials(root: Section) -> list[Material]:
     out = []
     for name in sec.data:
         m = sec.section(name)
+        if m.has("library"):
+            m = Section(_library_entry(m), m.path, m.source)
         try:
             out.append(
                 Material(
@@ -251,6 +253,32 @@ def _liquid(sec: Section, materials: list[Material]) -> LiquidConfig:
     )
     sec.finish()
     return cfg
+
+
+LIBRARY_KEYS = (
+    "density",
+    "youngs_modulus",
+    "poisson_ratio",
+    "restitution",
+    "friction",
+    "rolling_friction",
+    "rolling_friction_length",
+    "moisture",
+)
+
+
+def _library_entry(m: Section) -> dict:
+    """A material taken from config/materials.yaml (``library: NAME``), with any of its
+    properties overridden by the other keys of the entry."""
+    from ..twin import shipped_config
+
+    name = m.string("library")
+    path = shipped_config("materials.yaml")
+    entries = yaml.safe_load(path.read_text())["materials"]
+    m.check("library", name in entries, f"expected a material of {path}: {sorted(entries)}")
+    merged = {k: v for k, v in entries[name].items() if k in LIBRARY_KEYS}
+    merged.update({k: v for k, v in m.data.items() if k != "library"})
+    return merged
 
 
 def _solver(sec: Section, wet: bool) -> SolverConfig:

@@ -129,3 +129,19 @@ def test_shipped_scenes_load():
     assert scenes
     for path in scenes:
         dem_twin.load_scene(path)
+
+
+def test_material_from_library_with_override():
+    """``library: NAME`` takes a calibrated material from config/materials.yaml."""
+    from pathlib import Path
+
+    lib = yaml.safe_load((Path(__file__).parents[2] / "config" / "materials.yaml").read_text())
+    pellets = lib["materials"]["iron_ore_pellets"]
+    scene = dem_twin.load_scene(
+        _with(materials={"rock": {"library": "iron_ore_pellets", "restitution": 0.2}})
+    )
+    m = scene.materials[0]
+    assert m.density == pellets["density"] and m.friction == pellets["friction"]
+    assert m.rolling_friction == pellets["rolling_friction"] and m.restitution == 0.2
+    with pytest.raises(SceneError, match="library: expected a material"):
+        dem_twin.load_scene(_with(materials={"rock": {"library": "cheese"}}))

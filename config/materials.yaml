@@ -68,6 +68,43 @@ materials:
       poisson_ratio: 0.3
       restitution: 0.3
       friction: 0.5
+    friction: 0.7778
+    rolling_friction: 0.2572
+    wall_friction: 0.9723
+    surface_tension_scale: 1.0
+    calibration:
+      target_angle_deg: 32.0
+      measured_angle_deg: 31.54
+      uncertainty_deg: 2.18
+      within_tolerance: true
+      method: plate heap, both flanks fitted over all azimuths
+      particles: 1500
+      trials:
+      - level: 0.25
+        tension_scale: 1.0
+        angle_deg: 15.602142234345068
+        uncertainty_deg: 1.160824501227936
+      - level: 0.5
+        tension_scale: 1.0
+        angle_deg: 24.105517187418045
+        uncertainty_deg: 1.6631546511177446
+      - level: 0.75
+        tension_scale: 1.0
+        angle_deg: 30.852306169944228
+        uncertainty_deg: 1.3421992504321576
+      - level: 0.7802180676369667
+        tension_scale: 1.0
+        angle_deg: 30.931263130832132
+        uncertainty_deg: 1.51648880489132
+      - level: 0.7960459605282487
+        tension_scale: 1.0
+        angle_deg: 28.80539156616502
+        uncertainty_deg: 1.2008876086517881
+      - level: 0.8473096733689816
+        tension_scale: 1.0
+        angle_deg: 31.543522508721676
+        uncertainty_deg: 2.179026177246401
+      date: '2026-12-14'
   coal:
     target_angle_deg: 41.0
     density: 1400.0

@@ -121,6 +121,35 @@ materials:
       poisson_ratio: 0.3
       restitution: 0.3
       friction: 0.6
+    friction: 0.719
+    rolling_friction: 0.2366
+    wall_friction: 0.8987
+    surface_tension_scale: 1.0
+    calibration:
+      target_angle_deg: 41.0
+      measured_angle_deg: 41.1
+      uncertainty_deg: 1.59
+      within_tolerance: true
+      method: plate heap, both flanks fitted over all azimuths
+      particles: 1500
+      trials:
+      - level: 0.25
+        tension_scale: 1.0
+        angle_deg: 21.525122411615726
+        uncertainty_deg: 1.9097955507947766
+      - level: 0.5
+        tension_scale: 1.0
+        angle_deg: 33.2600898680144
+        uncertainty_deg: 2.3787829673672896
+      - level: 0.75
+        tension_scale: 1.0
+        angle_deg: 34.884082110394274
+        uncertainty_deg: 5.343606158366628
+      - level: 0.7737009860666856
+        tension_scale: 1.0
+        angle_deg: 41.098652742088944
+        uncertainty_deg: 1.5867519193283908
+      date: '2026-12-14'
   sinter_fines:
     target_angle_deg: 36.0
     density: 4000.0

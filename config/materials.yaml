@@ -1,5 +1,6 @@
 # Materials library. Measurable properties come from the seed (Bridgeman 2010, Table 7 and
-# section 5.3) where it gives them; the rest are engineering values, marked "guess". Sliding
+# section 5.3) where it gives them; each entry's `sources` says which ("guess" where the seed
+# gives none). Sliding
 # and rolling friction are calibrated by `dem-twin calibrate --material NAME --angle DEG`,
 # which rewrites the friction keys and the `calibration` record of an entry.
 # Young's moduli are reduced to 5e7 Pa, the usual DEM practice for a longer time step.
@@ -49,6 +50,14 @@ materials:
         angle_deg: 27.809776579770407
         uncertainty_deg: 1.3990240263398508
       date: '2026-12-14'
+    sources:
+      target_angle_deg: seed Fig. 135 (measured heap)
+      density: 'guess: fired pellet particle density'
+      moisture: seed 5.3 (1 wt % for capillary force)
+      size: seed 5.3 (calibrated at 10 mm)
+      restitution: guess
+      wall: steel plate; friction 0.4 from seed 5.3
+      youngs_modulus: reduced to 5e7 Pa (DEM practice)
   lime:
     target_angle_deg: 32.0
     density: 2400.0
@@ -105,6 +114,14 @@ materials:
         angle_deg: 31.543522508721676
         uncertainty_deg: 2.179026177246401
       date: '2026-12-14'
+    sources:
+      target_angle_deg: seed Table 7, Fig. 136
+      density: seed Table 7
+      moisture: seed Table 7
+      size: seed Table 7 (0.05 +- 0.01 m)
+      restitution: seed Table 7
+      wall: steel plate; friction 0.5 from seed Table 7
+      youngs_modulus: reduced to 5e7 Pa (DEM practice)
   coal:
     target_angle_deg: 41.0
     density: 1400.0
@@ -150,6 +167,14 @@ materials:
         angle_deg: 41.098652742088944
         uncertainty_deg: 1.5867519193283908
       date: '2026-12-14'
+    sources:
+      target_angle_deg: seed Fig. 137
+      density: 'guess: bituminous coal'
+      moisture: seed 5.3 (10 wt %)
+      size: seed 5.3 (calibrated at 10 mm)
+      restitution: guess
+      wall: steel plate; friction 0.6 from seed 5.3
+      youngs_modulus: reduced to 5e7 Pa (DEM practice)
   sinter_fines:
     target_angle_deg: 36.0
     density: 4000.0
@@ -169,3 +194,40 @@ materials:
       poisson_ratio: 0.23
       restitution: 0.1
       friction: 0.4
+    friction: 0.7049
+    rolling_friction: 0.2317
+    wall_friction: 0.8811
+    surface_tension_scale: 1.0
+    calibration:
+      target_angle_deg: 36.0
+      measured_angle_deg: 35.9
+      uncertainty_deg: 3.42
+      within_tolerance: true
+      method: plate heap, both flanks fitted over all azimuths
+      particles: 1500
+      trials:
+      - level: 0.25
+        tension_scale: 1.0
+        angle_deg: 23.948649310144543
+        uncertainty_deg: 2.436944820721245
+      - level: 0.5
+        tension_scale: 1.0
+        angle_deg: 32.05872833897138
+        uncertainty_deg: 1.9739788751401655
+      - level: 0.75
+        tension_scale: 1.0
+        angle_deg: 34.98176160924781
+        uncertainty_deg: 2.1071535106227963
+      - level: 0.7561135783428475
+        tension_scale: 1.0
+        angle_deg: 35.90379303988844
+        uncertainty_deg: 3.4221808652178063
+      date: '2026-12-14'
+    sources:
+      target_angle_deg: seed Table 7 (roll feeder / segregation plate)
+      density: seed Table 7
+      moisture: seed Table 7
+      size: seed Table 7 (0.008 +- 0.002 m)
+      restitution: seed Table 7
+      wall: alumina tiles of the segregation plate (seed lines 620-715)
+      youngs_modulus: reduced to 5e7 Pa (DEM practice)

@@ -89,19 +89,30 @@ def run_report(base: Path, out: Path, particles: int, device: str, quick: bool) 
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+    return summarise(rows, base, out, particles, device, total)
+
+
+def summarise(rows, base: Path, out: Path, particles: int, device: str, wall_s: float) -> dict:
+    """Fit the exponents and write the markdown and PNG (from fresh rows or the CSV)."""
     grid = [r for r in rows if r["d_mm"] == 10]
     series = [r for r in rows if r["mu_pp"] == 0.4 and r["mu_pw"] == 0.6]
     c_f, a_exp, b_exp, _ = fit_exponents(grid)
+    # Below mu_pw = 0.3 the first layer slides off the shelf (its top is wall material too):
+    # the heap collapses rather than following a power law. Fit again without those rows.
+    firm = [r for r in grid if r["mu_pw"] >= 0.3]
+    _, a_firm, b_firm, _ = fit_exponents(firm) if len(firm) > 3 else (0, *(2 * [np.nan]), 0)
     _, _, _, c_exp = fit_exponents(series) if len(series) > 2 else (0, 0, 0, float("nan"))
     summary = {
         "a_mu_pp": a_exp,
         "b_mu_pw": b_exp,
         "c_d": c_exp,
         "C": c_f,
+        "a_mu_pp_firm_base": a_firm,
+        "b_mu_pw_firm_base": b_firm,
         "heaps": len(rows),
         "particles": particles,
         "device": device,
-        "wall_s": total,
+        "wall_s": wall_s,
     }
     _plot(grid, series, out / "repose_validation.png")
     _markdown(rows, summary, out / "repose_validation.md", base)
@@ -165,13 +176,19 @@ def _markdown(rows, s, path, base):
         "# Angle of repose validation (seed section 5, Zhou et al.)",
         "",
         f"{s['heaps']} heaps of {s['particles']} particles on {s['device']}, "
-        f"{s['wall_s']:.0f} s wall time. Command: `dem-twin repose-report`.",
+        f"{s['wall_s']:.0f} s wall time. Command: "
+        f"`dem-twin repose-report --particles {s['particles']}`.",
         "",
-        "| exponent | ours | Zhou et al. |",
-        "|---|---|---|",
-        f"| mu_pp (a) | {s['a_mu_pp']:.3f} | 0.27 |",
-        f"| mu_pw (b) | {s['b_mu_pw']:.3f} | 0.22 |",
-        f"| d (c) | {s['c_d']:.3f} | -0.2 |",
+        "| exponent | ours, whole grid | ours, mu_pw >= 0.3 | Zhou et al. |",
+        "|---|---|---|---|",
+        f"| mu_pp (a) | {s['a_mu_pp']:.3f} | {s['a_mu_pp_firm_base']:.3f} | 0.27 |",
+        f"| mu_pw (b) | {s['b_mu_pw']:.3f} | {s['b_mu_pw_firm_base']:.3f} | 0.22 |",
+        f"| d (c), 1-10 mm at 0.4 / 0.6 | {s['c_d']:.3f} | | -0.2 |",
+        "",
+        "Below mu_pw = 0.3 the heap's first layer slides off the shelf, whose top is wall "
+        "material too, and the heap collapses instead of following the power law; the middle "
+        "column fits the grid without those rows. Angles are fitted on both flanks of the "
+        "free surface (`dem_twin/calibration/fit.py`); +- is one sigma.",
         "",
         "![grid and series](repose_validation.png)",
         "",
@@ -194,7 +211,23 @@ def report_main(argv) -> int:
     parser.add_argument("--particles", type=int, default=2000)
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--quick", action="store_true", help="a 2 x 3 grid and 4 sizes")
+    parser.add_argument(
+        "--from-csv",
+        action="store_true",
+        help="rewrite the report from OUT/repose_grid.csv (no new heaps)",
+    )
     args = parser.parse_args(argv)
+    if args.from_csv:
+        with open(Path(args.out) / "repose_grid.csv") as f:
+            rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        for r in rows:
+            r["d_mm"] = int(r["d_mm"])
+        wall = sum(r["wall_s"] for r in rows)
+        summary = summarise(
+            rows, Path(args.base), Path(args.out), args.particles, args.device, wall
+        )
+        print(json.dumps(summary, indent=2))
+        return 0
     summary = run_report(Path(args.base), Path(args.out), args.particles, args.device, args.quick)
     print(json.dumps(summary, indent=2))
     return 0

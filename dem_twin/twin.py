@@ -15,6 +15,7 @@ import warp as wp
 from .core.capillary import liquid_volume
 from .core.feeders import Feeder, FeederSpec
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
+from .core.sensors import read_and_reset
 from .core.solver import NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import TimeStepReport, check_time_step, time_step_limits
 from .scene import Scene, load_scene
@@ -108,9 +109,12 @@ class Twin:
             domain_lower=self.scene.domain[0],
             domain_upper=self.scene.domain[1],
             outlets=tuple((lo, hi) for _, lo, hi in self.scene.outlets),
+            grid=self.scene.grid,
         )
         self.solver = Solver(self.model, capacity, options)
         self.insertion_shortfall = 0
+        self._cumulative = None
+        self._window_start = 0.0
         self.faults: list[dict] = []
         """Non-finite events: simulated time [s] and the ids of the particles removed."""
         p = self.scene.particles
@@ -322,6 +326,31 @@ class Twin:
         """Host copies of the active particles: position [m], velocity [m/s],
         angular_velocity [rad/s], radius [m], mass [kg], material (index), id."""
         return self.solver.particle_arrays()
+
+    def sensor_window(self) -> dict:
+        """The impact-energy grid and per-triangle channels accumulated since the last call
+        (one accumulation window), with their cumulative totals and the window's span.
+
+        Keys: ``window`` and ``cumulative``, each a dict of arrays named as in
+        ``core.sensors.FIELDS`` (cells x fastest, shape ``grid_shape`` when reshaped);
+        ``start`` and ``end`` [s] of the window; ``grid_shape`` (nx, ny, nz).
+        """
+        if self.scene.grid is None:
+            raise ValueError("the scene defines no sensors.impact_grid")
+        window = read_and_reset(self.solver.sensors)
+        if self._cumulative is None:
+            self._cumulative = {k: v.copy() for k, v in window.items()}
+        else:
+            for k, v in window.items():
+                self._cumulative[k] += v
+        start, self._window_start = self._window_start, self.time
+        return {
+            "window": window,
+            "cumulative": {k: v.copy() for k, v in self._cumulative.items()},
+            "start": start,
+            "end": self.time,
+            "grid_shape": self.scene.grid.shape,
+        }
 
     def diagnostics(self) -> dict:
         """Solver health: kinetic energy [J], momentum [kg m/s], max overlap / radius, counts."""

@@ -26,6 +26,7 @@ import warp as wp
 from .capillary import CAPILLARY_NONE, make_capillary, rupture_distance
 from .contact_laws import make_contact
 from .geometry import FEATURE_FACE, closest_point_cylinder, closest_point_triangle
+from .sensors import Sensors, record_pair_impact, record_wall_impact, record_wall_shear
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_FAULT_COUNT,
@@ -96,9 +97,16 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
 
 
 @cache
-def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, capillary_model: int):
-    """The step kernel specialised to a scene's contact, rolling and capillary models and to
-    whether it has walls (no bridge or wall work where a scene has none)."""
+def make_step_kernel(
+    normal_model: int,
+    rolling_model: int,
+    has_walls: bool,
+    capillary_model: int,
+    sensing: bool = False,
+):
+    """The step kernel specialised to a scene's contact, rolling and capillary models, to
+    whether it has walls and to whether it records impacts (no bridge, wall or sensor work
+    where a scene has none)."""
     contact = make_contact(normal_model, rolling_model)
     capillary = make_capillary(capillary_model)
     wet = capillary_model != CAPILLARY_NONE
@@ -119,6 +127,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
         inertia: float,
         mat: int,
         liquid_share: float,
+        sensors: Sensors,
     ):
         # Pass 1: gather elements within reach (the radius, plus the bridge reach when wet).
         dist = vec8f()
@@ -132,6 +141,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
         oriented = vec8i()
         slot = vec8i()
         keep = vec8i()
+        element = vec8i()
         nc = int(0)
         reach = r
         if wp.static(wet):
@@ -150,6 +160,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
                     nz[nc] = n[2]
                     body[nc] = wb
                     oriented[nc] = ori
+                    element[nc] = contacts.wall_candidate[i, q]
                     if feature == FEATURE_FACE and ori == 0:
                         # Face of an open shell: use its normal, side decided in pass 2.
                         fn = walls.tri_normal[contacts.wall_candidate[i, q]]
@@ -226,6 +237,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
                 st = wp.vec3(0.0)
                 sr = wp.vec3(0.0)
                 bridged = int(0)
+                fresh = h < 0  # no history: this contact starts now (an impact)
                 if h >= 0:
                     st = contacts.wall_slot_spring_t[i, h]
                     sr = contacts.wall_slot_spring_r[i, h]
@@ -285,6 +297,11 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
                     force += f
                     torque += tq
                     max_ratio = wp.max(max_ratio, overlap / r)
+                    if wp.static(sensing):
+                        tris = walls.triangle_count
+                        if fresh:
+                            record_wall_impact(sensors, p, element[c], tris, m, v_rel, n)
+                        record_wall_shear(sensors, p, element[c], tris, f, v_rel, n, params.dt)
                 else:
                     st = wp.vec3(0.0)
                     sr = wp.vec3(0.0)
@@ -321,6 +338,8 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
         v_out: wp.array(dtype=wp.vec3),
         w_out: wp.array(dtype=wp.vec3),
         bridges_out: wp.array(dtype=int),
+        # Sensors (accumulated):
+        sensors: Sensors,
     ):
         i = wp.tid()
         if particles.flags[i] != PARTICLE_ACTIVE:
@@ -418,6 +437,10 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
                 )
                 f_pair += f
                 state = state | TOUCH_CONTACT
+                if wp.static(sensing):
+                    if (live & TOUCH_CONTACT) == 0 and i < j:  # onset, once per pair
+                        p_c = x - n * lever_i
+                        record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
             # A partner with a non-finite state must not poison this particle: skip it (the
             # partner itself is caught when it integrates).
             if wp.isfinite(f_pair) and wp.isfinite(tq):
@@ -442,7 +465,7 @@ def make_step_kernel(normal_model: int, rolling_model: int, has_walls: bool, cap
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(
-                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i
+                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i, sensors
             )
             force += f
             torque += tq

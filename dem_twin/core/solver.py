@@ -17,6 +17,7 @@ from . import kernels_neighbors as kn
 from . import kernels_particles as kp
 from .kernels_step import make_step_kernel
 from .model import Model
+from .sensors import GridSpec, make_sensors
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_COUNT,
@@ -64,6 +65,8 @@ class SolverOptions:
     domain_upper: tuple = (1e3, 1e3, 1e3)
     outlets: tuple = ()
     """Outlet boxes ((lower xyz), (upper xyz)) [m] that remove particles."""
+    grid: GridSpec | None = None
+    """Impact-energy grid; None records nothing."""
     bridge_reach: float = 0.0
     """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
 
@@ -87,8 +90,14 @@ class Solver:
         self.step_count = 0
         self._next_id = 0
         self._rebuilds_at_sort = 0
+        self.sensors = make_sensors(options.grid, model.walls.triangle_count, self.device)
+        """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         self._kernel = make_step_kernel(
-            model.normal_model, model.rolling_model, model.has_walls, model.capillary_model
+            model.normal_model,
+            model.rolling_model,
+            model.has_walls,
+            model.capillary_model,
+            options.grid is not None,
         )
         self._moving_mesh = self._has_moving_mesh()
         self._allocate_particles()
@@ -449,6 +458,7 @@ class Solver:
                 self.v[1],
                 self.w[1],
                 self.bridges[1],
+                self.sensors,
             ],
             device=self.device,
         )

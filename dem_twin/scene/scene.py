@@ -15,6 +15,7 @@ import yaml
 
 from ..core.distributions import SizeDistribution
 from ..core.materials import Material, PairOverride
+from ..core.sensors import GridSpec
 from .meshes import UNITS, load_mesh, rectangle
 from .reader import SceneError, Section, each
 
@@ -117,6 +118,8 @@ class Scene:
     domain: tuple[tuple, tuple]
     mesh_files: list[Path] = field(default_factory=list)
     liquid: LiquidConfig = field(default_factory=LiquidConfig)
+    grid: GridSpec | None = None
+    """The impact-energy grid (``sensors.impact_grid``), None when the scene has none."""
 
     def material_index(self, name: str) -> int:
         return [m.name for m in self.materials].index(name)
@@ -180,6 +183,7 @@ def load_scene(path_or_dict) -> Scene:
     feeders = each(root.sections("feeders"), lambda s: _feeder(s, names, belts))
     outlets = each(root.sections("outlets"), lambda s: _box(s, with_name=True))
     particles = _particles(root, names)
+    grid = _grid(root.section("sensors", None))
     domain_section = root.section("domain", None)
     domain = _box(domain_section) if domain_section else None
     if domain_section:
@@ -206,6 +210,7 @@ def load_scene(path_or_dict) -> Scene:
     if domain is None:
         scene.domain = _default_domain(scene)
     scene.liquid = liquid
+    scene.grid = grid
     return scene
 
 
@@ -435,6 +440,21 @@ def _feeder(sec: Section, names: list[str], belts: set[str]) -> FeederEntry:
         stop=_or_inf(sec.number("stop", None, low=0.0)),
         seed=sec.integer("seed", 0, low=0),
     )
+
+
+def _grid(sec: Section | None) -> GridSpec | None:
+    if sec is None:
+        return None
+    box = sec.section("impact_grid")
+    lower, upper = _box(box)
+    size = box.number("cell_size", low=0.0, low_open=True, what=" [m]")
+    box.finish()
+    threshold = _or_inf(sec.number("pp_energy_threshold", None, 0.0, what=" [J]"))
+    sec.finish()
+    grid = GridSpec(lower, upper, size, threshold)
+    cells = int(np.prod(grid.shape))
+    sec.check("impact_grid", cells <= 50_000_000, f"{cells} cells: use larger cells")
+    return grid
 
 
 def _or_inf(value: float | None) -> float:

@@ -1,0 +1,189 @@
+"""Virtual sensors accumulated inside the step kernel: the impact-energy grid and per-triangle
+wall loading (the wear map's inputs).
+
+Per cubic cell of a scene-defined box (cells x fastest), and per wall triangle:
+* normal impact energy ``1/2 m v_n^2`` [J] at the onset of each particle-wall contact (the
+  seed's measure, section 4.9), with the impact count;
+* tangential (shear) work [J] dissipated by friction while particles slide or stick on walls,
+  ``-F_t . v_t dt`` summed over steps (Archard wear's input);
+* per triangle, the Finnie erosion sum ``1/2 m |v|^2 f(alpha)`` [J] over impacts, alpha the
+  impact angle from the surface, f the ductile Finnie function
+  (``sin 2a - 3 sin^2 a`` below 18.43 deg, ``cos^2 a / 3`` above);
+* high-energy particle-particle contacts (seed 8.4.3): ``1/2 m* v_n^2`` at contact onset, when
+  above a threshold, counted once per pair at the contact point.
+Impacts that land outside the box are counted in ``outside_count``. Accumulation uses atomic
+adds: exact on the CPU (serial), float-order dependent in the last bits on CUDA.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import warp as wp
+
+
+@wp.struct
+class Sensors:
+    origin: wp.vec3
+    """Lower corner of the grid [m]."""
+    cell_size: float
+    """Cube edge [m]."""
+    nx: int
+    ny: int
+    nz: int
+    impact_energy: wp.array(dtype=float)
+    """Normal impact energy per cell [J], shape [nx*ny*nz], x fastest."""
+    impact_count: wp.array(dtype=int)
+    shear_work: wp.array(dtype=float)
+    """Tangential work dissipated on walls per cell [J]."""
+    pp_energy: wp.array(dtype=float)
+    """High-energy particle-particle impact energy per cell [J]."""
+    pp_count: wp.array(dtype=int)
+    pp_threshold: float
+    """Particle-particle impacts below this energy [J] are not recorded."""
+    tri_impact_energy: wp.array(dtype=float)
+    """Normal impact energy per wall triangle [J], shape [T]."""
+    tri_impact_count: wp.array(dtype=int)
+    tri_shear_work: wp.array(dtype=float)
+    tri_erosion: wp.array(dtype=float)
+    """Finnie sum 1/2 m |v|^2 f(alpha) per triangle [J]."""
+    outside_count: wp.array(dtype=int)
+    """Impacts outside the grid, shape [1]."""
+
+
+@wp.func
+def cell_index(sensors: Sensors, p: wp.vec3):
+    """Flat cell index of point p, or -1 outside the grid."""
+    d = (p - sensors.origin) / sensors.cell_size
+    ix = int(wp.floor(d[0]))
+    iy = int(wp.floor(d[1]))
+    iz = int(wp.floor(d[2]))
+    if ix < 0 or iy < 0 or iz < 0 or ix >= sensors.nx or iy >= sensors.ny or iz >= sensors.nz:
+        return -1
+    return ix + sensors.nx * (iy + sensors.ny * iz)
+
+
+@wp.func
+def finnie(alpha: float):
+    """Ductile Finnie erosion function of the impact angle from the surface [rad]."""
+    if alpha <= 0.3217:  # 18.43 deg, tan = 1/3
+        s = wp.sin(alpha)
+        return wp.sin(2.0 * alpha) - 3.0 * s * s
+    c = wp.cos(alpha)
+    return c * c / 3.0
+
+
+@wp.func
+def record_wall_impact(
+    sensors: Sensors,
+    p: wp.vec3,
+    element: int,
+    triangles: int,
+    m: float,
+    v_rel: wp.vec3,
+    n: wp.vec3,
+):
+    v_n = wp.dot(v_rel, n)
+    if v_n >= 0.0:
+        return
+    energy = 0.5 * m * v_n * v_n
+    k = cell_index(sensors, p)
+    if k >= 0:
+        wp.atomic_add(sensors.impact_energy, k, energy)
+        wp.atomic_add(sensors.impact_count, k, 1)
+    else:
+        wp.atomic_add(sensors.outside_count, 0, 1)
+    if element < triangles:
+        speed = wp.length(v_rel)
+        alpha = wp.asin(wp.min(-v_n / speed, 1.0))
+        wp.atomic_add(sensors.tri_impact_energy, element, energy)
+        wp.atomic_add(sensors.tri_impact_count, element, 1)
+        wp.atomic_add(sensors.tri_erosion, element, 0.5 * m * speed * speed * finnie(alpha))
+
+
+@wp.func
+def record_wall_shear(
+    sensors: Sensors,
+    p: wp.vec3,
+    element: int,
+    triangles: int,
+    f: wp.vec3,
+    v_rel: wp.vec3,
+    n: wp.vec3,
+    dt: float,
+):
+    f_t = f - n * wp.dot(f, n)
+    v_t = v_rel - n * wp.dot(v_rel, n)
+    work = -wp.dot(f_t, v_t) * dt
+    if work <= 0.0:
+        return
+    k = cell_index(sensors, p)
+    if k >= 0:
+        wp.atomic_add(sensors.shear_work, k, work)
+    if element < triangles:
+        wp.atomic_add(sensors.tri_shear_work, element, work)
+
+
+@wp.func
+def record_pair_impact(sensors: Sensors, p: wp.vec3, m_eff: float, v_n: float):
+    energy = 0.5 * m_eff * v_n * v_n
+    if v_n < 0.0 and energy >= sensors.pp_threshold:
+        k = cell_index(sensors, p)
+        if k >= 0:
+            wp.atomic_add(sensors.pp_energy, k, energy)
+            wp.atomic_add(sensors.pp_count, k, 1)
+
+
+@dataclass
+class GridSpec:
+    lower: tuple
+    """Grid lower corner [m]."""
+    upper: tuple
+    """Grid upper corner [m] (rounded up to whole cells)."""
+    cell_size: float
+    """Cube edge [m]."""
+    pp_threshold: float = float("inf")
+    """Record particle-particle impacts above this energy [J] (inf: none)."""
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        span = np.asarray(self.upper, float) - np.asarray(self.lower, float)
+        return tuple(int(v) for v in np.maximum(np.ceil(span / self.cell_size - 1e-9), 1))
+
+
+FIELDS = {
+    "impact_energy": float,
+    "impact_count": int,
+    "shear_work": float,
+    "pp_energy": float,
+    "pp_count": int,
+    "tri_impact_energy": float,
+    "tri_impact_count": int,
+    "tri_shear_work": float,
+    "tri_erosion": float,
+    "outside_count": int,
+}
+
+
+def make_sensors(grid: GridSpec | None, triangles: int, device) -> Sensors:
+    """Zeroed accumulators (one-element arrays when there is no grid)."""
+    s = Sensors()
+    nx, ny, nz = grid.shape if grid else (1, 1, 1)
+    s.origin = wp.vec3(*(grid.lower if grid else (0.0, 0.0, 0.0)))
+    s.cell_size = grid.cell_size if grid else 1.0
+    s.nx, s.ny, s.nz = nx, ny, nz
+    s.pp_threshold = grid.pp_threshold if grid else float("inf")
+    cells, tris = nx * ny * nz, max(triangles, 1)
+    for name, dtype in FIELDS.items():
+        size = tris if name.startswith("tri_") else (1 if name == "outside_count" else cells)
+        setattr(s, name, wp.zeros(size, dtype=dtype, device=device))
+    return s
+
+
+def read_and_reset(sensors: Sensors) -> dict[str, np.ndarray]:
+    """Host copies of every accumulator, then zero them (one accumulation window)."""
+    out = {}
+    for name in FIELDS:
+        arr = getattr(sensors, name)
+        out[name] = arr.numpy().copy()
+        arr.zero_()
+    return out

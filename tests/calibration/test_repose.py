@@ -57,3 +57,40 @@ def test_wet_heap_is_steeper(tmp_path):
     wet = build_heap(_heap(2.0), tmp_path / "wet")
     # Steeper by more than the two heaps' combined uncertainty.
     assert wet.fit.angle - dry.fit.angle > np.hypot(dry.fit.uncertainty, wet.fit.uncertainty)
+
+
+def test_repose_spec_validation_names_the_key(tmp_path):
+    from dem_twin.calibration.heap import load_heap_spec
+    from dem_twin.scene import SceneError
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("method: cone\nmaterial: {}\nwall: {}\nsize: {}\n")
+    with pytest.raises(SceneError, match="bad.yaml: method: expected one of"):
+        load_heap_spec(bad)
+    bad.write_text("material: {}\nwall: {}\nsize: {}\nparticle: 10\n")
+    with pytest.raises(SceneError, match="particle: unknown key"):
+        load_heap_spec(bad)
+
+
+def test_report_from_recorded_grid_recovers_exponents(tmp_path):
+    """Angles made exactly by Zhou's correlation: the report's fit returns its exponents."""
+    import csv
+
+    from dem_twin import cli
+
+    rows = []
+    for a in (0.2, 0.3, 0.4, 0.5):
+        for b in (0.3, 0.4, 0.5, 0.6):
+            rows.append((a, b, 10))
+    rows += [(0.4, 0.6, d) for d in (1, 2, 4, 6, 8)]
+    with open(tmp_path / "repose_grid.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["mu_pp", "mu_pw", "d_mm", "angle_deg", "uncertainty_deg", "wall_s"])
+        for a, b, d in rows:
+            w.writerow([a, b, d, 50 * a**0.27 * b**0.22 * d**-0.2, 1.0, 1.0])
+    assert cli.main(["repose-report", "--from-csv", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "repose_validation.md").read_text()
+    assert "| mu_pp (a) | 0.270 | 0.270 | 0.27 |" in text
+    assert "| mu_pw (b) | 0.220 | 0.220 | 0.22 |" in text
+    assert "| d (c), 1-10 mm at 0.4 / 0.6 | -0.200 |" in text
+    assert (tmp_path / "repose_validation.png").stat().st_size > 0

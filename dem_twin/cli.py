@@ -33,10 +33,10 @@ def _run_scene(path, duration: float, device: str, report_every: float) -> int:
         f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
     )
     total = int(round(duration / twin.dt))
-    chunk = max(int(round(report_every / twin.dt)), 1)
+    reports = max(int(round(duration / report_every)), 1)
     start = time.perf_counter()
-    for done in range(0, total, chunk):
-        twin.step(min(chunk, total - done))
+    for k in range(reports):
+        twin.step(total * (k + 1) // reports - total * k // reports)
         d = twin.diagnostics()
         wall = time.perf_counter() - start
         outflow = sum(d["outlet_mass"].values())

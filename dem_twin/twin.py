@@ -18,6 +18,7 @@ from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
 from .core.sensors import read_and_reset
 from .core.solver import NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import TimeStepReport, check_time_step, time_step_limits
+from .core.wear import triangle_areas, wear_depth_rate
 from .scene import Scene, load_scene
 from .scene.scene import TONNES_PER_HOUR
 
@@ -351,6 +352,23 @@ class Twin:
             "end": self.time,
             "grid_shape": self.scene.grid.shape,
         }
+
+    def wear_rates(self, window: dict) -> dict[str, np.ndarray]:
+        """Wear depth rates [mm/year] per wall triangle (Archard and Finnie) from a
+        ``sensor_window()`` result, with the coefficients of each triangle's material."""
+        spec = self.model.spec
+        mats = [self.scene.materials[spec.walls[w].material] for w in spec.triangle_wall]
+        w = window["window"]
+        count = len(spec.triangle_wall)
+        return wear_depth_rate(
+            w["tri_shear_work"][:count],
+            w["tri_erosion"][:count],
+            triangle_areas(spec.triangles),
+            window["end"] - window["start"],
+            np.array([m.archard_coefficient for m in mats]),
+            np.array([m.finnie_coefficient for m in mats]),
+            np.array([m.hardness for m in mats]),
+        )
 
     def diagnostics(self) -> dict:
         """Solver health: kinetic energy [J], momentum [kg m/s], max overlap / radius, counts."""

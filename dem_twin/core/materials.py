@@ -43,6 +43,12 @@ class Material:
     to ``rolling_friction``."""
     moisture: float = 0.0
     """Moisture content [wt %] (used by the capillary model)."""
+    hardness: float = 0.0
+    """Hardness of a wall (liner) material [Pa]; 0: no wear model."""
+    archard_coefficient: float = 0.0
+    """Archard sliding-wear coefficient k [-]."""
+    finnie_coefficient: float = 0.0
+    """Finnie impact-erosion coefficient K [-]."""
 
     def __post_init__(self) -> None:
         checks = {
@@ -54,6 +60,9 @@ class Material:
             "rolling_friction": self.rolling_friction >= 0.0,
             "rolling_friction_length": self.rolling_friction_length >= 0.0,
             "moisture": self.moisture >= 0.0,
+            "hardness": self.hardness >= 0.0,
+            "archard_coefficient": self.archard_coefficient >= 0.0,
+            "finnie_coefficient": self.finnie_coefficient >= 0.0,
         }
         for key, ok in checks.items():
             value = getattr(self, key)

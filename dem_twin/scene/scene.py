@@ -237,6 +237,9 @@ def _materials(root: Section) -> list[Material]:
                         "rolling_friction_length", 0.0, low=0.0, what=" [m]"
                     ),
                     moisture=m.number("moisture", 0.0, low=0.0, high=100.0, what=" [wt %]"),
+                    hardness=m.number("hardness", 0.0, low=0.0, what=" [Pa]"),
+                    archard_coefficient=m.number("archard_coefficient", 0.0, low=0.0),
+                    finnie_coefficient=m.number("finnie_coefficient", 0.0, low=0.0),
                 )
             )
         except SceneError:

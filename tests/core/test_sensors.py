@@ -116,3 +116,30 @@ def test_sliding_sphere_shear_work_equals_friction_loss(tmp_path):
         window["cumulative"]["shear_work"].sum(), window["window"]["shear_work"].sum()
     )
     assert twin.sensor_window()["window"]["shear_work"].sum() < 1e-3 * mass * v0**2  # rolling
+
+
+def test_wear_rates_from_a_sliding_sphere(tmp_path):
+    """Archard rate = k W / (H A T) with W the recorded shear work (by hand from the window)."""
+    r = 0.01
+    part = [
+        {
+            "position": [-0.1, 0.0, r * 0.9995],
+            "velocity": [1.0, 0, 0],
+            "radius": r,
+            "material": "rock",
+        }
+    ]
+    s = _scene(tmp_path, part, gravity=(0, 0, -9.81), friction=0.3)
+    s["materials"]["wall"].update(hardness=2e9, archard_coefficient=1e-4, finnie_coefficient=0)
+    twin = make(s)
+    twin.run(0.2)
+    window = twin.sensor_window()
+    rates = twin.wear_rates(window)
+    work = window["window"]["tri_shear_work"]
+    area = 0.5 * 0.5 * 0.5  # each triangle: half of the 0.5 m square plate
+    year = 8760 * 3600
+    span = window["end"] - window["start"]
+    np.testing.assert_allclose(
+        rates["archard"], 1e-4 * work / 2e9 / (area * span) * year * 1e3, rtol=1e-5
+    )
+    assert rates["archard"].max() > 0 and np.all(rates["finnie"] == 0)

@@ -353,6 +353,32 @@ class Twin:
             "grid_shape": self.scene.grid.shape,
         }
 
+    def kinetic_energy_profile(self, axis, edges) -> dict[str, np.ndarray]:
+        """Particle kinetic energy along the flow (seed Graph 4): particles binned by their
+        position along ``axis`` (a direction, e.g. down the chute) at ``edges`` [m].
+
+        Returns ``centres`` [m], ``total`` kinetic energy per bin [J] (translational and
+        rotational), ``mean`` per particle [J] (NaN in empty bins) and ``count``.
+        """
+        p = self.particles()
+        axis = np.asarray(axis, float) / np.linalg.norm(axis)
+        s = p["position"] @ axis
+        ke = 0.5 * p["mass"] * np.sum(p["velocity"] ** 2, axis=1)
+        ke += 0.2 * p["mass"] * p["radius"] ** 2 * np.sum(p["angular_velocity"] ** 2, axis=1)
+        edges = np.asarray(edges, float)
+        which = np.digitize(s, edges) - 1
+        inside = (which >= 0) & (which < len(edges) - 1)
+        total = np.bincount(which[inside], ke[inside], minlength=len(edges) - 1)
+        count = np.bincount(which[inside], minlength=len(edges) - 1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean = total / count
+        return {
+            "centres": 0.5 * (edges[1:] + edges[:-1]),
+            "total": total,
+            "mean": mean,
+            "count": count,
+        }
+
     def wear_rates(self, window: dict) -> dict[str, np.ndarray]:
         """Wear depth rates [mm/year] per wall triangle (Archard and Finnie) from a
         ``sensor_window()`` result, with the coefficients of each triangle's material."""

@@ -143,3 +143,20 @@ def test_wear_rates_from_a_sliding_sphere(tmp_path):
         rates["archard"], 1e-4 * work / 2e9 / (area * span) * year * 1e3, rtol=1e-5
     )
     assert rates["archard"].max() > 0 and np.all(rates["finnie"] == 0)
+
+
+def test_kinetic_energy_profile_along_the_flow(tmp_path):
+    """Free fall from rest: at drop height h the kinetic energy is m g h (energy balance)."""
+    r, g = 0.005, 9.81
+    parts = [
+        {"position": [0.3 * k - 0.45, 0.0, 1.0], "radius": r, "material": "rock"} for k in range(4)
+    ]
+    s = _scene(tmp_path, parts, gravity=(0, 0, -g))
+    s.pop("meshes")
+    twin = make(s)
+    twin.run(0.3)
+    prof = twin.kinetic_energy_profile([1, 0, 0], [-0.6, -0.3, 0.0, 0.3, 0.6])
+    mass = 4 / 3 * np.pi * r**3 * ROCK["density"]
+    drop = 1.0 - twin.particles()["position"][0, 2]
+    np.testing.assert_allclose(prof["mean"], mass * g * drop, rtol=1e-3)
+    assert list(prof["count"]) == [1, 1, 1, 1]

@@ -16,10 +16,10 @@ def _demo(args) -> int:
 
 
 def _run(args) -> int:
-    return _run_scene(args.scene, args.duration, args.device, args.report_every)
+    return _run_scene(args.scene, args.duration, args.device, args.report_every, args.out)
 
 
-def _run_scene(path, duration: float, device: str, report_every: float) -> int:
+def _run_scene(path, duration: float, device: str, report_every: float, out=None) -> int:
     from . import SceneError, Twin
 
     try:
@@ -34,9 +34,17 @@ def _run_scene(path, duration: float, device: str, report_every: float) -> int:
     )
     total = int(round(duration / twin.dt))
     reports = max(int(round(duration / report_every)), 1)
+    sink = None
+    if out is not None:
+        from .sinks.files import FileSink
+
+        sink = FileSink(out)
+        sink.open(twin.sink_meta())
     start = time.perf_counter()
     for k in range(reports):
         twin.step(total * (k + 1) // reports - total * k // reports)
+        if sink is not None:
+            sink.write(twin.frame())
         d = twin.diagnostics()
         wall = time.perf_counter() - start
         outflow = sum(d["outlet_mass"].values())
@@ -62,6 +70,9 @@ def _run_scene(path, duration: float, device: str, report_every: float) -> int:
         "lost_kg": d["lost_mass"],
         "rebuilds": d["rebuilds"],
     }
+    if sink is not None:
+        summary["outputs"] = sink.close()["files"]
+        summary["output_dir"] = str(out)
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -77,6 +88,7 @@ def main(argv=None) -> int:
         p = sub.add_parser(name, help=helptext)
         if name == "run":
             p.add_argument("scene", help="scene YAML file")
+            p.add_argument("--out", default=None, help="write grids, wear, flows, maps here")
         else:
             p.add_argument("--scene", default=None, help="another scene instead of the demo")
         p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
+from .core.acoustics import cell_centres, sound_levels
 from .core.capillary import liquid_volume
 from .core.feeders import Feeder, FeederSpec
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
@@ -379,21 +380,74 @@ class Twin:
             "count": count,
         }
 
+    def sound_levels(self, window: dict) -> dict[str, float]:
+        """Sound pressure level [dB re 20 uPa] at each microphone for a ``sensor_window()``
+        (the model in ``core/acoustics.py``)."""
+        mics = self.scene.microphones
+        if not mics:
+            return {}
+        g = self.scene.grid
+        levels = sound_levels(
+            cell_centres(g.lower, g.cell_size, g.shape),
+            window["window"]["impact_energy"],
+            max(window["end"] - window["start"], self.dt),
+            np.array([m.position for m in mics]),
+            self.scene.acoustic_efficiency,
+        )
+        return {m.name: float(v) for m, v in zip(mics, levels, strict=True)}
+
+    def sink_meta(self) -> dict:
+        """What sinks need to know once: scene name, grid, wall triangles, names."""
+        g = self.scene.grid
+        spec = self.model.spec
+        return {
+            "scene": self.scene.name,
+            "grid": {"lower": g.lower, "cell_size": g.cell_size, "shape": g.shape} if g else None,
+            "triangles": np.asarray(spec.triangles, float),
+            "areas": triangle_areas(spec.triangles),
+            "outlets": [name for name, _, _ in self.scene.outlets],
+            "microphones": [m.name for m in self.scene.microphones],
+            "wear_coefficients": self._wear_coefficients(),
+        }
+
+    def _wear_coefficients(self) -> dict[str, np.ndarray]:
+        """Archard and Finnie coefficients [-] and hardness [Pa] of each triangle's material."""
+        spec = self.model.spec
+        mats = [self.scene.materials[spec.walls[w].material] for w in spec.triangle_wall]
+        return {
+            "archard": np.array([m.archard_coefficient for m in mats]),
+            "finnie": np.array([m.finnie_coefficient for m in mats]),
+            "hardness": np.array([m.hardness for m in mats]),
+        }
+
+    def frame(self) -> dict:
+        """A host-side snapshot of the outputs for sinks: the sensor window (and cumulative
+        totals), wear rates, microphone levels, outlet masses and diagnostics."""
+        out = {"time": self.time, "diagnostics": self.diagnostics()}
+        if self.scene.grid is not None:
+            window = self.sensor_window()
+            out.update(
+                sensors=window,
+                wear=self.wear_rates(window),
+                sound_levels=self.sound_levels(window),
+            )
+        return out
+
     def wear_rates(self, window: dict) -> dict[str, np.ndarray]:
         """Wear depth rates [mm/year] per wall triangle (Archard and Finnie) from a
         ``sensor_window()`` result, with the coefficients of each triangle's material."""
         spec = self.model.spec
-        mats = [self.scene.materials[spec.walls[w].material] for w in spec.triangle_wall]
         w = window["window"]
         count = len(spec.triangle_wall)
+        c = self._wear_coefficients()
         return wear_depth_rate(
             w["tri_shear_work"][:count],
             w["tri_erosion"][:count],
             triangle_areas(spec.triangles),
-            window["end"] - window["start"],
-            np.array([m.archard_coefficient for m in mats]),
-            np.array([m.finnie_coefficient for m in mats]),
-            np.array([m.hardness for m in mats]),
+            max(window["end"] - window["start"], self.dt),
+            c["archard"],
+            c["finnie"],
+            c["hardness"],
         )
 
     def diagnostics(self) -> dict:

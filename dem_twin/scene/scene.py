@@ -120,6 +120,10 @@ class Scene:
     liquid: LiquidConfig = field(default_factory=LiquidConfig)
     grid: GridSpec | None = None
     """The impact-energy grid (``sensors.impact_grid``), None when the scene has none."""
+    microphones: list = field(default_factory=list)
+    """Virtual microphones (``sensors.microphones``)."""
+    acoustic_efficiency: float = 0.0
+    """Fraction of impact power radiated as sound [-] (``sensors.acoustic_efficiency``)."""
 
     def material_index(self, name: str) -> int:
         return [m.name for m in self.materials].index(name)
@@ -183,7 +187,7 @@ def load_scene(path_or_dict) -> Scene:
     feeders = each(root.sections("feeders"), lambda s: _feeder(s, names, belts))
     outlets = each(root.sections("outlets"), lambda s: _box(s, with_name=True))
     particles = _particles(root, names)
-    grid = _grid(root.section("sensors", None))
+    grid, microphones, efficiency = _grid(root.section("sensors", None))
     domain_section = root.section("domain", None)
     domain = _box(domain_section) if domain_section else None
     if domain_section:
@@ -211,6 +215,8 @@ def load_scene(path_or_dict) -> Scene:
         scene.domain = _default_domain(scene)
     scene.liquid = liquid
     scene.grid = grid
+    scene.microphones = microphones
+    scene.acoustic_efficiency = efficiency
     return scene
 
 
@@ -445,9 +451,21 @@ def _feeder(sec: Section, names: list[str], belts: set[str]) -> FeederEntry:
     )
 
 
-def _grid(sec: Section | None) -> GridSpec | None:
+@dataclass
+class Microphone:
+    name: str
+    position: tuple
+    """[m]"""
+
+
+def _grid(sec: Section | None) -> tuple[GridSpec | None, list[Microphone], float]:
+    """The impact grid, the virtual microphones and the acoustic efficiency."""
     if sec is None:
-        return None
+        return None, [], 0.0
+    mics = each(
+        sec.sections("microphones"), lambda m: Microphone(m.string("name"), m.vector("position"))
+    )
+    efficiency = sec.number("acoustic_efficiency", 1e-5, 0.0, 1.0, low_open=True)
     box = sec.section("impact_grid")
     lower, upper = _box(box)
     size = box.number("cell_size", low=0.0, low_open=True, what=" [m]")
@@ -457,7 +475,7 @@ def _grid(sec: Section | None) -> GridSpec | None:
     grid = GridSpec(lower, upper, size, threshold)
     cells = int(np.prod(grid.shape))
     sec.check("impact_grid", cells <= 50_000_000, f"{cells} cells: use larger cells")
-    return grid
+    return grid, mics, efficiency
 
 
 def _or_inf(value: float | None) -> float:

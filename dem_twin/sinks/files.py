@@ -1,0 +1,191 @@
+"""Per-run output files: grids and wear (npz), microphone levels and flows (csv), heat maps of
+impact energy and wear on the geometry (PNG), and a summary (JSON)."""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+TONNES_PER_HOUR_PER_KG_S = 3.6
+
+
+class FileSink:
+    """Collects frames and writes the run's files into ``out`` on ``close``."""
+
+    def __init__(self, out: Path):
+        self.out = Path(out)
+        self.meta: dict = {}
+        self.rows: list[dict] = []
+        self.last: dict | None = None
+
+    def open(self, meta: dict) -> None:
+        """``meta``: scene name, grid (lower, cell_size, shape), triangles [T, 3, 3] [m],
+        triangle areas [m^2], outlet and microphone names."""
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.meta = meta
+
+    def write(self, frame: dict) -> None:
+        self.rows.append(
+            {
+                "time": frame["time"],
+                "outlet_mass": dict(frame["diagnostics"]["outlet_mass"]),
+                "particles": frame["diagnostics"]["particle_count"],
+                "sound_levels": dict(frame.get("sound_levels", {})),
+                "impact_energy": float(frame["sensors"]["window"]["impact_energy"].sum())
+                if "sensors" in frame
+                else 0.0,
+            }
+        )
+        self.last = frame
+
+    def close(self) -> dict:
+        """Write every file; returns the summary."""
+        if self.last is None:
+            raise RuntimeError("no frame was written")
+        summary = {
+            "scene": self.meta["scene"],
+            "simulated_s": self.last["time"],
+            "frames": len(self.rows),
+            "files": {},
+        }
+        self._flows(summary)
+        if "sensors" in self.last:
+            self._grids(summary)
+            self._wear(summary)
+            self._microphones(summary)
+            self._maps(summary)
+        path = self.out / "summary.json"
+        summary["files"]["summary"] = path.name
+        path.write_text(json.dumps(summary, indent=2))
+        return summary
+
+    def _flows(self, summary) -> None:
+        names = list(self.meta["outlets"])
+        path = self.out / "flows.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(
+                ["time_s", "particles"]
+                + [f"{n}_kg" for n in names]
+                + [f"{n}_t_per_h" for n in names]
+            )
+            prev_t, prev = 0.0, dict.fromkeys(names, 0.0)
+            for row in self.rows:
+                dt = max(row["time"] - prev_t, 1e-12)
+                rates = [
+                    (row["outlet_mass"][n] - prev[n]) / dt * TONNES_PER_HOUR_PER_KG_S
+                    for n in names
+                ]
+                w.writerow(
+                    [row["time"], row["particles"]]
+                    + [row["outlet_mass"][n] for n in names]
+                    + rates
+                )
+                prev_t, prev = row["time"], row["outlet_mass"]
+        summary["outlet_kg"] = self.rows[-1]["outlet_mass"]
+        summary["files"]["flows"] = path.name
+
+    def _grids(self, summary) -> None:
+        g = self.meta["grid"]
+        nx, ny, nz = g["shape"]
+        cum = self.last["sensors"]["cumulative"]
+        grids = {
+            k: v.reshape(nz, ny, nx)
+            for k, v in cum.items()
+            if not k.startswith("tri_") and k != "outside_count"
+        }
+        path = self.out / "grids.npz"
+        np.savez_compressed(path, lower=np.asarray(g["lower"]), cell_size=g["cell_size"], **grids)
+        energy = grids["impact_energy"]
+        peak = np.unravel_index(int(np.argmax(energy)), energy.shape)
+        centre = np.asarray(g["lower"]) + (np.array(peak[::-1]) + 0.5) * g["cell_size"]
+        summary.update(
+            total_impact_energy_J=float(energy.sum()),
+            peak_cell_energy_J=float(energy.max()),
+            peak_cell_centre_m=centre.tolist(),
+            impacts=int(grids["impact_count"].sum()),
+        )
+        summary["files"]["grids"] = path.name
+
+    def _run_wear(self) -> dict[str, np.ndarray]:
+        """Wear rates [mm/year] over the whole run (cumulative channels, whole duration)."""
+        from ..core.wear import wear_depth_rate
+
+        cum = self.last["sensors"]["cumulative"]
+        count = len(self.meta["triangles"])
+        c = self.meta["wear_coefficients"]
+        return wear_depth_rate(
+            cum["tri_shear_work"][:count],
+            cum["tri_erosion"][:count],
+            self.meta["areas"],
+            max(self.last["time"], 1e-12),
+            c["archard"],
+            c["finnie"],
+            c["hardness"],
+        )
+
+    def _wear(self, summary) -> None:
+        cum = self.last["sensors"]["cumulative"]
+        wear = self._run_wear()
+        count = len(self.meta["triangles"])
+        path = self.out / "wear.npz"
+        np.savez_compressed(
+            path,
+            triangles=self.meta["triangles"],
+            areas=self.meta["areas"],
+            **{k: v[:count] for k, v in cum.items() if k.startswith("tri_")},
+            archard_mm_per_year=wear["archard"],
+            finnie_mm_per_year=wear["finnie"],
+        )
+        total = wear["archard"] + wear["finnie"]
+        if count:
+            hot = int(np.argmax(total))
+            summary.update(
+                wear_hot_spot_mm_per_year=float(total[hot]),
+                wear_hot_spot_centre_m=self.meta["triangles"][hot].mean(axis=0).tolist(),
+            )
+        summary["files"]["wear"] = path.name
+
+    def _microphones(self, summary) -> None:
+        names = list(self.meta["microphones"])
+        if not names:
+            return
+        path = self.out / "microphones.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["time_s"] + [f"{n}_dB" for n in names])
+            for row in self.rows:
+                w.writerow([row["time"]] + [row["sound_levels"].get(n, "") for n in names])
+        levels = np.array([[r["sound_levels"][n] for n in names] for r in self.rows])
+        # Mean level over windows: energy average of the pressure squared (a silent window,
+        # -inf dB, counts as zero); None when every window was silent.
+        with np.errstate(divide="ignore"):
+            mean = 10 * np.log10(np.mean(10 ** (levels / 10), axis=0))
+        summary["sound_levels_dB"] = {
+            n: (float(mean[k]) if np.isfinite(mean[k]) else None) for k, n in enumerate(names)
+        }
+        summary["files"]["microphones"] = path.name
+
+    def _maps(self, summary) -> None:
+        if not len(self.meta["triangles"]):
+            return
+        from .plots import wall_map
+
+        cum = self.last["sensors"]["cumulative"]
+        count = len(self.meta["triangles"])
+        density = cum["tri_impact_energy"][:count] / self.meta["areas"]
+        rates = self._run_wear()
+        wear = rates["archard"] + rates["finnie"]
+        for name, values, label in (
+            ("energy_map.png", density, "impact energy [J/m^2]"),
+            ("wear_map.png", wear, "wear rate [mm/year]"),
+        ):
+            wall_map(
+                self.meta["triangles"],
+                values,
+                label,
+                self.out / name,
+                f"{self.meta['scene']}: {label}, t = {self.last['time']:.2f} s",
+            )
+            summary["files"][name.split(".")[0]] = name

@@ -1,0 +1,30 @@
+"""Heat maps of per-triangle quantities on the geometry (matplotlib, off-screen)."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+
+
+def wall_map(triangles, values, label: str, path: Path, title: str) -> None:
+    """Triangles seen from the side (x-z) and from above (x-y), coloured by ``values``."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), dpi=110)
+    vmax = max(float(values.max()), 1e-30)
+    for ax, (a, b), name in zip(axes, ((0, 2), (0, 1)), ("side (x-z)", "plan (x-y)"), strict=True):
+        polys = PolyCollection(
+            triangles[:, :, [a, b]], array=values, cmap="inferno", edgecolors="0.6", linewidths=0.2
+        )
+        polys.set_clim(0.0, vmax)
+        ax.add_collection(polys)
+        ax.autoscale()
+        ax.set_aspect("equal")
+        ax.set_title(name)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel(("x", "y", "z")[b] + " [m]")
+    fig.colorbar(polys, ax=axes, label=label, shrink=0.8)
+    fig.suptitle(title)
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,96 @@
+"""Per-run output files from `dem-twin run SCENE --out DIR`: every file is written and agrees
+with the twin's own bookkeeping (grid totals, microphone model, outlet mass)."""
+
+import csv
+import json
+
+import numpy as np
+import trimesh
+import yaml
+
+from dem_twin import cli
+
+
+def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path, capsys):
+    v = np.array([[-200, -200, 0], [200, -200, 0], [200, 200, 0], [-200, 200, 0]], float)
+    trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False).export(tmp_path / "plate.stl")
+    grid = [(x, y) for x in np.linspace(-0.12, 0.12, 5) for y in np.linspace(-0.1, 0.1, 4)]
+    particles = [
+        {
+            "position": [float(x), float(y), 0.05],
+            "velocity": [1.0, 0, -2.0],  # oblique: Finnie erosion needs it
+            "radius": 0.01,
+            "material": "rock",
+        }
+        for x, y in grid
+    ]
+    scene = {
+        "name": "plate_test",
+        "gravity": [0, 0, 0],
+        "materials": {
+            "rock": {
+                "density": 2600,
+                "youngs_modulus": 5e7,
+                "poisson_ratio": 0.25,
+                "restitution": 0.3,
+                "friction": 0.5,
+            },
+            "liner": {
+                "density": 7850,
+                "youngs_modulus": 2e11,
+                "poisson_ratio": 0.3,
+                "restitution": 0.3,
+                "friction": 0.5,
+                "hardness": 2e9,
+                "archard_coefficient": 1e-4,
+                "finnie_coefficient": 1e-3,
+            },
+        },
+        "meshes": [{"name": "plate", "file": "plate.stl", "units": "mm", "material": "liner"}],
+        "particles": particles,
+        "outlets": [{"name": "below", "lower": [-1, -1, -1], "upper": [1, 1, -0.2]}],
+        "sensors": {
+            "impact_grid": {
+                "lower": [-0.2, -0.2, -0.05],
+                "upper": [0.2, 0.2, 0.05],
+                "cell_size": 0.05,
+            },
+            "microphones": [{"name": "mic1", "position": [0.0, 0.0, 1.0]}],
+            "acoustic_efficiency": 1e-4,
+        },
+        "domain": {"lower": [-1, -1, -1], "upper": [1, 1, 1]},
+    }
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    out = tmp_path / "out"
+    assert (
+        cli.main(
+            ["run", str(path), "--duration", "0.1", "--report-every", "0.05", "--out", str(out)]
+        )
+        == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    for name in (
+        "grids.npz",
+        "wear.npz",
+        "flows.csv",
+        "microphones.csv",
+        "energy_map.png",
+        "wear_map.png",
+        "summary.json",
+    ):
+        assert (out / name).stat().st_size > 0, name
+    grids = np.load(out / "grids.npz")
+    mass = 4 / 3 * np.pi * 0.01**3 * 2600
+    # Every particle hit the plate once at 2 m/s: 20 * 1/2 m v^2 (reference), in both files.
+    np.testing.assert_allclose(grids["impact_energy"].sum(), 20 * 0.5 * mass * 4.0, rtol=1e-3)
+    np.testing.assert_allclose(summary["total_impact_energy_J"], grids["impact_energy"].sum())
+    wear = np.load(out / "wear.npz")
+    np.testing.assert_allclose(
+        wear["tri_impact_energy"].sum(), grids["impact_energy"].sum(), rtol=1e-5
+    )
+    assert wear["finnie_mm_per_year"].max() > 0
+    rows = list(csv.DictReader(open(out / "microphones.csv")))
+    assert len(rows) == 2 and float(rows[0]["mic1_dB"]) > 0
+    assert "mic1" in summary["sound_levels_dB"]
+    assert summary["impacts"] == 20

@@ -105,6 +105,10 @@ def main(argv=None) -> int:
 
         bench.main(argv[1:])
         return 0
+    if argv[:1] == ["compare"]:
+        from .sinks.compare import compare_main
+
+        return compare_main(argv[1:])
     if argv[:1] == ["calibrate"]:
         from .calibration.calibrate import calibrate_main
 

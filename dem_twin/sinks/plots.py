@@ -9,10 +9,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 
-def wall_map(triangles, values, label: str, path: Path, title: str) -> None:
-    """Triangles seen from the side (x-z) and from above (x-y), coloured by ``values``."""
+def wall_map(triangles, values, label: str, path: Path, title: str, vmax=None) -> None:
+    """Triangles seen from the side (x-z) and from above (x-y), coloured by ``values`` (on
+    0..vmax, default the largest value)."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), dpi=110)
-    vmax = max(float(values.max()), 1e-30)
+    vmax = max(float(values.max()) if vmax is None else float(vmax), 1e-30)
     for ax, (a, b), name in zip(axes, ((0, 2), (0, 1)), ("side (x-z)", "plan (x-y)"), strict=True):
         polys = PolyCollection(
             triangles[:, :, [a, b]], array=values, cmap="inferno", edgecolors="0.6", linewidths=0.2

@@ -11,14 +11,14 @@ import yaml
 from dem_twin import cli
 
 
-def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path, capsys):
+def _plate_run(tmp_path, name="run", speed=2.0):
     v = np.array([[-200, -200, 0], [200, -200, 0], [200, 200, 0], [-200, 200, 0]], float)
     trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False).export(tmp_path / "plate.stl")
     grid = [(x, y) for x in np.linspace(-0.12, 0.12, 5) for y in np.linspace(-0.1, 0.1, 4)]
     particles = [
         {
             "position": [float(x), float(y), 0.05],
-            "velocity": [1.0, 0, -2.0],  # oblique: Finnie erosion needs it
+            "velocity": [1.0, 0, -speed],  # oblique: Finnie erosion needs it
             "radius": 0.01,
             "material": "rock",
         }
@@ -62,13 +62,14 @@ def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path, capsys):
     }
     path = tmp_path / "scene.yaml"
     path.write_text(yaml.safe_dump(scene))
-    out = tmp_path / "out"
-    assert (
-        cli.main(
-            ["run", str(path), "--duration", "0.1", "--report-every", "0.05", "--out", str(out)]
-        )
-        == 0
-    )
+    out = tmp_path / name
+    args = ["run", str(path), "--duration", "0.1", "--report-every", "0.05", "--out", str(out)]
+    assert cli.main(args) == 0
+    return out
+
+
+def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path):
+    out = _plate_run(tmp_path)
     summary = json.loads((out / "summary.json").read_text())
     for name in (
         "grids.npz",
@@ -94,3 +95,19 @@ def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path, capsys):
     assert len(rows) == 2 and float(rows[0]["mic1_dB"]) > 0
     assert "mic1" in summary["sound_levels_dB"]
     assert summary["impacts"] == 20
+
+
+def test_compare_two_runs(tmp_path):
+    """Two designs under different conditions: the report's table carries each summary."""
+    slow, fast = _plate_run(tmp_path, "slow", 2.0), _plate_run(tmp_path, "fast", 4.0)
+    report = tmp_path / "cmp"
+    assert cli.main(["compare", str(slow), str(fast), "--out", str(report)]) == 0
+    text = (report / "comparison.md").read_text()
+    totals = {}
+    for run in (slow, fast):
+        s = json.loads((run / "summary.json").read_text())
+        totals[run.name] = s["total_impact_energy_J"]
+        assert f"| {run.name} |" in text and f"{s['total_impact_energy_J']:.3g}" in text
+        for key in ("energy_density", "wear"):
+            assert (report / f"{run.name}_{key}.png").stat().st_size > 0
+    np.testing.assert_allclose(totals["fast"] / totals["slow"], 4.0, rtol=1e-3)  # v_n^2

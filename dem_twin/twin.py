@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
-from .core.acoustics import cell_centres, sound_levels
+from .core import acoustics
 from .core.capillary import liquid_volume
-from .core.feeders import Feeder, FeederSpec
+from .core.feeders import Feeder
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
 from .core.sensors import read_and_reset
 from .core.solver import NonFiniteStateError, Solver, SolverOptions
@@ -87,7 +87,7 @@ class Twin:
             for line in wall.repairs:
                 log.warning("mesh repaired: %s", line)
         self.model = Model(_model_spec(self.scene), device)
-        self.feeders = [self._feeder(f) for f in self.scene.feeders]
+        self.feeders = [Feeder(spec) for spec in self.scene.feeders]
         radii = self._radius_ranges()
         r_min = min(lo for lo, _ in radii.values()) if radii else 0.01
         r_max = max(hi for _, hi in radii.values()) if radii else 0.01
@@ -135,24 +135,6 @@ class Twin:
                 self._follow(w)
 
     # ----------------------------------------------------------------------------- set-up
-    def _feeder(self, f) -> Feeder:
-        density = self.scene.materials[f.material].density
-        return Feeder(
-            FeederSpec(
-                f.name,
-                f.material,
-                f.mass_flow,
-                f.lower,
-                f.upper,
-                f.velocity,
-                f.sizes,
-                density,
-                f.start,
-                f.stop,
-                f.seed,
-            )
-        )
-
     def _radius_ranges(self) -> dict[int, tuple[float, float]]:
         out: dict[int, tuple[float, float]] = {}
 
@@ -298,8 +280,8 @@ class Twin:
         radii = s.particles.radius.numpy()[active]
         for f in due:
             velocity = None
-            if f.spec.name in self._belt_feeders:
-                belt = self.scene.wall(self._belt_feeders[f.spec.name])
+            if f.spec.on_belt is not None:
+                belt = self.scene.wall(f.spec.on_belt)
                 velocity = np.asarray(f.spec.velocity) + belt.belt_speed * np.asarray(
                     belt.belt_direction
                 )
@@ -318,10 +300,6 @@ class Twin:
                 s.add_particles(pos, vel, np.zeros_like(vel), rad, mats, self._liquid(rad, mats))
                 centres = np.concatenate([centres, pos])
                 radii = np.concatenate([radii, rad])
-
-    @property
-    def _belt_feeders(self) -> dict[str, str]:
-        return {f.name: f.on_belt for f in self.scene.feeders if f.on_belt is not None}
 
     # ----------------------------------------------------------------------------- outputs
     def particles(self) -> dict[str, np.ndarray]:
@@ -387,8 +365,8 @@ class Twin:
         if not mics:
             return {}
         g = self.scene.grid
-        levels = sound_levels(
-            cell_centres(g.lower, g.cell_size, g.shape),
+        levels = acoustics.sound_levels(
+            acoustics.cell_centres(g.lower, g.cell_size, g.shape),
             window["window"]["impact_energy"],
             max(window["end"] - window["start"], self.dt),
             np.array([m.position for m in mics]),

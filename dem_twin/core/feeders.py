@@ -36,6 +36,9 @@ class FeederSpec:
     stop: float = float("inf")
     """Stop time [s]."""
     seed: int = 0
+    on_belt: str | None = None
+    """Belt whose surface velocity inserted particles take on top of ``velocity`` (the twin
+    resolves the name at each insertion, so a belt speed change is followed)."""
 
 
 class Feeder:

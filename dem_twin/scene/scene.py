@@ -14,6 +14,7 @@ import numpy as np
 import yaml
 
 from ..core.distributions import SizeDistribution
+from ..core.feeders import FeederSpec
 from ..core.materials import Material, PairOverride
 from ..core.sensors import GridSpec
 from .meshes import UNITS, load_mesh, rectangle
@@ -85,22 +86,6 @@ class WallEntry:
 
 
 @dataclass
-class FeederEntry:
-    name: str
-    material: int
-    mass_flow: float
-    """[kg/s]"""
-    lower: tuple
-    upper: tuple
-    velocity: tuple
-    sizes: SizeDistribution
-    on_belt: str | None
-    start: float
-    stop: float
-    seed: int
-
-
-@dataclass
 class Scene:
     name: str
     source: Path | None
@@ -112,7 +97,7 @@ class Scene:
     materials: list[Material]
     pair_overrides: dict[tuple[str, str], PairOverride]
     walls: list[WallEntry]
-    feeders: list[FeederEntry]
+    feeders: list[FeederSpec]
     outlets: list[tuple[str, tuple, tuple]]
     particles: dict[str, np.ndarray]
     domain: tuple[tuple, tuple]
@@ -124,9 +109,6 @@ class Scene:
     """Virtual microphones (``sensors.microphones``)."""
     acoustic_efficiency: float = 0.0
     """Fraction of impact power radiated as sound [-] (``sensors.acoustic_efficiency``)."""
-
-    def material_index(self, name: str) -> int:
-        return [m.name for m in self.materials].index(name)
 
     def wall(self, name: str) -> WallEntry:
         for w in self.walls:
@@ -184,7 +166,7 @@ def load_scene(path_or_dict) -> Scene:
                 f"{label}: cylinder {w.name!r}: follow_belt {w.follow_belt!r} "
                 f"is not a belt (belts: {sorted(belts)})"
             )
-    feeders = each(root.sections("feeders"), lambda s: _feeder(s, names, belts))
+    feeders = each(root.sections("feeders"), lambda s: _feeder(s, materials, belts))
     outlets = each(root.sections("outlets"), lambda s: _box(s, with_name=True))
     particles = _particles(root, names)
     grid, microphones, efficiency = _grid(root.section("sensors", None))
@@ -426,7 +408,7 @@ def _sizes(sec: Section) -> SizeDistribution:
         raise sec.error("distribution", str(exc)) from None
 
 
-def _feeder(sec: Section, names: list[str], belts: set[str]) -> FeederEntry:
+def _feeder(sec: Section, materials: list[Material], belts: set[str]) -> FeederSpec:
     region = sec.section("region")
     lower, upper = _box(region)
     region.finish()
@@ -436,18 +418,20 @@ def _feeder(sec: Section, names: list[str], belts: set[str]) -> FeederEntry:
     size = sec.section("size")
     sizes = _sizes(size)
     size.finish()
-    return FeederEntry(
+    material = _material(sec, [m.name for m in materials])
+    return FeederSpec(
         name=sec.string("name"),
-        material=_material(sec, names),
+        material=material,
         mass_flow=sec.number("mass_flow", low=0.0, what=" [t/h]") * TONNES_PER_HOUR,
         lower=lower,
         upper=upper,
         velocity=sec.vector("velocity", [0, 0, 0]),
         sizes=sizes,
-        on_belt=on_belt,
+        density=materials[material].density,
         start=sec.number("start", 0.0, low=0.0),
         stop=_or_inf(sec.number("stop", None, low=0.0)),
         seed=sec.integer("seed", 0, low=0),
+        on_belt=on_belt,
     )
 
 

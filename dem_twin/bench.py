@@ -54,10 +54,12 @@ def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
     return sites + 0.5 * spacing, cells * a, layers * a + spacing
 
 
-def dense_bed(count: int, device: str, rolling: str = "constant_torque", seed: int = 0):
+def dense_bed(
+    count: int, device: str, rolling: str = "constant_torque", seed: int = 0, skin: float = 0.4
+):
     """A solver holding ``count`` spheres in a dense bed (FCC sites, radii 0.96-1.0 of the
     largest, sites 1.97 largest radii apart: about a third of the neighbour pairs start in
-    contact) in a box of triangle meshes."""
+    contact) in a box of triangle meshes; the Verlet skin is ``skin`` largest radii."""
     rng = np.random.default_rng(seed)
     pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
     lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
@@ -86,7 +88,7 @@ def dense_bed(count: int, device: str, rolling: str = "constant_torque", seed: i
     )
     options = SolverOptions(
         dt=report.recommended,
-        skin=0.4 * RADIUS,
+        skin=skin * RADIUS,
         max_radius=radius.max(),
         neighbour_capacity=16,
         wall_candidate_capacity=8,
@@ -133,10 +135,32 @@ def _array_bytes(solver: Solver) -> int:
     return total
 
 
-def run(count: int, device: str, steps: int, settle: int, rolling: str, graph: bool) -> dict:
+def kernel_profile(solver: Solver, steps: int) -> dict[str, float]:
+    """Device time of each kernel and memory operation [ms per step], from Warp's activity
+    timing over ``steps`` plain (graph-free) steps that include one forced rebuild."""
+    solver.request_rebuild()
+    wp.timing_begin(cuda_filter=wp.TIMING_KERNEL | wp.TIMING_MEMCPY | wp.TIMING_MEMSET)
+    solver.step(steps, use_graph=False)
+    results = wp.timing_end()
+    totals: dict[str, float] = {}
+    for r in results:
+        totals[r.name] = totals.get(r.name, 0.0) + r.elapsed / steps
+    return dict(sorted(totals.items(), key=lambda kv: -kv[1]))
+
+
+def run(
+    count: int,
+    device: str,
+    steps: int,
+    settle: int,
+    rolling: str,
+    graph: bool,
+    profile: bool = False,
+    skin: float = 0.4,
+) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
-    solver = dense_bed(count, device, rolling)
+    solver = dense_bed(count, device, rolling, skin=skin)
     dev = solver.device
     batch = 50
     solver.step(batch, use_graph=graph)  # compile and capture
@@ -158,6 +182,7 @@ def run(count: int, device: str, steps: int, settle: int, rolling: str, graph: b
     t4 = _synced(dev)
     touching = solver.contacts.touching.numpy().sum()
     total = t1 - t0
+    extra = {"kernel_ms_per_step": kernel_profile(solver, batch)} if profile else {}
     return {
         "device": dev.name if dev.is_cuda else "cpu (1 thread)",
         "device_alias": dev.alias,
@@ -166,6 +191,7 @@ def run(count: int, device: str, steps: int, settle: int, rolling: str, graph: b
         "dt_s": solver.options.dt,
         "cuda_graph": bool(graph and dev.is_cuda),
         "rolling_model": rolling,
+        "skin_radii": skin,
         "ms_per_step": 1e3 * total / timed,
         "ms_per_step_by_phase": {
             "step_kernel": 1e3 * (t3 - t2) / timed,
@@ -176,6 +202,7 @@ def run(count: int, device: str, steps: int, settle: int, rolling: str, graph: b
         "contacts_per_particle": float(touching) / count,
         "device_array_bytes": _array_bytes(solver),
         "bytes_per_particle": _array_bytes(solver) / count,
+        **extra,
     }
 
 
@@ -189,9 +216,24 @@ def main(argv=None) -> None:
         "--rolling", default="constant_torque", choices=["none", "constant_torque", "epsd"]
     )
     parser.add_argument("--no-graph", action="store_true", help="launch every step (CUDA)")
+    parser.add_argument("--skin", type=float, default=0.4, help="Verlet skin [largest radii]")
+    parser.add_argument(
+        "--profile",
+        action="store_true",
+        help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
+    )
     args = parser.parse_args(argv)
     for n in args.particles:
-        result = run(n, args.device, args.steps, args.settle, args.rolling, not args.no_graph)
+        result = run(
+            n,
+            args.device,
+            args.steps,
+            args.settle,
+            args.rolling,
+            not args.no_graph,
+            args.profile,
+            args.skin,
+        )
         print(json.dumps(result), flush=True)
 
 

@@ -7,6 +7,7 @@ quote them.
 
 import copy
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -129,12 +130,7 @@ def load_scene(path_or_dict) -> Scene:
     else:
         source = Path(path_or_dict)
         label, base = str(source), source.parent
-        try:
-            data = yaml.safe_load(source.read_text())
-        except FileNotFoundError:
-            raise SceneError(f"{source}: scene file not found") from None
-        except yaml.YAMLError as exc:
-            raise SceneError(f"{source}: not valid YAML ({exc})") from None
+        data = _read_with_bases(source, [])
     root = Section(data, "", label)
     name = root.string("name", "scene")
     gravity = root.vector("gravity", [0.0, 0.0, -9.81])
@@ -200,6 +196,51 @@ def load_scene(path_or_dict) -> Scene:
     scene.microphones = microphones
     scene.acoustic_efficiency = efficiency
     return scene
+
+
+def _read_yaml(source: Path) -> dict:
+    try:
+        data = yaml.safe_load(source.read_text())
+    except FileNotFoundError:
+        raise SceneError(f"{source}: scene file not found") from None
+    except yaml.YAMLError as exc:
+        raise SceneError(f"{source}: not valid YAML ({exc})") from None
+    if not isinstance(data, dict):
+        raise SceneError(f"{source}: expected a mapping of scene keys, got {type(data).__name__}")
+    return data
+
+
+def _read_with_bases(source: Path, chain: list[Path]) -> dict:
+    """A scene file merged onto the file it ``extends`` (a design variant: mappings merge key
+    by key, anything else, lists included, replaces the base's value). Mesh and belt ``file``
+    paths of a base are made relative to the variant's folder."""
+    data = _read_yaml(source)
+    parent = data.pop("extends", None)
+    if parent is None:
+        return data
+    if not isinstance(parent, str):
+        raise SceneError(f"{source}: extends: expected a scene file name, got {parent!r}")
+    path = (source.parent / parent).resolve()
+    if path in chain or path == source.resolve():
+        raise SceneError(f"{source}: extends: {parent} extends itself")
+    merged = _read_with_bases(path, chain + [source.resolve()])
+    for key in ("meshes", "belts"):
+        for entry in merged.get(key) or []:
+            if isinstance(entry, dict) and isinstance(entry.get("file"), str):
+                entry["file"] = str(
+                    Path(os.path.relpath(path.parent / entry["file"], source.parent))
+                )
+    return _merge(merged, data)
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 def _materials(root: Section) -> list[Material]:

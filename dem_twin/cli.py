@@ -16,10 +16,14 @@ def _demo(args) -> int:
 
 
 def _run(args) -> int:
-    return _run_scene(args.scene, args.duration, args.device, args.report_every, args.out)
+    return _run_scene(
+        args.scene, args.duration, args.device, args.report_every, args.out, args.steady_after
+    )
 
 
-def _run_scene(path, duration: float, device: str, report_every: float, out=None) -> int:
+def _run_scene(
+    path, duration: float, device: str, report_every: float, out=None, steady_after=0.0
+) -> int:
     from . import SceneError, Twin
 
     try:
@@ -38,14 +42,17 @@ def _run_scene(path, duration: float, device: str, report_every: float, out=None
     if out is not None:
         from .sinks.files import FileSink
 
-        sink = FileSink(out)
+        sink = FileSink(out, steady_after)
         sink.open(twin.sink_meta())
     start = time.perf_counter()
     for k in range(reports):
         twin.step(total * (k + 1) // reports - total * k // reports)
         if sink is not None:
-            sink.write(twin.frame())
-        d = twin.diagnostics()
+            frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
+            sink.write(frame)
+            d = frame["diagnostics"]
+        else:
+            d = twin.diagnostics()
         wall = time.perf_counter() - start
         outflow = sum(d["outlet_mass"].values())
         print(
@@ -89,6 +96,12 @@ def main(argv=None) -> int:
         if name == "run":
             p.add_argument("scene", help="scene YAML file")
             p.add_argument("--out", default=None, help="write grids, wear, flows, maps here")
+            p.add_argument(
+                "--steady-after",
+                type=float,
+                default=0.0,
+                help="summary figures cover only the time after this [s] (steady flow)",
+            )
         else:
             p.add_argument("--scene", default=None, help="another scene instead of the demo")
         p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")

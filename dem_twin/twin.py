@@ -385,6 +385,7 @@ class Twin:
             "areas": triangle_areas(spec.triangles),
             "outlets": [name for name, _, _ in self.scene.outlets],
             "microphones": [m.name for m in self.scene.microphones],
+            "acoustic_efficiency": self.scene.acoustic_efficiency,
             "wear_coefficients": self._wear_coefficients(),
         }
 

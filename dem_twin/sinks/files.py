@@ -11,13 +11,19 @@ TONNES_PER_HOUR_PER_KG_S = 3.6
 
 
 class FileSink:
-    """Collects frames and writes the run's files into ``out`` on ``close``."""
+    """Collects frames and writes the run's files into ``out`` on ``close``.
 
-    def __init__(self, out: Path):
+    ``steady_after`` [s]: the summary figures (grids, wear rates, mean sound levels, mass
+    flow) cover only the frames after this time, so a chute that starts empty is judged in
+    steady flow; the csv files keep every frame."""
+
+    def __init__(self, out: Path, steady_after: float = 0.0):
         self.out = Path(out)
+        self.steady_after = float(steady_after)
         self.meta: dict = {}
         self.rows: list[dict] = []
         self.last: dict | None = None
+        self.start: dict | None = None  # the last frame at or before steady_after
 
     def open(self, meta: dict) -> None:
         """``meta``: scene name, grid (lower, cell_size, shape), triangles [T, 3, 3] [m],
@@ -38,15 +44,40 @@ class FileSink:
             }
         )
         self.last = frame
+        if frame["time"] <= self.steady_after + 1e-9:
+            self.start = {
+                "time": frame["time"],
+                "outlet_mass": dict(frame["diagnostics"]["outlet_mass"]),
+                "cumulative": {
+                    k: np.array(v, copy=True)
+                    for k, v in frame.get("sensors", {}).get("cumulative", {}).items()
+                },
+            }
+
+    def _cumulative(self) -> dict[str, np.ndarray]:
+        """Sensor totals over the summary's span (after ``steady_after``)."""
+        cum = self.last["sensors"]["cumulative"]
+        if self.start is None:
+            return cum
+        return {k: v - self.start["cumulative"].get(k, 0) for k, v in cum.items()}
+
+    def _span(self) -> tuple[float, float]:
+        """(start, end) [s] of the summary's span."""
+        return (0.0 if self.start is None else self.start["time"], self.last["time"])
 
     def close(self) -> dict:
         """Write every file; returns the summary."""
         if self.last is None:
             raise RuntimeError("no frame was written")
+        start, end = self._span()
+        if end <= start:
+            raise RuntimeError(f"no frame after steady_after = {self.steady_after} s")
         summary = {
             "scene": self.meta["scene"],
             "simulated_s": self.last["time"],
             "frames": len(self.rows),
+            "summary_span_s": [start, end],
+            "acoustic_efficiency": self.meta.get("acoustic_efficiency"),
             "files": {},
         }
         self._flows(summary)
@@ -84,12 +115,19 @@ class FileSink:
                 )
                 prev_t, prev = row["time"], row["outlet_mass"]
         summary["outlet_kg"] = self.rows[-1]["outlet_mass"]
+        before = self.start["outlet_mass"] if self.start else dict.fromkeys(names, 0.0)
+        start, end = self._span()
+        span = end - start
+        summary["outlet_t_per_h"] = {
+            n: (self.rows[-1]["outlet_mass"][n] - before[n]) / span * TONNES_PER_HOUR_PER_KG_S
+            for n in names
+        }
         summary["files"]["flows"] = path.name
 
     def _grids(self, summary) -> None:
         g = self.meta["grid"]
         nx, ny, nz = g["shape"]
-        cum = self.last["sensors"]["cumulative"]
+        cum = self._cumulative()
         grids = {
             k: v.reshape(nz, ny, nx)
             for k, v in cum.items()
@@ -109,24 +147,25 @@ class FileSink:
         summary["files"]["grids"] = path.name
 
     def _run_wear(self) -> dict[str, np.ndarray]:
-        """Wear rates [mm/year] over the whole run (cumulative channels, whole duration)."""
+        """Wear rates [mm/year] over the summary's span."""
         from ..core.wear import wear_depth_rate
 
-        cum = self.last["sensors"]["cumulative"]
+        cum = self._cumulative()
+        start, end = self._span()
         count = len(self.meta["triangles"])
         c = self.meta["wear_coefficients"]
         return wear_depth_rate(
             cum["tri_shear_work"][:count],
             cum["tri_erosion"][:count],
             self.meta["areas"],
-            max(self.last["time"], 1e-12),
+            end - start,
             c["archard"],
             c["finnie"],
             c["hardness"],
         )
 
     def _wear(self, summary) -> None:
-        cum = self.last["sensors"]["cumulative"]
+        cum = self._cumulative()
         wear = self._run_wear()
         count = len(self.meta["triangles"])
         path = self.out / "wear.npz"
@@ -157,7 +196,10 @@ class FileSink:
             w.writerow(["time_s"] + [f"{n}_dB" for n in names])
             for row in self.rows:
                 w.writerow([row["time"]] + [row["sound_levels"].get(n, "") for n in names])
-        levels = np.array([[r["sound_levels"][n] for n in names] for r in self.rows])
+        start = self._span()[0]
+        levels = np.array(
+            [[r["sound_levels"][n] for n in names] for r in self.rows if r["time"] > start]
+        )
         # Mean level over windows: energy average of the pressure squared (a silent window,
         # -inf dB, counts as zero); None when every window was silent.
         with np.errstate(divide="ignore"):
@@ -172,7 +214,8 @@ class FileSink:
             return
         from .plots import wall_map
 
-        cum = self.last["sensors"]["cumulative"]
+        cum = self._cumulative()
+        start, end = self._span()
         count = len(self.meta["triangles"])
         density = cum["tri_impact_energy"][:count] / self.meta["areas"]
         rates = self._run_wear()
@@ -186,6 +229,6 @@ class FileSink:
                 values,
                 label,
                 self.out / name,
-                f"{self.meta['scene']}: {label}, t = {self.last['time']:.2f} s",
+                f"{self.meta['scene']}: {label}, t = {start:.2f}-{end:.2f} s",
             )
             summary["files"][name.split(".")[0]] = name

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -11,7 +12,11 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 
 def wall_map(triangles, values, label: str, path: Path, title: str, vmax=None) -> None:
     """Triangles seen from the side (x-z) and from above (x-y), coloured by ``values`` (on
-    0..vmax, default the largest value)."""
+    0..vmax, default the largest value). Triangles are drawn in order of value, so where walls
+    overlap in a view (a chute's side plates cover its inside seen from the side) the view
+    shows the largest value behind each point."""
+    order = np.argsort(values, kind="stable")
+    triangles, values = np.asarray(triangles)[order], np.asarray(values)[order]
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), dpi=110)
     vmax = max(float(values.max()) if vmax is None else float(vmax), 1e-30)
     for ax, (a, b), name in zip(axes, ((0, 2), (0, 1)), ("side (x-z)", "plan (x-y)"), strict=True):

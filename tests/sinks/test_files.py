@@ -5,13 +5,14 @@ import csv
 import json
 
 import numpy as np
+import pytest
 import trimesh
 import yaml
 
 from dem_twin import cli
 
 
-def _plate_run(tmp_path, name="run", speed=2.0):
+def _plate_run(tmp_path, name="run", speed=2.0, steady_after=None):
     v = np.array([[-200, -200, 0], [200, -200, 0], [200, 200, 0], [-200, 200, 0]], float)
     trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False).export(tmp_path / "plate.stl")
     grid = [(x, y) for x in np.linspace(-0.12, 0.12, 5) for y in np.linspace(-0.1, 0.1, 4)]
@@ -64,6 +65,8 @@ def _plate_run(tmp_path, name="run", speed=2.0):
     path.write_text(yaml.safe_dump(scene))
     out = tmp_path / name
     args = ["run", str(path), "--duration", "0.1", "--report-every", "0.05", "--out", str(out)]
+    if steady_after is not None:
+        args += ["--steady-after", str(steady_after)]
     assert cli.main(args) == 0
     return out
 
@@ -111,3 +114,15 @@ def test_compare_two_runs(tmp_path):
         for key in ("energy_density", "wear"):
             assert (report / f"{run.name}_{key}.png").stat().st_size > 0
     np.testing.assert_allclose(totals["fast"] / totals["slow"], 4.0, rtol=1e-3)  # v_n^2
+
+
+def test_steady_after_excludes_the_start(tmp_path):
+    """The summary covers only the span after --steady-after: the plate is struck at about
+    t = 0.02 s, so a span from 0.05 s holds no impact, while the csv keeps every frame."""
+    full = json.loads((_plate_run(tmp_path, "full") / "summary.json").read_text())
+    later = _plate_run(tmp_path, "later", steady_after=0.05)
+    steady = json.loads((later / "summary.json").read_text())
+    assert full["impacts"] == 20 and full["summary_span_s"] == [0.0, pytest.approx(0.1, rel=1e-3)]
+    assert steady["impacts"] == 0 and steady["total_impact_energy_J"] == 0.0
+    assert steady["summary_span_s"] == pytest.approx([0.05, 0.1], rel=1e-3)
+    assert len(list(csv.DictReader(open(later / "microphones.csv")))) == 2

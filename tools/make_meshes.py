@@ -1,28 +1,37 @@
 """Generate the chute meshes in meshes/ from trimesh primitives (run: make meshes).
 
-Every wall is an open shell of flat plates (two triangles each): real chutes are sheet metal,
-and the solver needs no inside. Files are written in millimetres, as CAD exports are.
-Dimensions and the guesses behind them are listed per mesh below.
+Every wall is an open shell of flat plates (real chutes are sheet metal and the solver needs
+no inside), written in millimetres as CAD exports are. The seed (Bridgeman 2010) names the
+plant chutes but gives few dimensions: each function says which figures come from the seed
+and lists every guess. All scenes use z up; x is the direction of the feed belt's travel
+unless stated.
 """
 
 from pathlib import Path
 
 import numpy as np
 import trimesh
+from mesh_parts import (
+    arc,
+    extrude,
+    heading,
+    left,
+    parabola,
+    plate,
+    polygon,
+    side,
+    slope_deg,
+    tangent_arc_to_line,
+)
 
 MESHES = Path(__file__).resolve().parent.parent / "meshes"
-
-
-def plate(*corners) -> trimesh.Trimesh:
-    """A flat quadrilateral plate from four corners [m], in order around its edge."""
-    v = np.asarray(corners, dtype=float)
-    return trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False)
+G = 9.81
 
 
 def demo_chute() -> trimesh.Trimesh:
     """The demo transfer: a head chute under a 0.8 m feed belt's head pulley (radius 0.25 m,
     centre 0.25 m below the belt surface at x = 0), onto a receiving belt 1.8 m below running
-    along +y. Not a plant chute (those come with the seed's scenes): a small, plausible one.
+    along +y. Not a plant chute: a small, plausible one.
 
     * hood: inclined impact plate from (x 1.10, z 0.35) down to (x 0.55, z -1.40), where a
       3 m/s stream leaving the pulley strikes it about 0.5 m below the belt;
@@ -45,9 +54,276 @@ def demo_chute() -> trimesh.Trimesh:
     return trimesh.util.concatenate(parts)
 
 
+# ------------------------------------------------------------------------------ 633-634
+# Seed (6.2, 7.2, 8.4.1, lines 3297-3517, 3680-3695): BOS plant, lime 500 t/h onto 634 via
+# the 633 head chute; an inclined deflector plate takes the first impact (an elliptical wear
+# zone); about 40 facets; curved inserts option 1 (top section shaped around the stream's
+# parabolic path, a high-angled flat plate, a bottom curve onto the existing chute floor) and
+# option 2 (simpler shapes for manufacture). The seed gives no dimensions. Guesses:
+# * 633 belt 1.2 m wide at 2.6 m/s (the seed set the speed from the wear strip because the
+#   drives ran off their rating), head pulley radius 0.4 m, centre 0.4 m below the belt
+#   surface at x = 0; the stream leaves the pulley at its top (v^2 / g R = 1.7 > 1);
+# * hood 1.5 m wide inside (y +-0.75), cover at z 0.7 from x -0.8 to 1.82;
+# * deflector plate (steel liner) from (x 1.82, z 0.7) to (1.0, -1.4), 69 deg from horizontal:
+#   the free stream meets it about 1 m below the belt at ~5 m/s;
+# * below it a front plate to (0.55, -2.4) and the lower chute floor at 55 deg down to
+#   (-0.45, -3.83), delivering backwards (-x) onto 634;
+# * back plate at x -0.8 from z -0.9 (below the pulley) to -3.0; skirts along 634 (y +-0.75,
+#   from the floor's end down to the belt, x -3.2 to 0.2), sealed on the belt: a gap or a
+#   wedge smaller than a lump would pinch lumps against the moving belt;
+# * 634 belt 1.6 m wide, surface at z -4.2, running -x (an in-line reversing transfer).
+HOOD_Y = 0.75
+INSERT_Y = 0.72
+DEFLECTOR = ((1.82, 0.7), (1.0, -1.4))
+FRONT = ((1.0, -1.4), (0.55, -2.4))
+FLOOR = ((0.55, -2.4), (-0.45, -3.83))
+BELT_633_SPEED = 2.6
+
+
+def chute_633() -> trimesh.Trimesh:
+    """The 633 head chute as built, with its inclined deflector plate."""
+    y0, y1 = -HOOD_Y, HOOD_Y
+    outline = [(-0.8, 0.7), DEFLECTOR[0], DEFLECTOR[1], FRONT[1], FLOOR[1], (-0.8, FLOOR[1][1])]
+    low = FLOOR[1][1]  # the skirts close the sides below the floor's end, down to the belt
+    parts = [
+        extrude([(-0.8, 0.7), DEFLECTOR[0]], y0, y1),  # cover
+        extrude([DEFLECTOR[0], DEFLECTOR[1], FRONT[1], FLOOR[1]], y0, y1),
+        extrude([(-0.8, -0.9), (-0.8, -3.0)], y0, y1),  # back plate
+        side(outline, y0),
+        side(outline, y1),
+        plate((-3.2, y0, -4.2), (0.2, y0, -4.2), (0.2, y0, low), (-3.2, y0, low)),
+        plate((-3.2, y1, -4.2), (0.2, y1, -4.2), (0.2, y1, low), (-3.2, y1, low)),
+    ]
+    return trimesh.util.concatenate(parts)
+
+
+def _floor_heading() -> float:
+    return slope_deg(FLOOR)
+
+
+def _check_inside(profile, label: str, clearance: float = 0.03) -> None:
+    """Refuse an insert profile that would cut through the deflector or front plate."""
+    for a, b in (DEFLECTOR, FRONT):
+        a, b = np.asarray(a), np.asarray(b)
+        d = (b - a) / np.linalg.norm(b - a)
+        normal = np.array([d[1], -d[0]])  # towards the inside of the chute (-x side)
+        for p in profile:
+            t = np.dot(p - a, d)
+            if 0.0 <= t <= np.linalg.norm(b - a) and np.dot(p - a, normal) < clearance:
+                raise ValueError(f"{label}: point {p} is not inside the chute")
+
+
+def insert_633(option: int) -> np.ndarray:
+    """Profile (x, z) of the curved insert of option 1 or 2, from where it meets the stream to
+    where it lands tangentially on the chute floor.
+
+    Option 1 (seed 7.2.1.1): a top section that follows the stream's free-flight parabola
+    0.12 m outside it (the seed "superimposed the flow trajectory") from x 0.40 to 0.70 and
+    then tightens on a 0.7 m radius to 110 deg below horizontal (turning the stream before it
+    reaches the deflector), a high-angled flat plate at that angle inside the front plate, and
+    a 1.0 m radius bottom curve onto the 55 deg floor. Guesses: the 0.12 m offset (the
+    stream's thickness), the radii and the 110 deg plate.
+    Option 2 (seed 7.2.1.2: "remove complexities ... easier and more cost effective"): a
+    straight lead-in plate at 36 deg (tangent to the stream near x 0.5), one rolled plate of
+    0.8 m radius to 110 deg, and one flat plate that lands 0.3 m down the floor at a kink
+    instead of a bottom curve. Guesses: all of those numbers.
+    """
+    floor_deg = _floor_heading()
+    floor0, floor_dir = np.asarray(FLOOR[0]), heading(floor_deg)
+    if option == 1:
+        top = parabola((0.0, 0.0), BELT_633_SPEED, 0.40, 0.70, 0.12)
+        bend = arc(top[-1], slope_deg(top), -110.0, 0.7)
+        drop = tangent_arc_to_line(bend[-1], -110.0, 1.0, floor0, floor_deg)
+        profile = np.vstack([top, bend[1:], drop[1:]])
+    elif option == 2:
+        lead = np.array([(0.45, 0.0), (0.45, 0.0) + 0.35 * heading(-36.0)])
+        bend = arc(lead[-1], -36.0, -110.0, 0.8)
+        # One flat plate from the rolled plate's end to 0.3 m down the floor.
+        profile = np.vstack([lead, bend[1:], (floor0 + 0.3 * floor_dir)[None]])
+    else:
+        raise ValueError("option is 1 or 2")
+    _check_inside(profile, f"633 option {option}")
+    return profile
+
+
+def chute_633_option(option: int) -> trimesh.Trimesh:
+    """The 633 chute with the curved inserts of ``option`` fitted inside it."""
+    return trimesh.util.concatenate(
+        [chute_633(), extrude(insert_633(option), -INSERT_Y, INSERT_Y)]
+    )
+
+
+# -------------------------------------------------------------------------- roll feeder
+# Seed (1.5-1.6, 7.3, 8.4.2; lines 620-715, 3518-3530, 3722-3747): sinter plant roll feeder
+# 4 m long, 1.2 m diameter, up to 10 rpm, fed from a hopper through supply gates; a 4 m long
+# segregation plate tiled with alumina at 48 deg; the impact zone wears a ridge; two
+# deflector plates in the stream spread the impact. The cylinder itself is in the scene file
+# (a rotating analytic cylinder); the meshes hold the plates. Guesses:
+# * the roll's axis is y, centre at the origin; the simulated length is a 0.5 m slice of the
+#   4 m roll between frictionless side walls (scene file), which a 2D-like flow allows;
+# * hopper back plate at x -0.35 from z 0.50 (1.3 cm clear of the roll) to 1.3, supply gate
+#   at x 0.25 from 0.1 m above the roll surface (z 0.645) to 1.3;
+# * segregation plate 1.8 m long on the slope, top edge at (x 0.30, z -0.75), 0.15 m below
+#   the roll, falling at 48 deg in +x;
+# * the two deflector plates (the seed shows them only in a figure): 0.48 and 0.42 m long at
+#   48 deg, each across a third of the roll's length at a different height, placed where the
+#   stream falls in the design as built (seen in a run of roll_feeder.yaml).
+ROLL_SLICE_Y = 0.25
+PLATE_TOP = np.array([0.30, -0.75])
+PLATE_DEG = -48.0
+PLATE_LENGTH = 1.8
+
+
+def roll_feeder_hopper() -> trimesh.Trimesh:
+    """Hopper back plate and supply gate above the roll (steel)."""
+    y0, y1 = -ROLL_SLICE_Y, ROLL_SLICE_Y
+    return trimesh.util.concatenate(
+        [
+            extrude([(-0.35, 1.3), (-0.35, 0.50)], y0, y1),
+            extrude([(0.25, 1.3), (0.25, 0.645)], y0, y1),
+        ]
+    )
+
+
+def segregation_plate() -> trimesh.Trimesh:
+    """The 48 deg segregation plate (alumina tiles), in 0.1 m facets down the slope."""
+    n = int(round(PLATE_LENGTH / 0.1))
+    pts = [PLATE_TOP + PLATE_LENGTH * k / n * heading(PLATE_DEG) for k in range(n + 1)]
+    return extrude(pts, -ROLL_SLICE_Y, ROLL_SLICE_Y)
+
+
+def roll_feeder_deflectors() -> trimesh.Trimesh:
+    """Two deflector plates in the falling stream, each across a third of the roll's length
+    (the middle third falls freely): one high (crossing the stream about 0.2 m below the
+    roll's centre), one low (about 0.9 m below), both at the plate's 48 deg, so each catches
+    its part of the stream and releases it further down the segregation plate."""
+    s = ROLL_SLICE_Y
+    d = heading(PLATE_DEG)
+    upper = np.array([(0.50, -0.044), (0.50, -0.044) + 0.48 * d])
+    lower = np.array([(0.70, -0.75), (0.70, -0.75) + 0.42 * d])
+    return trimesh.util.concatenate([extrude(upper, -s, -s / 3.0), extrude(lower, s / 3.0, s)])
+
+
+# ------------------------------------------------------------------------------- 1004
+# Seed (3.3, 4.5.1; lines 1401, 1522-1650, 2347-2352, 2867-2875): 1004 to 1005 transfer
+# turning the flow through 90 deg; abrasive sinter-plant raw material, ~100k t/week; local
+# wear of the alumina tiles at the back of the head chute. No dimensions. Guesses:
+# * 1004 belt along +x at 2.5 m/s, head pulley radius 0.4 m (centre 0.4 m below the belt at
+#   x 0); hood x -0.6..1.2, y -0.8..0.8, cover at z 0.6;
+# * back wall (alumina tiles) at x 1.2 from z 0.6 to -2.9;
+# * a 45 deg spoon plate from (y -0.8, z -1.5) to (y 0.8, z -3.1) turning the flow to +y;
+#   the +y side plate stops at z -1.5 to leave the outlet; 1005 belt along +y, surface at
+#   z -3.2, 1.4 m wide, with skirts to y 3.0.
+def chute_1004() -> trimesh.Trimesh:
+    x0, x1, y0, y1, top = -0.6, 1.2, -0.8, 0.8, 0.6
+    parts = [
+        plate((x0, y0, top), (x1, y0, top), (x1, y1, top), (x0, y1, top)),  # cover
+        plate((x1, y0, top), (x1, y1, top), (x1, y1, -2.9), (x1, y0, -2.9)),  # back wall
+        plate((x0, y0, -0.9), (x0, y1, -0.9), (x0, y1, -2.9), (x0, y0, -2.9)),  # front, low
+        plate((x0, y0, top), (x1, y0, top), (x1, y0, -1.5), (x0, y0, -1.5)),  # side, -y
+        plate((x0, y1, top), (x1, y1, top), (x1, y1, -1.5), (x0, y1, -1.5)),  # side, +y
+        plate((x0, y0, -1.5), (x1, y0, -1.5), (x1, y1, -3.1), (x0, y1, -3.1)),  # spoon
+        plate((-0.5, y1, -3.2), (-0.5, 3.0, -3.2), (-0.5, 3.0, -2.8), (-0.5, y1, -2.8)),
+        plate((1.1, y1, -3.2), (1.1, 3.0, -3.2), (1.1, 3.0, -2.8), (1.1, y1, -2.8)),
+    ]
+    return trimesh.util.concatenate(parts)
+
+
+# ------------------------------------------------------------------------------- 1401
+# Seed (3.4.2-3.4.8, 4.5.2; lines 1655-1800): GCI stockyard; a mobile conveyor feeds coal at
+# ~500 t/h into a square feed hopper over the 1401 conveyor; a curved chute insert of 1.5 m
+# radius (8 mm plate) whose sides fit the hopper's 45 deg walls and whose bottom end slots
+# through the discharge gap leaving a 0.61 m exit; it blocked almost at once. Guesses:
+# * 1401 belt along +x, surface at z 0; hopper outlet 1.0 m square at z 0.35, 45 deg walls
+#   to a 3.0 m square at z 1.35, vertical walls to z 2.35;
+# * the curve: vertical from z 2.35 down to (x -0.98, z 1.71), then the 1.5 m radius to
+#   25 deg below horizontal ending at (x -0.11, z 0.35), leaving 0.61 m to the outlet's
+#   +x edge; its width follows the hopper walls;
+# * skirts along 1401 (y +-0.5, 0.33 m high, x -0.5 to 3.0) and an end plate at x -0.5.
+HOPPER_OUTLET_Z = 0.35
+HOPPER_TOP_Z = 1.35
+
+
+def _hopper_half_width(z: float) -> float:
+    return min(1.5, 0.5 + max(z - HOPPER_OUTLET_Z, 0.0))
+
+
+def hopper_1401(with_curve: bool = True) -> trimesh.Trimesh:
+    lo, up, top = HOPPER_OUTLET_Z, HOPPER_TOP_Z, 2.35
+    a, b = 0.5, 1.5
+    parts = []
+    for s in (-1.0, 1.0):  # the 45 deg walls and the vertical walls above, +-x and +-y
+        parts.append(polygon([(s * a, -a, lo), (s * a, a, lo), (s * b, b, up), (s * b, -b, up)]))
+        parts.append(polygon([(-a, s * a, lo), (a, s * a, lo), (b, s * b, up), (-b, s * b, up)]))
+        parts.append(plate((s * b, -b, up), (s * b, b, up), (s * b, b, top), (s * b, -b, top)))
+        parts.append(plate((-b, s * b, up), (b, s * b, up), (b, s * b, top), (-b, s * b, top)))
+        parts.append(
+            plate(
+                (-0.5, s * 0.5, 0.0),
+                (3.0, s * 0.5, 0.0),
+                (3.0, s * 0.5, lo),
+                (-0.5, s * 0.5, lo),
+            )
+        )
+    parts.append(plate((-0.5, -0.5, 0.0), (-0.5, 0.5, 0.0), (-0.5, 0.5, lo), (-0.5, -0.5, lo)))
+    if with_curve:
+        end, end_deg, radius = np.array([-0.11, lo]), -25.0, 1.5
+        # Arc from vertical (-90 deg) turning anticlockwise to end_deg, ending at ``end``: a
+        # point at heading h lies at centre - radius * left(h).
+        start = end + radius * (left(end_deg) - left(-90.0))
+        curve = arc(start, -90.0, end_deg, radius)
+        profile = np.vstack([[(start[0], top)], curve])
+        for p, q in zip(profile[:-1], profile[1:], strict=True):
+            hp, hq = _hopper_half_width(p[1]), _hopper_half_width(q[1])
+            parts.append(
+                polygon([(p[0], -hp, p[1]), (p[0], hp, p[1]), (q[0], hq, q[1]), (q[0], -hq, q[1])])
+            )
+    return trimesh.util.concatenate(parts)
+
+
+# -------------------------------------------------------------------------------- 886
+# Seed (8.4.3; lines 3696-3721, Table 7): sinter plant blended ore line; the 886 head chute
+# uses a rock box shelf to take the impact on retained material; wet fines (6 wt %) build
+# up on it; high-energy particle-particle contacts mark where material compacts. Guesses:
+# * 886 belt along +x at 2.5 m/s, head pulley radius 0.4 m (centre 0.4 m below the belt at
+#   x 0); hood x -0.7..1.4, y -0.7..0.7, cover at z 0.6; front wall at x 1.4 to z -2.2;
+# * rock box: a shelf 0.5 m deep at z -1.9 on the front wall with a 0.15 m lip at x 0.9, just
+#   below where the free stream would strike the front wall (z -1.54);
+# * below, an inclined plate at 60 deg from (x 1.4, z -2.2) to (0.6, -3.6) delivering -x onto
+#   the receiving belt (surface at z -3.9, running -x, 1.4 m wide), back plate at x -0.7 from
+#   z -0.9 to -2.8, skirts sealed on the belt from x 0.8 to -3.0.
+def chute_886() -> trimesh.Trimesh:
+    x0, x1, y0, y1, top = -0.7, 1.4, -0.7, 0.7, 0.6
+    outline = [(x0, top), (x1, top), (x1, -2.2), (0.6, -3.6), (x0, -3.6)]
+    parts = [
+        extrude([(x0, top), (x1, top), (x1, -2.2), (0.6, -3.6)], y0, y1),
+        extrude([(x0, -0.9), (x0, -2.8)], y0, y1),
+        extrude([(x1, -1.9), (0.9, -1.9), (0.9, -1.75)], y0, y1),  # rock box shelf and lip
+        side(outline, y0),
+        side(outline, y1),
+        plate((-3.0, y0, -3.9), (0.8, y0, -3.9), (0.8, y0, -3.6), (-3.0, y0, -3.6)),
+        plate((-3.0, y1, -3.9), (0.8, y1, -3.9), (0.8, y1, -3.6), (-3.0, y1, -3.6)),
+    ]
+    return trimesh.util.concatenate(parts)
+
+
+BUILDERS = {
+    "demo_chute": demo_chute,
+    "chute_633": chute_633,
+    "chute_633_option1": lambda: chute_633_option(1),
+    "chute_633_option2": lambda: chute_633_option(2),
+    "roll_feeder_hopper": roll_feeder_hopper,
+    "segregation_plate": segregation_plate,
+    "roll_feeder_deflectors": roll_feeder_deflectors,
+    "chute_1004": chute_1004,
+    "hopper_1401": hopper_1401,
+    "chute_886": chute_886,
+}
+
+
 def main() -> None:
     MESHES.mkdir(exist_ok=True)
-    for name, build in {"demo_chute": demo_chute}.items():
+    for name, build in BUILDERS.items():
         mesh = build()
         mesh.apply_scale(1000.0)  # metres to the CAD convention, millimetres
         path = MESHES / f"{name}.stl"

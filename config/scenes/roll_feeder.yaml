@@ -1,0 +1,98 @@
+# The sinter plant roll feeder and segregation plate (seed 1.5-1.6, 7.3, 8.4.2): raw mix
+# from the hopper is drawn under the supply gate by the 1.2 m roll (up to 10 rpm) and thrown
+# onto the 48 deg alumina-tiled segregation plate, then off its end onto the sinter strand.
+# A 0.5 m slice of the 4 m roll between frictionless side walls, with coarse-grained parcels:
+# see the notes below and tools/make_meshes.py for the geometry and its guesses. The variant
+# with two deflector plates extends this file: roll_feeder_deflectors.yaml.
+name: roll_feeder
+gravity: [0.0, 0.0, -9.81]
+
+solver:
+  contact_model: hertz
+  rolling_model: constant_torque
+  time_step: auto
+  time_step_factor: 0.05
+  characteristic_velocity: 7.0   # m/s: the fall from the roll to the plate's end
+  particle_capacity: 12000
+
+materials:
+  fines:
+    library: sinter_fines        # seed Table 7 (RF/SP), calibrated to 36 deg
+  steel:
+    density: 7850.0
+    youngs_modulus: 2.0e11
+    poisson_ratio: 0.3
+    restitution: 0.1
+    friction: 0.4
+    rolling_friction: 0.1
+  alumina:                       # the plate's tiles; wear keys are guesses
+    density: 3900.0
+    youngs_modulus: 3.0e11
+    poisson_ratio: 0.23
+    restitution: 0.1
+    friction: 0.4
+    rolling_friction: 0.1
+    hardness: 1.5e10             # Pa (alumina ~15 GPa)
+    archard_coefficient: 1.0e-5  # guess
+    finnie_coefficient: 1.0e-4   # guess (brittle tiles erode less by ductile cutting)
+  slice_wall:                    # stands in for the rest of the 4 m roll: no friction
+    density: 7850.0
+    youngs_modulus: 2.0e11
+    poisson_ratio: 0.3
+    restitution: 0.1
+    friction: 0.0
+
+interactions:
+  - materials: [fines, steel]
+    friction: 0.4                # particle-wall, seed Table 7
+  - materials: [fines, alumina]
+    friction: 0.4                # seed Table 7
+  - materials: [fines, slice_wall]
+    friction: 0.0
+    rolling_friction: 0.0
+
+meshes:
+  - name: hopper
+    file: ../../meshes/roll_feeder_hopper.stl
+    units: mm
+    material: steel
+  - name: segregation_plate
+    file: ../../meshes/segregation_plate.stl
+    units: mm
+    material: alumina
+
+planes:
+  - {name: slice_left, point: [0.0, -0.25, 0.0], normal: [0.0, 1.0, 0.0], material: slice_wall}
+  - {name: slice_right, point: [0.0, 0.25, 0.0], normal: [0.0, -1.0, 0.0], material: slice_wall}
+
+cylinders:
+  - name: roll
+    material: steel
+    centre: [0.0, 0.0, 0.0]
+    axis: [0.0, 1.0, 0.0]        # positive rpm: the top of the roll moves towards +x
+    radius: 0.6                  # 1.2 m diameter (seed)
+    length: 0.5
+    rpm: 6.0                     # operating speed (guess; the seed's maximum is 10 rpm)
+
+feeders:
+  - name: raw_mix
+    material: fines
+    # 100,000 t/week (seed 1.6) = 595 t/h over the 4 m roll: 74 t/h for the 0.5 m slice.
+    mass_flow: 74.0
+    region: {lower: [-0.3, -0.22, 0.75], upper: [0.2, 0.22, 1.2]}
+    velocity: [0.0, 0.0, -1.0]
+    # Parcels of 25 +- 5 mm stand for the 8 +- 2 mm raw mix (coarse graining, 3x): the same
+    # mass flow in 30x fewer particles. Impact energy per tonne is preserved to first order;
+    # cohesion (Bond number) and the curtain's thickness in particles are not.
+    size: {distribution: normal, mean: 0.025, std: 0.005, min: 0.015, max: 0.035}
+    seed: 3
+
+outlets:
+  - name: to_strand
+    lower: [1.0, -1.0, -3.5]
+    upper: [3.5, 1.0, -2.2]
+
+sensors:
+  impact_grid: {lower: [-0.8, -0.3, -2.3], upper: [1.8, 0.3, 1.4], cell_size: 0.05}
+  microphones:
+    - {name: mic_plate, position: [2.5, 0.0, -0.5]}  # guess: 1.5 m in front of the plate

@@ -1,0 +1,102 @@
+"""The shipped plant scenes: every file loads, builds and runs on the CPU; the committed
+meshes are what tools/make_meshes.py generates; design variants extend their base."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+import yaml
+
+import dem_twin
+from dem_twin.scene import SceneError
+
+ROOT = Path(__file__).parents[2]
+SCENES = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
+def test_shipped_scene_runs_a_few_steps(path):
+    twin = dem_twin.Twin(path)
+    twin.step(200)
+    d = twin.diagnostics()
+    state = twin.particles()
+    assert np.isfinite(state["position"]).all() and np.isfinite(state["velocity"]).all()
+    assert d["lost_mass"] == 0.0
+    # Scenes start empty and fill from their feeders: by 200 steps the first parcels exist.
+    assert d["particle_count"] > 0
+    assert sum(f.mass_inserted for f in twin.feeders) > 0
+
+
+def _generator():
+    spec = importlib.util.spec_from_file_location("make_meshes", ROOT / "tools" / "make_meshes.py")
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    return module
+
+
+def test_committed_meshes_match_the_generator():
+    """meshes/*.stl are reproducible from the script that documents their dimensions."""
+    gen = _generator()
+    assert {p.stem for p in (ROOT / "meshes").glob("*.stl")} == set(gen.BUILDERS)
+    for name, build in gen.BUILDERS.items():
+        committed = trimesh.load(ROOT / "meshes" / f"{name}.stl", process=False)
+        built = build()
+        np.testing.assert_allclose(
+            np.sort(committed.triangles.reshape(-1, 9), axis=0),
+            np.sort(built.triangles.reshape(-1, 9) * 1000.0, axis=0),
+            atol=1e-2,  # mm, float32 STL
+            err_msg=name,
+        )
+
+
+def test_633_inserts_stay_inside_the_chute():
+    """The insert profiles clear the deflector and front plates and end on the floor line."""
+    gen = _generator()
+    (fx0, fz0), (fx1, fz1) = gen.FLOOR
+    for option in (1, 2):
+        profile = gen.insert_633(option)
+        end = profile[-1]
+        # The last point lies on the floor (its line through the two floor corners).
+        cross = (fx1 - fx0) * (end[1] - fz0) - (fz1 - fz0) * (end[0] - fx0)
+        assert abs(cross) < 1e-6
+    with pytest.raises(ValueError, match="not inside"):
+        gen._check_inside(np.array([[1.7, -0.5]]), "outside")  # beyond the deflector
+
+
+def test_variant_extends_its_base(tmp_path):
+    """``extends``: mappings merge key by key, lists replace, mesh paths follow the base."""
+    base_dir, variant_dir = tmp_path / "base", tmp_path / "variants"
+    base_dir.mkdir()
+    variant_dir.mkdir()
+    v = np.array([[0, 0, 0], [1000, 0, 0], [1000, 1000, 0]], float)
+    trimesh.Trimesh(v, [[0, 1, 2]], process=False).export(base_dir / "plate.stl")
+    rock = {"density": 2600, "youngs_modulus": 5e7, "poisson_ratio": 0.25}
+    base = {
+        "name": "base",
+        "materials": {"rock": {**rock, "restitution": 0.5, "friction": 0.5}},
+        "meshes": [{"name": "plate", "file": "plate.stl", "material": "rock"}],
+        "solver": {"time_step_factor": 0.05, "characteristic_velocity": 3.0},
+    }
+    (base_dir / "base.yaml").write_text(yaml.safe_dump(base))
+    variant = {
+        "extends": "../base/base.yaml",
+        "name": "variant",
+        "materials": {"rock": {"friction": 0.2}},
+        "solver": {"time_step_factor": 0.1},
+    }
+    (variant_dir / "variant.yaml").write_text(yaml.safe_dump(variant))
+    scene = dem_twin.load_scene(variant_dir / "variant.yaml")
+    assert scene.name == "variant"
+    assert scene.materials[0].friction == 0.2 and scene.materials[0].restitution == 0.5
+    assert scene.solver.time_step_factor == 0.1 and scene.solver.characteristic_velocity == 3.0
+    assert len(scene.walls[0].triangles) == 1  # the base's mesh, found from the variant
+    (variant_dir / "loop.yaml").write_text("extends: loop.yaml\nname: loop\n")
+    with pytest.raises(SceneError, match="extends itself"):
+        dem_twin.load_scene(variant_dir / "loop.yaml")

@@ -110,6 +110,11 @@ def main(argv=None) -> int:
         p.set_defaults(func=func)
     sub.add_parser("bench", help="throughput on a dense bed (dem-twin bench -h)", add_help=False)
     sub.add_parser(
+        "sound-calibrate",
+        help="microphone efficiency from one measured level (dem-twin sound-calibrate -h)",
+        add_help=False,
+    )
+    sub.add_parser(
         "repose", help="angle of repose of a material (dem-twin repose -h)", add_help=False
     )
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -122,6 +127,10 @@ def main(argv=None) -> int:
         from .sinks.compare import compare_main
 
         return compare_main(argv[1:])
+    if argv[:1] == ["sound-calibrate"]:
+        from .sinks import sound
+
+        return sound.main(argv[1:])
     if argv[:1] == ["calibrate"]:
         from .calibration.calibrate import calibrate_main
 

@@ -71,7 +71,7 @@ cylinders:
     centre: [0.0, 0.0, -0.4]
     axis: [0.0, 1.0, 0.0]
     radius: 0.4
-    length: 1.4
+    length: 1.3                  # ends 0.1 m clear of the side plates (no pinch)
     follow_belt: belt_633
 
 feeders:

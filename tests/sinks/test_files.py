@@ -126,3 +126,19 @@ def test_steady_after_excludes_the_start(tmp_path):
     assert steady["impacts"] == 0 and steady["total_impact_energy_J"] == 0.0
     assert steady["summary_span_s"] == pytest.approx([0.05, 0.1], rel=1e-3)
     assert len(list(csv.DictReader(open(later / "microphones.csv")))) == 2
+
+
+def test_sound_calibration_predicts_from_impact_power(tmp_path):
+    """Calibrated on one run, the model predicts another: the same stream at twice the speed
+    delivers 4x the impact energy to the same place, so +10 log10(4) dB."""
+    slow, fast = _plate_run(tmp_path, "slow", 2.0), _plate_run(tmp_path, "fast", 4.0)
+    out = tmp_path / "sound.md"
+    args = ["sound-calibrate", f"{slow}=90", f"{fast}=97", "--out", str(out)]
+    assert cli.main(args) == 0
+    from dem_twin.sinks.sound import calibrate
+
+    eta, rows = calibrate(slow, 90.0, {fast: 97.0})
+    assert rows[1]["predicted_dB"] == pytest.approx(90.0 + 10 * np.log10(4.0), abs=0.02)
+    level = json.loads((slow / "summary.json").read_text())["sound_levels_dB"]["mic1"]
+    assert eta == pytest.approx(1e-4 * 10 ** ((90.0 - level) / 10))
+    assert "| fast | mic1 | prediction | 96.0 | 97.0 | -1.0 |" in out.read_text()

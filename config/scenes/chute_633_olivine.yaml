@@ -1,0 +1,27 @@
+# The 633 head chute handling olivine sand instead of lime (seed 8.4.4: olivine 0.125-0.5 mm
+# measured ~82 dB at a head chute). Used to test the virtual microphone calibrated on lime
+# (docs/validation/microphones.md). Guesses: the same 500 t/h (the seed gives no rate for
+# its sound recordings), olivine's density 3300 kg/m3, e 0.1, friction 0.6. Sand grains
+# cannot be simulated one by one at 500 t/h: 40 +- 5 mm parcels carry the mass flow (impact
+# power per tonne does not depend on the parcel size to first order; see the report).
+extends: chute_633.yaml
+name: chute_633_olivine
+materials:
+  olivine:
+    density: 3300.0
+    youngs_modulus: 5.0e7
+    poisson_ratio: 0.25
+    restitution: 0.1
+    friction: 0.6
+    rolling_friction: 0.2
+interactions:
+  - {materials: [olivine, liner], friction: 0.5}
+  - {materials: [olivine, rubber], friction: 0.7}
+feeders:
+  - name: olivine_feed
+    material: olivine
+    mass_flow: 500.0
+    region: {lower: [-2.5, -0.45, 0.04], upper: [-0.9, 0.45, 0.26]}
+    on_belt: belt_633
+    size: {distribution: normal, mean: 0.04, std: 0.005, min: 0.03, max: 0.05}
+    seed: 1

@@ -121,11 +121,15 @@ def build_neighbour_lists(
                             jid = id_new[j]
                             for t in range(old_n):
                                 state = touching_old[p, t]
-                                if state != 0 and id_old[neighbour_old[p, t]] == jid:
-                                    touching[i, n] = state
-                                    spring_t[i, n] = spring_t_old[p, t]
-                                    if carry_r:
-                                        spring_r[i, n] = spring_r_old[p, t]
+                                # Only touching entries carry history: look their partner up
+                                # (a dependent, scattered read) and stop at the match.
+                                if state != 0:
+                                    if id_old[neighbour_old[p, t]] == jid:
+                                        touching[i, n] = state
+                                        spring_t[i, n] = spring_t_old[p, t]
+                                        if carry_r:
+                                            spring_r[i, n] = spring_r_old[p, t]
+                                        break
                         n += 1
     count_out[i] = n
     if n > capacity:

@@ -188,11 +188,17 @@ def make_step_kernel(
             slot[c] = best
             if best >= 0 and oriented[c] == 0:
                 if wp.dot(n, contacts.wall_slot_normal[i, best]) < 0.0:
-                    # Centre crossed the wall's mid-surface: push back to the original side.
-                    nx[c] = -n[0]
-                    ny[c] = -n[1]
-                    nz[c] = -n[2]
-                    dist[c] = -dist[c]
+                    if dist[c] < r:
+                        # Centre crossed the wall's mid-surface: push back to the original
+                        # side.
+                        nx[c] = -n[0]
+                        ny[c] = -n[1]
+                        nz[c] = -n[2]
+                        dist[c] = -dist[c]
+                    else:
+                        # More than a radius beyond the remembered side (a liquid bridge's
+                        # reach, not a crossing): the memory does not apply here.
+                        slot[c] = -1
 
         # Pass 3: drop duplicates of closer contacts (shared edges and vertices), and keep
         # only elements in contact or joined by a live bridge.

@@ -176,7 +176,13 @@ class FileSink:
             **{k: v[:count] for k, v in cum.items() if k.startswith("tri_")},
             archard_mm_per_year=wear["archard"],
             finnie_mm_per_year=wear["finnie"],
+            wall=np.array(self.meta.get("triangle_walls", [""] * count), dtype=str),
         )
+        by_wall: dict[str, float] = {}
+        names = self.meta.get("triangle_walls", [""] * count)
+        for name, e in zip(names, cum["tri_impact_energy"][:count], strict=True):
+            by_wall[name] = by_wall.get(name, 0.0) + float(e)
+        summary["impact_energy_by_wall_J"] = by_wall
         total = wear["archard"] + wear["finnie"]
         if count:
             hot = int(np.argmax(total))

@@ -85,6 +85,17 @@ def wall_element(walls: Walls, code: int, x: wp.vec3):
 
 
 @wp.func
+def best_match(slot: vec8i, match: vec8f, keep: vec8i, nc: int, c: int, kept_only: int):
+    """Whether contact c matches its history slot best of all contacts (of the kept ones
+    when ``kept_only``) matching that slot; ties go to the lower index."""
+    for o in range(nc):
+        if o != c and slot[o] == slot[c] and (kept_only == 0 or keep[o] == 1):
+            if match[o] > match[c] or (match[o] == match[c] and o < c):
+                return False
+    return True
+
+
+@wp.func
 def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
     """Velocity [m/s] of wall body w's surface at point p (rigid motion plus belt travel)."""
     v = walls.velocity[w] + wp.cross(walls.angular_velocity[w], p - walls.origin[w])
@@ -173,8 +184,11 @@ def make_step_kernel(
                 else:
                     wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
 
-        # Pass 2: match history slots; keep the side of thin walls.
+        # Pass 2: match history slots; keep the side of thin walls. A slot is one contact's
+        # history: only the contact that continues it best may inherit its side, so a new
+        # contact on another element of the same wall is never taken for a crossing.
         n_slots = contacts.wall_slot_wall.shape[1]
+        match = vec8f()
         for c in range(nc):
             n = wp.vec3(nx[c], ny[c], nz[c])
             best = int(-1)
@@ -186,19 +200,17 @@ def make_step_kernel(
                         best_dot = dd
                         best = h
             slot[c] = best
-            if best >= 0 and oriented[c] == 0:
+            match[c] = best_dot
+        for c in range(nc):
+            n = wp.vec3(nx[c], ny[c], nz[c])
+            best = slot[c]
+            if best >= 0 and oriented[c] == 0 and best_match(slot, match, keep, nc, c, 0):
                 if wp.dot(n, contacts.wall_slot_normal[i, best]) < 0.0:
-                    if dist[c] < r:
-                        # Centre crossed the wall's mid-surface: push back to the original
-                        # side.
-                        nx[c] = -n[0]
-                        ny[c] = -n[1]
-                        nz[c] = -n[2]
-                        dist[c] = -dist[c]
-                    else:
-                        # More than a radius beyond the remembered side (a liquid bridge's
-                        # reach, not a crossing): the memory does not apply here.
-                        slot[c] = -1
+                    # Centre crossed the wall's mid-surface: push back to the original side.
+                    nx[c] = -n[0]
+                    ny[c] = -n[1]
+                    nz[c] = -n[2]
+                    dist[c] = -dist[c]
 
         # Pass 3: drop duplicates of closer contacts (shared edges and vertices), and keep
         # only elements in contact or joined by a live bridge.
@@ -228,11 +240,11 @@ def make_step_kernel(
         claimed = int(0)
         for c in range(nc):
             if keep[c] == 1 and slot[c] >= 0:
-                bit = int(1) << slot[c]
-                if (claimed & bit) != 0:
-                    slot[c] = -1
+                # Of the kept contacts matching a slot, the best continues it; others are new.
+                if best_match(slot, match, keep, nc, c, 1):
+                    claimed = claimed | (int(1) << slot[c])
                 else:
-                    claimed = claimed | bit
+                    slot[c] = -1
         for c in range(nc):
             if keep[c] == 1:
                 n = wp.vec3(nx[c], ny[c], nz[c])

@@ -248,3 +248,31 @@ def test_moving_mesh_lifts_sphere(tmp_path):
     p = twin.particles()
     np.testing.assert_allclose(p["velocity"][0, 2], 0.2, rtol=0.02)
     np.testing.assert_allclose(p["position"][0, 2], r + 0.2 * twin.time, atol=0.2 * r)
+
+
+def test_new_edge_contact_does_not_inherit_another_plates_side(tmp_path):
+    """A sphere resting against a side plate (gravity towards it) sinks onto the free edge of
+    a second plate of the same mesh, 18 mm out from the side plate: the edge's contact normal
+    is 37 deg off the side plate's, reversed. The side memory belongs to the side plate's
+    contact; the edge is a new contact, touched from where the sphere is. (Inheriting it was
+    taken for a crossing: false overlap of 2 radii, the sphere thrown off at 100 m/s; in the
+    633 chute, lumps at 40 m/s.) Reference: geometry, the overlaps the sphere really has."""
+    r = 0.01
+    side = [(-0.2, 0, -0.2), (0.2, 0, -0.2), (0.2, 0, 0.2), (-0.2, 0, 0.2)]  # plane y = 0
+    fin = [(-0.2, 0.018, 0), (0.2, 0.018, 0), (0.2, 0.3, 0), (-0.2, 0.3, 0)]  # z = 0, y > 18 mm
+    v = np.array(side + fin, float) * 1000.0
+    trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]], process=False).export(
+        tmp_path / "walls.stl"
+    )
+    mesh = {"name": "walls", "file": str(tmp_path / "walls.stl"), "units": "mm"}
+    part = {"position": [0.0, 0.00999, 0.02], "velocity": [0, 0, -0.3], "radius": r}
+    s = _scene([{**part, "material": "lime"}], {"meshes": [{**mesh, "material": "steel"}]})
+    twin = make({**s, "gravity": [0.0, -9.81, 0.0]})
+    for _ in range(30):
+        twin.run(0.002)
+        x = twin.particles()["position"][0]
+        # The real overlaps, with the side plate (y = 0) and with the fin's edge:
+        true = max(r - x[1], r - float(np.hypot(x[1] - 0.018, x[2])), 0.0)
+        reported = twin.diagnostics()["max_overlap_ratio"]
+        assert reported < 2.0 * true / r + 0.05, (twin.time, reported, true / r)
+    assert np.linalg.norm(twin.particles()["velocity"][0]) < 0.5  # no energy from nowhere

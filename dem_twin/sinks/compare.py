@@ -1,9 +1,10 @@
 """``dem-twin compare RUN_A RUN_B [...]``: designs side by side from their run folders.
 
 Reads each run's summary.json, grids.npz and wear.npz (written by ``dem-twin run --out``) and
-writes a markdown report with a table (total and peak impact energy, hot spots, wear hot
-spot, microphone levels, outlet mass) and one PNG per run pair of maps (energy and wear on the
-geometry, on a shared colour scale so the designs compare by eye).
+writes a markdown report with tables (total and peak impact energy, hot spots, wear hot
+spot, microphone levels, outlet mass flow; impact energy and shear work per wall) and one
+PNG per run and map (energy and wear on the geometry, on a shared colour scale so the designs
+compare by eye).
 """
 
 import argparse
@@ -40,6 +41,7 @@ def compare(runs: list[Path], out: Path) -> Path:
     data = [_load(r) for r in runs]
     mics = sorted({m for d in data for m in d["summary"].get("sound_levels_dB", {})})
     outlets = sorted({o for d in data for o in d["summary"].get("outlet_kg", {})})
+    walls = list(dict.fromkeys(w for d in data for w in d["summary"].get("walls", {})))
     header = [
         "run",
         "simulated [s]",
@@ -49,7 +51,7 @@ def compare(runs: list[Path], out: Path) -> Path:
         "wear hot spot [mm/year]",
         "wear hot spot centre [m]",
     ]
-    header += [f"{m} [dB]" for m in mics] + [f"{o} [kg]" for o in outlets]
+    header += [f"{m} [dB]" for m in mics] + [f"{o} [t/h]" for o in outlets]
     lines = [
         "# Design comparison",
         "",
@@ -70,9 +72,26 @@ def compare(runs: list[Path], out: Path) -> Path:
             _fmt(s.get("wear_hot_spot_centre_m")),
         ]
         row += [_fmt(s.get("sound_levels_dB", {}).get(m), 4) for m in mics]
-        row += [_fmt(s.get("outlet_kg", {}).get(o)) for o in outlets]
+        row += [_fmt(s.get("outlet_t_per_h", {}).get(o)) for o in outlets]
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
+    if walls:
+        lines += [
+            "Per wall, impact energy / shear work [J]:",
+            "",
+            "| run | " + " | ".join(walls) + " |",
+            "|" + "---|" * (len(walls) + 1),
+        ]
+        for d in data:
+            per = d["summary"].get("walls", {})
+            cells = [
+                f"{_fmt(per[w]['impact_energy_J'])} / {_fmt(per[w]['shear_work_J'])}"
+                if w in per
+                else "-"
+                for w in walls
+            ]
+            lines.append(f"| {d['name']} | " + " | ".join(cells) + " |")
+        lines.append("")
     for key, label in (
         ("energy_density", "impact energy [J/m^2]"),
         ("wear", "wear rate [mm/year]"),

@@ -168,6 +168,7 @@ class FileSink:
         cum = self._cumulative()
         wear = self._run_wear()
         count = len(self.meta["triangles"])
+        walls = np.array(self.meta.get("triangle_walls", [""] * count), dtype=str)
         path = self.out / "wear.npz"
         np.savez_compressed(
             path,
@@ -176,13 +177,15 @@ class FileSink:
             **{k: v[:count] for k, v in cum.items() if k.startswith("tri_")},
             archard_mm_per_year=wear["archard"],
             finnie_mm_per_year=wear["finnie"],
-            wall=np.array(self.meta.get("triangle_walls", [""] * count), dtype=str),
+            wall=walls,
         )
-        by_wall: dict[str, float] = {}
-        names = self.meta.get("triangle_walls", [""] * count)
-        for name, e in zip(names, cum["tri_impact_energy"][:count], strict=True):
-            by_wall[name] = by_wall.get(name, 0.0) + float(e)
-        summary["impact_energy_by_wall_J"] = by_wall
+        summary["walls"] = {
+            str(name): {
+                "impact_energy_J": float(cum["tri_impact_energy"][:count][walls == name].sum()),
+                "shear_work_J": float(cum["tri_shear_work"][:count][walls == name].sum()),
+            }
+            for name in dict.fromkeys(walls)
+        }
         total = wear["archard"] + wear["finnie"]
         if count:
             hot = int(np.argmax(total))

@@ -13,6 +13,8 @@ import json
 import math
 from pathlib import Path
 
+from ..core.acoustics import calibrate_efficiency
+
 
 def _level(run: Path, microphone: str | None) -> tuple[float, float, str]:
     summary = json.loads((run / "summary.json").read_text())
@@ -29,7 +31,8 @@ def calibrate(reference: Path, measured_db: float, others: dict[Path, float | No
     """Efficiency from ``reference`` at ``measured_db``; predictions for ``others`` (with
     their measured levels, or None). Returns (eta, rows of dicts)."""
     level, eta_run, name = _level(reference, mic)
-    eta = eta_run * 10.0 ** ((measured_db - level) / 10.0)
+    # The run's level at unit efficiency is its level less 10 log10(eta_run).
+    eta = calibrate_efficiency(measured_db, level - 10.0 * math.log10(eta_run))
     rows = [
         {
             "run": reference.name,
@@ -67,10 +70,10 @@ def main(argv) -> int:
     parser.add_argument("--microphone", default=None, help="default: each run's first")
     parser.add_argument("--out", type=Path, default=None, help="write a markdown table here")
     args = parser.parse_args(argv)
-    ref, measured = _parse(args.reference)
-    if measured is None:
-        parser.error("the reference needs its measured level: RUN=DB")
     try:
+        ref, measured = _parse(args.reference)
+        if measured is None:
+            parser.error("the reference needs its measured level: RUN=DB")
         eta, rows = calibrate(ref, measured, dict(map(_parse, args.others)), args.microphone)
     except (OSError, ValueError, KeyError) as exc:
         print(f"dem-twin sound-calibrate: {exc}")

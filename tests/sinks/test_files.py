@@ -89,6 +89,10 @@ def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path):
     # Every particle hit the plate once at 2 m/s: 20 * 1/2 m v^2 (reference), in both files.
     np.testing.assert_allclose(grids["impact_energy"].sum(), 20 * 0.5 * mass * 4.0, rtol=1e-3)
     np.testing.assert_allclose(summary["total_impact_energy_J"], grids["impact_energy"].sum())
+    # One wall: its per-wall total is the same energy.
+    np.testing.assert_allclose(
+        summary["walls"]["plate"]["impact_energy_J"], 20 * 0.5 * mass * 4.0, rtol=1e-3
+    )
     wear = np.load(out / "wear.npz")
     np.testing.assert_allclose(
         wear["tri_impact_energy"].sum(), grids["impact_energy"].sum(), rtol=1e-5

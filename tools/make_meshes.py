@@ -25,7 +25,6 @@ from mesh_parts import (
 )
 
 MESHES = Path(__file__).resolve().parent.parent / "meshes"
-G = 9.81
 
 
 def demo_chute() -> trimesh.Trimesh:
@@ -97,10 +96,6 @@ def chute_633() -> trimesh.Trimesh:
     return trimesh.util.concatenate(parts)
 
 
-def _floor_heading() -> float:
-    return slope_deg(FLOOR)
-
-
 def _check_inside(profile, label: str, clearance: float = 0.03) -> None:
     """Refuse an insert profile that would cut through the deflector or front plate."""
     for a, b in (DEFLECTOR, FRONT):
@@ -128,7 +123,7 @@ def insert_633(option: int) -> np.ndarray:
     0.8 m radius to 110 deg, and one flat plate that lands 0.3 m down the floor at a kink
     instead of a bottom curve. Guesses: all of those numbers.
     """
-    floor_deg = _floor_heading()
+    floor_deg = slope_deg(FLOOR)
     floor0, floor_dir = np.asarray(FLOOR[0]), heading(floor_deg)
     if option == 1:
         top = parabola((0.0, 0.0), BELT_633_SPEED, 0.40, 0.70, 0.12)
@@ -248,7 +243,7 @@ def _hopper_half_width(z: float) -> float:
     return min(1.5, 0.5 + max(z - HOPPER_OUTLET_Z, 0.0))
 
 
-def hopper_1401(with_curve: bool = True) -> trimesh.Trimesh:
+def hopper_1401() -> trimesh.Trimesh:
     lo, up, top = HOPPER_OUTLET_Z, HOPPER_TOP_Z, 2.35
     a, b = 0.5, 1.5
     parts = []
@@ -266,18 +261,18 @@ def hopper_1401(with_curve: bool = True) -> trimesh.Trimesh:
             )
         )
     parts.append(plate((-0.5, -0.5, 0.0), (-0.5, 0.5, 0.0), (-0.5, 0.5, lo), (-0.5, -0.5, lo)))
-    if with_curve:
-        end, end_deg, radius = np.array([-0.11, lo]), -25.0, 1.5
-        # Arc from vertical (-90 deg) turning anticlockwise to end_deg, ending at ``end``: a
-        # point at heading h lies at centre - radius * left(h).
-        start = end + radius * (left(end_deg) - left(-90.0))
-        curve = arc(start, -90.0, end_deg, radius)
-        profile = np.vstack([[(start[0], top)], curve])
-        for p, q in zip(profile[:-1], profile[1:], strict=True):
-            hp, hq = _hopper_half_width(p[1]), _hopper_half_width(q[1])
-            parts.append(
-                polygon([(p[0], -hp, p[1]), (p[0], hp, p[1]), (q[0], hq, q[1]), (q[0], -hq, q[1])])
-            )
+    # The curved plate:
+    end, end_deg, radius = np.array([-0.11, lo]), -25.0, 1.5
+    # Arc from vertical (-90 deg) turning anticlockwise to end_deg, ending at ``end``: a
+    # point at heading h lies at centre - radius * left(h).
+    start = end + radius * (left(end_deg) - left(-90.0))
+    curve = arc(start, -90.0, end_deg, radius)
+    profile = np.vstack([[(start[0], top)], curve])
+    for p, q in zip(profile[:-1], profile[1:], strict=True):
+        hp, hq = _hopper_half_width(p[1]), _hopper_half_width(q[1])
+        parts.append(
+            polygon([(p[0], -hp, p[1]), (p[0], hp, p[1]), (q[0], hq, q[1]), (q[0], -hq, q[1])])
+        )
     return trimesh.util.concatenate(parts)
 
 

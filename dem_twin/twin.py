@@ -410,8 +410,24 @@ class Twin:
                 sensors=window,
                 wear=self.wear_rates(window),
                 sound_levels=self.sound_levels(window),
+                ke_profile=self.kinetic_energy_profile(*self._height_bins()),
             )
         return out
+
+    def _height_bins(self) -> tuple[np.ndarray, np.ndarray]:
+        """Against gravity, bins of one grid cell spanning the domain (the impact grid where
+        the domain is unbounded, over 100 m): the axis and edges [m] of the kinetic energy
+        profile that frames carry (the seed's Graph 4)."""
+        g = self.scene.grid
+        up = -np.asarray(self.scene.gravity, float)
+        up = up / np.linalg.norm(up) if np.linalg.norm(up) > 0 else np.array([0.0, 0.0, 1.0])
+        lower, upper = (np.asarray(b, float) for b in self.scene.domain)
+        if np.max(upper - lower) > 100.0:
+            lower, upper = np.asarray(g.lower, float), np.asarray(g.upper, float)
+        corners = np.array(np.meshgrid(*zip(lower, upper, strict=True))).reshape(3, -1).T
+        h = corners @ up
+        count = max(int(np.ceil((h.max() - h.min()) / g.cell_size)), 1)
+        return up, h.min() + g.cell_size * np.arange(count + 1)
 
     def wear_rates(self, window: dict) -> dict[str, np.ndarray]:
         """Wear depth rates [mm/year] per wall triangle (Archard and Finnie) from a

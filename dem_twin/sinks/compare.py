@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .plots import wall_map
+from .plots import ke_profile_plot, wall_map
 
 
 def _load(run: Path) -> dict:
@@ -102,6 +102,10 @@ def compare(runs: list[Path], out: Path) -> Path:
             wall_map(d["triangles"], d[key], label, png, f"{d['name']}: {label}", vmax=vmax)
             lines.append(f"![{d['name']} {key}]({png.name})")
         lines.append("")
+    profiles = {r.name: r / "ke_profile.csv" for r in runs if (r / "ke_profile.csv").exists()}
+    if profiles:
+        ke_profile_plot(profiles, out / "ke_profile.png")
+        lines += ["Mean kinetic energy per particle against height:", "", "![ke](ke_profile.png)"]
     report = out / "comparison.md"
     report.write_text("\n".join(lines) + "\n")
     return report

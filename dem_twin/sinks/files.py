@@ -41,6 +41,7 @@ class FileSink:
                 "impact_energy": float(frame["sensors"]["window"]["impact_energy"].sum())
                 if "sensors" in frame
                 else 0.0,
+                "ke_profile": frame.get("ke_profile"),
             }
         )
         self.last = frame
@@ -85,6 +86,7 @@ class FileSink:
             self._grids(summary)
             self._wear(summary)
             self._microphones(summary)
+            self._ke_profile(summary)
             self._maps(summary)
         path = self.out / "summary.json"
         summary["files"]["summary"] = path.name
@@ -217,6 +219,22 @@ class FileSink:
             n: (float(mean[k]) if np.isfinite(mean[k]) else None) for k, n in enumerate(names)
         }
         summary["files"]["microphones"] = path.name
+
+    def _ke_profile(self, summary) -> None:
+        """Mean kinetic energy per particle against height over the summary's span (the
+        seed's Graph 4): total energy and particle count per height bin, summed over the
+        span's frames, then divided."""
+        start = self._span()[0]
+        profiles = [r["ke_profile"] for r in self.rows if r["time"] > start and r["ke_profile"]]
+        total = np.sum([p["total"] for p in profiles], axis=0)
+        count = np.sum([p["count"] for p in profiles], axis=0)
+        path = self.out / "ke_profile.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["height_m", "mean_kinetic_energy_J", "mean_particles"])
+            for h, e, n in zip(profiles[0]["centres"], total, count, strict=True):
+                w.writerow([h, e / n if n else "", n / len(profiles)])
+        summary["files"]["ke_profile"] = path.name
 
     def _maps(self, summary) -> None:
         if not len(self.meta["triangles"]):

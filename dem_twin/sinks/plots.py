@@ -34,3 +34,18 @@ def wall_map(triangles, values, label: str, path: Path, title: str, vmax=None) -
     fig.suptitle(title)
     fig.savefig(path)
     plt.close(fig)
+
+
+def ke_profile_plot(profiles: dict, path: Path) -> None:
+    """Mean kinetic energy per particle against height, one line per run (``profiles``: run
+    name to its ke_profile.csv), like the seed's Graph 4 along the flow."""
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
+    for name, csv_path in profiles.items():
+        data = np.genfromtxt(csv_path, delimiter=",", names=True)
+        ax.plot(data["mean_kinetic_energy_J"], data["height_m"], marker=".", label=name)
+    ax.set_xlabel("mean kinetic energy per particle [J]")
+    ax.set_ylabel("height [m]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.savefig(path)
+    plt.close(fig)

@@ -9,6 +9,7 @@ import pytest
 import trimesh
 import yaml
 
+import dem_twin
 from dem_twin import cli
 
 
@@ -79,6 +80,7 @@ def test_run_writes_grids_wear_levels_flows_maps_summary(tmp_path):
         "wear.npz",
         "flows.csv",
         "microphones.csv",
+        "ke_profile.csv",
         "energy_map.png",
         "wear_map.png",
         "summary.json",
@@ -117,6 +119,7 @@ def test_compare_two_runs(tmp_path):
         assert f"| {run.name} |" in text and f"{s['total_impact_energy_J']:.3g}" in text
         for key in ("energy_density", "wear"):
             assert (report / f"{run.name}_{key}.png").stat().st_size > 0
+    assert (report / "ke_profile.png").stat().st_size > 0
     np.testing.assert_allclose(totals["fast"] / totals["slow"], 4.0, rtol=1e-3)  # v_n^2
 
 
@@ -146,3 +149,17 @@ def test_sound_calibration_predicts_from_impact_power(tmp_path):
     level = json.loads((slow / "summary.json").read_text())["sound_levels_dB"]["mic1"]
     assert eta == pytest.approx(1e-4 * 10 ** ((90.0 - level) / 10))
     assert "| fast | mic1 | prediction | 96.0 | 97.0 | -1.0 |" in out.read_text()
+
+
+def test_frame_kinetic_energy_profile_by_height(tmp_path):
+    """Before impact the 20 spheres at z = 0.05 m move at (1, 0, -2) m/s: the frame's profile
+    holds 20 x 1/2 m v^2 in the bin at that height and nothing elsewhere."""
+    _plate_run(tmp_path)
+    twin = dem_twin.Twin(tmp_path / "scene.yaml")
+    prof = twin.frame()["ke_profile"]
+    mass = 4 / 3 * np.pi * 0.01**3 * 2600
+    k = int(np.argmax(prof["total"]))
+    np.testing.assert_allclose(prof["total"][k], 20 * 0.5 * mass * 5.0, rtol=1e-5)
+    assert prof["count"][k] == 20 and prof["count"].sum() == 20
+    lo, hi = prof["centres"][k] - 0.025, prof["centres"][k] + 0.025  # bins of a 0.05 m cell
+    assert lo - 1e-9 <= 0.05 <= hi + 1e-9

@@ -55,11 +55,17 @@ def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
 
 
 def dense_bed(
-    count: int, device: str, rolling: str = "constant_torque", seed: int = 0, skin: float = 0.4
+    count: int,
+    device: str,
+    rolling: str = "constant_torque",
+    seed: int = 0,
+    skin: float = 0.4,
+    **options,
 ):
     """A solver holding ``count`` spheres in a dense bed (FCC sites, radii 0.96-1.0 of the
     largest, sites 1.97 largest radii apart: about a third of the neighbour pairs start in
-    contact) in a box of triangle meshes; the Verlet skin is ``skin`` largest radii."""
+    contact) in a box of triangle meshes; the Verlet skin is ``skin`` largest radii.
+    ``options`` override SolverOptions fields."""
     rng = np.random.default_rng(seed)
     pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
     lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
@@ -86,15 +92,16 @@ def dense_bed(
         2.0,
         0.05,
     )
-    options = SolverOptions(
-        dt=report.recommended,
-        skin=skin * RADIUS,
-        max_radius=radius.max(),
-        neighbour_capacity=16,
-        wall_candidate_capacity=8,
-        domain_lower=(-1.0, -1.0, -1.0),
-        domain_upper=(upper[0] + 1.0, upper[1] + 1.0, upper[2] + 1.0),
-    )
+    settings = {
+        "dt": report.recommended,
+        "skin": skin * RADIUS,
+        "max_radius": radius.max(),
+        "neighbour_capacity": 16,
+        "wall_candidate_capacity": 8,
+        "domain_lower": (-1.0, -1.0, -1.0),
+        "domain_upper": (upper[0] + 1.0, upper[1] + 1.0, upper[2] + 1.0),
+    }
+    options = SolverOptions(**{**settings, **options})
     solver = Solver(model, count, options)
     solver.add_particles(
         pos, np.zeros((count, 3)), np.zeros((count, 3)), radius, np.zeros(count, dtype=np.int32)
@@ -157,10 +164,12 @@ def run(
     graph: bool,
     profile: bool = False,
     skin: float = 0.4,
+    layout: str = "auto",
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
-    solver = dense_bed(count, device, rolling, skin=skin)
+    entry_major = {"auto": None, "entry": True, "particle": False}[layout]
+    solver = dense_bed(count, device, rolling, skin=skin, entry_major=entry_major)
     dev = solver.device
     batch = 50
     solver.step(batch, use_graph=graph)  # compile and capture
@@ -192,6 +201,7 @@ def run(
         "cuda_graph": bool(graph and dev.is_cuda),
         "rolling_model": rolling,
         "skin_radii": skin,
+        "entry_major": solver.contacts.neighbour.is_contiguous,
         "ms_per_step": 1e3 * total / timed,
         "ms_per_step_by_phase": {
             "step_kernel": 1e3 * (t3 - t2) / timed,
@@ -218,6 +228,12 @@ def main(argv=None) -> None:
     parser.add_argument("--no-graph", action="store_true", help="launch every step (CUDA)")
     parser.add_argument("--skin", type=float, default=0.4, help="Verlet skin [largest radii]")
     parser.add_argument(
+        "--layout",
+        default="auto",
+        choices=["auto", "entry", "particle"],
+        help="per-contact storage: entry-major, particle-major, or by device (auto)",
+    )
+    parser.add_argument(
         "--profile",
         action="store_true",
         help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
@@ -233,6 +249,7 @@ def main(argv=None) -> None:
             not args.no_graph,
             args.profile,
             args.skin,
+            args.layout,
         )
         print(json.dumps(result), flush=True)
 

@@ -95,10 +95,10 @@ def build_neighbour_lists(
     xi = x[i]
     ri = radius[i]
     ci = cells[i]
-    capacity = neighbour.shape[1]
-    carry_r = spring_r.shape[0] == neighbour.shape[0]
+    capacity = neighbour.shape[0]
+    carry_r = spring_r.shape[0] == capacity and spring_r.shape[1] == neighbour.shape[1]
     p = row_of[i]
-    old_n = wp.min(count_old[p], neighbour_old.shape[1])
+    old_n = wp.min(count_old[p], neighbour_old.shape[0])
     n = int(0)
     for dz in range(-1, 2):
         for dy in range(-1, 2):
@@ -113,22 +113,22 @@ def build_neighbour_lists(
                     cutoff = ri + radius[j] + skin
                     if wp.length_sq(x[j] - xi) < cutoff * cutoff:
                         if n < capacity:
-                            neighbour[i, n] = j
-                            touching[i, n] = 0
-                            spring_t[i, n] = wp.vec3(0.0)
+                            neighbour[n, i] = j
+                            touching[n, i] = 0
+                            spring_t[n, i] = wp.vec3(0.0)
                             if carry_r:
-                                spring_r[i, n] = wp.vec3(0.0)
+                                spring_r[n, i] = wp.vec3(0.0)
                             jid = id_new[j]
                             for t in range(old_n):
-                                state = touching_old[p, t]
+                                state = touching_old[t, p]
                                 # Only touching entries carry history: look their partner up
                                 # (a dependent, scattered read) and stop at the match.
                                 if state != 0:
-                                    if id_old[neighbour_old[p, t]] == jid:
-                                        touching[i, n] = state
-                                        spring_t[i, n] = spring_t_old[p, t]
+                                    if id_old[neighbour_old[t, p]] == jid:
+                                        touching[n, i] = state
+                                        spring_t[n, i] = spring_t_old[t, p]
                                         if carry_r:
-                                            spring_r[i, n] = spring_r_old[p, t]
+                                            spring_r[n, i] = spring_r_old[t, p]
                                         break
                         n += 1
     count_out[i] = n
@@ -153,7 +153,7 @@ def build_wall_candidates(
         return
     xi = x[i]
     reach = radius[i] + skin
-    capacity = candidate.shape[1]
+    capacity = candidate.shape[0]
     n = int(0)
     if walls.triangle_count > 0:
         ext = wp.vec3(reach)
@@ -166,12 +166,12 @@ def build_wall_candidates(
             p, feature = closest_point_triangle(xi, a, b, c)
             if wp.length(xi - p) < reach:
                 if n < capacity:
-                    candidate[i, n] = t
+                    candidate[n, i] = t
                 n += 1
     for k in range(walls.plane_count):
         if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < reach:
             if n < capacity:
-                candidate[i, n] = walls.triangle_count + k
+                candidate[n, i] = walls.triangle_count + k
             n += 1
     for k in range(walls.cylinder_count):
         rel = xi - walls.cyl_centre[k]
@@ -188,7 +188,7 @@ def build_wall_candidates(
             )
         if near:
             if n < capacity:
-                candidate[i, n] = walls.triangle_count + walls.plane_count + k
+                candidate[n, i] = walls.triangle_count + walls.plane_count + k
             n += 1
     candidate_count[i] = n
     if n > capacity:
@@ -218,19 +218,19 @@ def gather_int(src: wp.array(dtype=int), order: wp.array(dtype=int), dst: wp.arr
 
 
 @wp.kernel(enable_backward=False)
-def gather_rows_int(
+def gather_columns_int(
     src: wp.array2d(dtype=int), order: wp.array(dtype=int), dst: wp.array2d(dtype=int)
 ):
-    i, k = wp.tid()
-    dst[i, k] = src[order[i], k]
+    k, i = wp.tid()
+    dst[k, i] = src[k, order[i]]
 
 
 @wp.kernel(enable_backward=False)
-def gather_rows_vec3(
+def gather_columns_vec3(
     src: wp.array2d(dtype=wp.vec3), order: wp.array(dtype=int), dst: wp.array2d(dtype=wp.vec3)
 ):
-    i, k = wp.tid()
-    dst[i, k] = src[order[i], k]
+    k, i = wp.tid()
+    dst[k, i] = src[k, order[i]]
 
 
 @wp.kernel(enable_backward=False)

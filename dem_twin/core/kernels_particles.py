@@ -48,8 +48,8 @@ def scatter_particles(
     bridges[i] = 0
     neighbour_count[i] = 0
     wall_candidate_count[i] = 0
-    for h in range(wall_slot_wall.shape[1]):
-        wall_slot_wall[i, h] = -1
+    for h in range(wall_slot_wall.shape[0]):
+        wall_slot_wall[h, i] = -1
 
 
 @wp.kernel(enable_backward=False)

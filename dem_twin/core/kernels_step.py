@@ -157,9 +157,9 @@ def make_step_kernel(
         reach = r
         if wp.static(wet):
             reach = r + params.bridge_reach
-        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[1])
+        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
         for q in range(n_cand):
-            p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[i, q], x)
+            p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[q, i], x)
             if d < reach:
                 if nc < MAX_WALL_CONTACTS:
                     dist[nc] = d
@@ -171,10 +171,10 @@ def make_step_kernel(
                     nz[nc] = n[2]
                     body[nc] = wb
                     oriented[nc] = ori
-                    element[nc] = contacts.wall_candidate[i, q]
+                    element[nc] = contacts.wall_candidate[q, i]
                     if feature == FEATURE_FACE and ori == 0:
                         # Face of an open shell: use its normal, side decided in pass 2.
-                        fn = walls.tri_normal[contacts.wall_candidate[i, q]]
+                        fn = walls.tri_normal[contacts.wall_candidate[q, i]]
                         if wp.dot(fn, n) < 0.0:
                             fn = -fn
                         nx[nc] = fn[0]
@@ -187,15 +187,15 @@ def make_step_kernel(
         # Pass 2: match history slots; keep the side of thin walls. A slot is one contact's
         # history: only the contact that continues it best may inherit its side, so a new
         # contact on another element of the same wall is never taken for a crossing.
-        n_slots = contacts.wall_slot_wall.shape[1]
+        n_slots = contacts.wall_slot_wall.shape[0]
         match = vec8f()
         for c in range(nc):
             n = wp.vec3(nx[c], ny[c], nz[c])
             best = int(-1)
             best_dot = float(_SIDE_MATCH)
             for h in range(n_slots):
-                if contacts.wall_slot_wall[i, h] == body[c]:
-                    dd = wp.abs(wp.dot(n, contacts.wall_slot_normal[i, h]))
+                if contacts.wall_slot_wall[h, i] == body[c]:
+                    dd = wp.abs(wp.dot(n, contacts.wall_slot_normal[h, i]))
                     if dd > best_dot:
                         best_dot = dd
                         best = h
@@ -205,7 +205,7 @@ def make_step_kernel(
             n = wp.vec3(nx[c], ny[c], nz[c])
             best = slot[c]
             if best >= 0 and oriented[c] == 0 and best_match(slot, match, keep, nc, c, 0):
-                if wp.dot(n, contacts.wall_slot_normal[i, best]) < 0.0:
+                if wp.dot(n, contacts.wall_slot_normal[best, i]) < 0.0:
                     # Centre crossed the wall's mid-surface: push back to the original side.
                     nx[c] = -n[0]
                     ny[c] = -n[1]
@@ -228,7 +228,7 @@ def make_step_kernel(
                 held = int(0)
                 if wp.static(wet):
                     if slot[c] >= 0:
-                        held = contacts.wall_slot_bridge[i, slot[c]]
+                        held = contacts.wall_slot_bridge[slot[c], i]
                 if held == 0:
                     keep[c] = 0
 
@@ -257,9 +257,9 @@ def make_step_kernel(
                 bridged = int(0)
                 fresh = h < 0  # no history: this contact starts now (an impact)
                 if h >= 0:
-                    st = contacts.wall_slot_spring_t[i, h]
-                    sr = contacts.wall_slot_spring_r[i, h]
-                    bridged = contacts.wall_slot_bridge[i, h]
+                    st = contacts.wall_slot_spring_t[h, i]
+                    sr = contacts.wall_slot_spring_r[h, i]
+                    bridged = contacts.wall_slot_bridge[h, i]
                 else:
                     for hh in range(n_slots):
                         if h < 0 and (claimed & (int(1) << hh)) == 0:
@@ -324,17 +324,17 @@ def make_step_kernel(
                     st = wp.vec3(0.0)
                     sr = wp.vec3(0.0)
                 if h >= 0:
-                    contacts.wall_slot_wall[i, h] = wb
-                    contacts.wall_slot_normal[i, h] = n
-                    contacts.wall_slot_spring_t[i, h] = st
-                    contacts.wall_slot_spring_r[i, h] = sr
-                    contacts.wall_slot_bridge[i, h] = bridged
+                    contacts.wall_slot_wall[h, i] = wb
+                    contacts.wall_slot_normal[h, i] = n
+                    contacts.wall_slot_spring_t[h, i] = st
+                    contacts.wall_slot_spring_r[h, i] = sr
+                    contacts.wall_slot_bridge[h, i] = bridged
         for h in range(n_slots):
-            if (claimed & (int(1) << h)) == 0 and contacts.wall_slot_wall[i, h] >= 0:
-                contacts.wall_slot_wall[i, h] = -1
-                contacts.wall_slot_spring_t[i, h] = wp.vec3(0.0)
-                contacts.wall_slot_spring_r[i, h] = wp.vec3(0.0)
-                contacts.wall_slot_bridge[i, h] = 0
+            if (claimed & (int(1) << h)) == 0 and contacts.wall_slot_wall[h, i] >= 0:
+                contacts.wall_slot_wall[h, i] = -1
+                contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
+                contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
+                contacts.wall_slot_bridge[h, i] = 0
         return force, torque, max_ratio, bridges
 
     @wp.kernel(enable_backward=False, module="unique")
@@ -382,10 +382,10 @@ def make_step_kernel(
         if wp.static(wet):
             share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
 
-        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[1])
+        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
         for s in range(count):
-            j = contacts.neighbour[i, s]
-            live = contacts.touching[i, s]
+            j = contacts.neighbour[s, i]
+            live = contacts.touching[s, i]
             overlap = float(-1.0e30)
             xj = wp.vec3(0.0)
             if particles.flags[j] == PARTICLE_ACTIVE:
@@ -429,9 +429,9 @@ def make_step_kernel(
                 i_roll = ia * ib / (ia + ib)
                 k = mat * pairs.material_count + particles.material[j]
                 if (live & TOUCH_CONTACT) != 0:
-                    st = contacts.spring_t[i, s]
+                    st = contacts.spring_t[s, i]
                     if wp.static(rolling_c):
-                        sr = contacts.spring_r[i, s]
+                        sr = contacts.spring_r[s, i]
                 f, tq, st, sr, f_normal = contact(
                     n,
                     overlap,
@@ -471,15 +471,15 @@ def make_step_kernel(
             else:
                 state = 0
             if (state & TOUCH_CONTACT) != 0:
-                contacts.spring_t[i, s] = st
+                contacts.spring_t[s, i] = st
                 if wp.static(rolling_c):
-                    contacts.spring_r[i, s] = sr
+                    contacts.spring_r[s, i] = sr
             elif (live & TOUCH_CONTACT) != 0:
-                contacts.spring_t[i, s] = wp.vec3(0.0)
+                contacts.spring_t[s, i] = wp.vec3(0.0)
                 if wp.static(rolling_c):
-                    contacts.spring_r[i, s] = wp.vec3(0.0)
+                    contacts.spring_r[s, i] = wp.vec3(0.0)
             if state != live:
-                contacts.touching[i, s] = state
+                contacts.touching[s, i] = state
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(

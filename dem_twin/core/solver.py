@@ -69,6 +69,9 @@ class SolverOptions:
     """Impact-energy grid; None records nothing."""
     bridge_reach: float = 0.0
     """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
+    entry_major: bool | None = None
+    """Store per-contact arrays entry-major (True) or particle-major (False); None picks
+    entry-major on CUDA and particle-major on the CPU (see ``Solver._entries``)."""
 
 
 class Solver:
@@ -123,6 +126,22 @@ class Solver:
     def _zeros(self, shape, dtype):
         return wp.zeros(shape, dtype=dtype, device=self.device)
 
+    def _entries(self, m: int, dtype, fill=0):
+        """A per-entry array (m entries per particle), indexed [entry, particle] in kernels.
+
+        Entry-major storage suits CUDA: the threads of a warp reading one entry of
+        neighbouring particles touch neighbouring words (coalesced loads). Particle-major
+        storage, seen through a transposed view, suits the CPU, where one thread walks one
+        particle's entries and they share cache lines. Results are the same either way.
+        """
+        n = self.capacity
+        entry_major = self.options.entry_major
+        if entry_major is None:
+            entry_major = self.device.is_cuda
+        if entry_major:
+            return wp.full((m, n), fill, dtype=dtype, device=self.device)
+        return wp.full((n, m), fill, dtype=dtype, device=self.device).transpose()
+
     def _allocate_particles(self) -> None:
         n = self.capacity
         self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
@@ -144,18 +163,18 @@ class Solver:
         n, h = self.capacity, self.options.wall_slots
         rolling_c = self.model.rolling_model == 2
         c = Contacts()
-        c.neighbour = self._zeros((n, m), int)
+        c.neighbour = self._entries(m, int)
         c.neighbour_count = self._zeros(n, int)
-        c.touching = self._zeros((n, m), int)
-        c.spring_t = self._zeros((n, m), wp.vec3)
-        c.spring_r = self._zeros((n, m) if rolling_c else (1, 1), wp.vec3)
-        c.wall_candidate = self._zeros((n, q), int)
+        c.touching = self._entries(m, int)
+        c.spring_t = self._entries(m, wp.vec3)
+        c.spring_r = self._entries(m, wp.vec3) if rolling_c else self._zeros((1, 1), wp.vec3)
+        c.wall_candidate = self._entries(q, int)
         c.wall_candidate_count = self._zeros(n, int)
-        c.wall_slot_wall = wp.full((n, h), -1, dtype=int, device=self.device)
-        c.wall_slot_normal = self._zeros((n, h), wp.vec3)
-        c.wall_slot_spring_t = self._zeros((n, h), wp.vec3)
-        c.wall_slot_spring_r = self._zeros((n, h), wp.vec3)
-        c.wall_slot_bridge = self._zeros((n, h), int)
+        c.wall_slot_wall = self._entries(h, int, fill=-1)
+        c.wall_slot_normal = self._entries(h, wp.vec3)
+        c.wall_slot_spring_t = self._entries(h, wp.vec3)
+        c.wall_slot_spring_r = self._entries(h, wp.vec3)
+        c.wall_slot_bridge = self._entries(h, int)
         c.position_at_build = self._zeros(n, wp.vec3)
         c.flags = self._zeros(FLAG_COUNT, int)
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
@@ -163,11 +182,11 @@ class Solver:
         self.contacts = c
         # History as it was before a rebuild (the rebuild reads it to carry springs over).
         self._prev = {
-            "neighbour": self._zeros((n, m), int),
+            "neighbour": self._entries(m, int),
             "count": self._zeros(n, int),
-            "touching": self._zeros((n, m), int),
-            "spring_t": self._zeros((n, m), wp.vec3),
-            "spring_r": self._zeros(c.spring_r.shape, wp.vec3),
+            "touching": self._entries(m, int),
+            "spring_t": self._entries(m, wp.vec3),
+            "spring_r": self._entries(m, wp.vec3) if rolling_c else self._zeros((1, 1), wp.vec3),
         }
         self._row_identity = wp.array(np.arange(n, dtype=np.int32), dtype=int, device=self.device)
         self._row_of = self._row_identity
@@ -410,14 +429,14 @@ class Solver:
         wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
         c = self.contacts
         for name, kernel in (
-            ("wall_slot_wall", kn.gather_rows_int),
-            ("wall_slot_normal", kn.gather_rows_vec3),
-            ("wall_slot_spring_t", kn.gather_rows_vec3),
-            ("wall_slot_spring_r", kn.gather_rows_vec3),
-            ("wall_slot_bridge", kn.gather_rows_int),
+            ("wall_slot_wall", kn.gather_columns_int),
+            ("wall_slot_normal", kn.gather_columns_vec3),
+            ("wall_slot_spring_t", kn.gather_columns_vec3),
+            ("wall_slot_spring_r", kn.gather_columns_vec3),
+            ("wall_slot_bridge", kn.gather_columns_int),
         ):
             src = getattr(c, name)
-            dst = wp.empty_like(src)
+            dst = self._entries(src.shape[0], src.dtype)
             wp.launch(kernel, dim=src.shape, inputs=[src, order, dst], device=d)
             setattr(c, name, dst)
         # The rebuild that follows maps the old rows' history onto the new rows.
@@ -593,9 +612,9 @@ class Solver:
         f = self.flags()
         if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
             self.overflow_events += 1
-            m = max(self.contacts.neighbour.shape[1], int(1.25 * f["neighbour_overflow"]) + 1)
+            m = max(self.contacts.neighbour.shape[0], int(1.25 * f["neighbour_overflow"]) + 1)
             q = max(
-                self.contacts.wall_candidate.shape[1],
+                self.contacts.wall_candidate.shape[0],
                 int(1.25 * f["wall_candidate_overflow"]) + 1,
             )
             self._grow_contacts(m, q)
@@ -637,7 +656,7 @@ class Solver:
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
         c.wall_slot_bridge = old.wall_slot_bridge
-        # Old rows become a prefix of the wider history the rebuild reads.
+        # Old entries become a prefix of the wider history the rebuild reads.
         for key, src in (
             ("neighbour", old.neighbour),
             ("touching", old.touching),

@@ -1,7 +1,9 @@
 """Device-side data of the solver, grouped as Warp structs so kernels take few arguments.
 
 Shapes: N = particle capacity, M = neighbour capacity per particle, Q = wall-candidate
-capacity per particle, H = wall-contact slots per particle.
+capacity per particle, H = wall-contact slots per particle. Per-entry arrays are entry-major,
+[M, N] rather than [N, M]: the threads of a warp read one entry of neighbouring particles,
+which coalesces on a GPU.
 """
 
 import warp as wp
@@ -123,26 +125,26 @@ class Contacts:
     """Neighbour lists with per-entry contact history, wall candidates and wall history."""
 
     neighbour: wp.array2d(dtype=int)
-    """Neighbour particle index, shape [N, M]."""
+    """Neighbour particle index, shape [M, N]."""
     neighbour_count: wp.array(dtype=int)
     """Neighbours found at the last build (may exceed M: then FLAG_NEIGHBOUR_OVERFLOW)."""
     touching: wp.array2d(dtype=int)
-    """TOUCH_CONTACT | TOUCH_BRIDGE bits of the entry at the last step, shape [N, M]."""
+    """TOUCH_CONTACT | TOUCH_BRIDGE bits of the entry at the last step, shape [M, N]."""
     spring_t: wp.array2d(dtype=wp.vec3)
-    """Tangential spring displacement [m], shape [N, M]."""
+    """Tangential spring displacement [m], shape [M, N]."""
     spring_r: wp.array2d(dtype=wp.vec3)
     """Rolling spring torque [N m] (type C only, else shape [1, 1])."""
     wall_candidate: wp.array2d(dtype=int)
     """Wall element codes near each particle: triangle t, then T + plane, T + P + cylinder."""
     wall_candidate_count: wp.array(dtype=int)
     wall_slot_wall: wp.array2d(dtype=int)
-    """Wall body of each wall-contact history slot, -1 when free, shape [N, H]."""
+    """Wall body of each wall-contact history slot, -1 when free, shape [H, N]."""
     wall_slot_normal: wp.array2d(dtype=wp.vec3)
-    """Contact normal at the last step (keeps the side of thin walls), shape [N, H]."""
+    """Contact normal at the last step (keeps the side of thin walls), shape [H, N]."""
     wall_slot_spring_t: wp.array2d(dtype=wp.vec3)
     wall_slot_spring_r: wp.array2d(dtype=wp.vec3)
     wall_slot_bridge: wp.array2d(dtype=int)
-    """1 when a liquid bridge joins the particle to the slot's wall, shape [N, H]."""
+    """1 when a liquid bridge joins the particle to the slot's wall, shape [H, N]."""
     position_at_build: wp.array(dtype=wp.vec3)
     """Positions [m] at the last neighbour build (for the displacement trigger)."""
     flags: wp.array(dtype=int)

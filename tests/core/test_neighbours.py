@@ -1,8 +1,11 @@
-"""Neighbour lists equal brute force, before and after spatial sorting; CPU determinism."""
+"""Neighbour lists equal brute force, before and after spatial sorting; CPU determinism;
+contact storage layout does not change results."""
 
 import numpy as np
 
-from .helpers import ROCK, make
+from dem_twin.bench import dense_bed
+
+from .helpers import DEVICE, ROCK, make
 
 
 def _random_cloud(count, seed):
@@ -24,7 +27,7 @@ def _lists_by_id(twin):
     s = twin.solver
     ids = s.ids.numpy()
     flags = s.particles.flags.numpy()
-    nbr, count = s.contacts.neighbour.numpy(), s.contacts.neighbour_count.numpy()
+    nbr, count = s.contacts.neighbour.numpy().T, s.contacts.neighbour_count.numpy()
     pairs = set()
     for i in np.flatnonzero(flags == 1):
         assert count[i] <= nbr.shape[1]
@@ -83,3 +86,21 @@ def test_same_scene_twice_is_bit_identical():
         p = twin.particles()
         out.append(np.concatenate([p["position"], p["velocity"], p["angular_velocity"]]))
     assert np.array_equal(out[0], out[1])
+
+
+def test_storage_layout_does_not_change_results():
+    """Entry-major contact storage (the CUDA default) and particle-major (the CPU default) give
+    bit-identical runs: a dense bed in a mesh box whose lists overflow and grow, sorted at
+    every rebuild."""
+    runs = []
+    for entry_major in (True, False):
+        solver = dense_bed(
+            800, DEVICE, neighbour_capacity=4, sort_interval=1, entry_major=entry_major
+        )
+        solver.step(300)
+        assert solver.contacts.neighbour.is_contiguous == entry_major
+        assert solver.overflow_events > 0 and solver.rebuild_count > 2
+        order = np.argsort(solver.ids.numpy())
+        runs.append(np.concatenate([a[0].numpy()[order] for a in (solver.x, solver.v, solver.w)]))
+    assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
+    assert np.array_equal(runs[0], runs[1])

@@ -26,7 +26,7 @@ def test_neighbour_overflow_grows_and_matches_a_roomy_run():
         twin.step(600)
     assert small.solver.overflow_events > 0
     assert roomy.solver.overflow_events == 0
-    assert small.solver.contacts.neighbour.shape[1] > 4
+    assert small.solver.contacts.neighbour.shape[0] > 4
     a, b = small.particles(), roomy.particles()
     np.testing.assert_array_equal(
         a["position"][np.argsort(a["id"])], b["position"][np.argsort(b["id"])]
@@ -37,7 +37,7 @@ def test_non_finite_state_caught_with_id_and_contained():
     twin = make(_pile(24))
     twin.step(300)
     p = twin.particles()
-    touching = twin.solver.contacts.touching.numpy().sum(axis=1)
+    touching = twin.solver.contacts.touching.numpy().sum(axis=0)
     slot = int(np.flatnonzero(touching >= 2)[0])  # a particle with contacts
     bad_id = int(twin.solver.ids.numpy()[slot])
     v = twin.solver.v[0].numpy()

@@ -2,8 +2,9 @@
 
 The version comes from package.xml and the runtime pins from requirements.txt, so each is
 written once. data_files follow the ament_python layout: the package marker in the ament
-index, package.xml, config/ and meshes/ under share/dem_twin (pip puts them under the venv
-prefix, where ament_index_python finds them with AMENT_PREFIX_PATH=$VIRTUAL_ENV).
+index; package.xml, config/, meshes/ and the demo's input bag under share/dem_twin (pip puts
+them under the venv prefix, where ament_index_python finds them with
+AMENT_PREFIX_PATH=$VIRTUAL_ENV).
 """
 
 import xml.etree.ElementTree as ET
@@ -50,6 +51,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/bags", ["bags/demo_inputs.mcap"]),
         *share_files("config", "meshes"),
     ],
     install_requires=runtime_requirements(),

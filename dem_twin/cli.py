@@ -8,11 +8,10 @@ import time
 
 
 def _demo(args) -> int:
-    """Run the demo transfer scene on the CPU (or --device) and print a summary."""
-    from .twin import shipped_scene
+    """The live twin end to end: the node on the demo scene, driven by the demo bag."""
+    from .ros.demo import run
 
-    path = args.scene or shipped_scene("demo_transfer.yaml")
-    return _run_scene(path, args.duration, args.device, args.report_every)
+    return run(args.duration, args.device)
 
 
 def _run(args) -> int:
@@ -88,26 +87,27 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     parser = argparse.ArgumentParser(prog="dem-twin", description="DEM digital twin of chutes")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name, func, helptext in (
-        ("demo", _demo, "run the demo transfer point (feed belt, head chute, receiving belt)"),
-        ("run", _run, "run a scene offline for a simulated duration"),
-    ):
-        p = sub.add_parser(name, help=helptext)
-        if name == "run":
-            p.add_argument("scene", help="scene YAML file")
-            p.add_argument("--out", default=None, help="write grids, wear, flows, maps here")
-            p.add_argument(
-                "--steady-after",
-                type=float,
-                default=0.0,
-                help="summary figures cover only the time after this [s] (steady flow)",
-            )
-        else:
-            p.add_argument("--scene", default=None, help="another scene instead of the demo")
-        p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
-        p.add_argument("--device", default="cpu", help="cpu or cuda")
-        p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
-        p.set_defaults(func=func)
+    demo = sub.add_parser(
+        "demo", help="the live twin: the node on the demo transfer point, driven by a bag"
+    )
+    demo.add_argument(
+        "--duration", type=float, default=5.0, help="simulated seconds (the bag lasts 5)"
+    )
+    demo.add_argument("--device", default="cpu", help="cpu or cuda")
+    demo.set_defaults(func=_demo)
+    p = sub.add_parser("run", help="run a scene offline for a simulated duration")
+    p.add_argument("scene", help="scene YAML file")
+    p.add_argument("--out", default=None, help="write grids, wear, flows, maps here")
+    p.add_argument(
+        "--steady-after",
+        type=float,
+        default=0.0,
+        help="summary figures cover only the time after this [s] (steady flow)",
+    )
+    p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+    p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
+    p.set_defaults(func=_run)
     sub.add_parser("bench", help="throughput on a dense bed (dem-twin bench -h)", add_help=False)
     sub.add_parser(
         "sound-calibrate",
@@ -117,7 +117,21 @@ def main(argv=None) -> int:
     sub.add_parser(
         "repose", help="angle of repose of a material (dem-twin repose -h)", add_help=False
     )
+    sub.add_parser(
+        "node", help="the live twin as a ROS 2 node (dem-twin node --ros-args ...)", add_help=False
+    )
+    sub.add_parser(
+        "play", help="publish a bag's messages to ROS (dem-twin play -h)", add_help=False
+    )
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["node"]:
+        from .ros.node import main as node_main
+
+        return node_main(argv[1:])
+    if argv[:1] == ["play"]:
+        from .ros.play import main as play_main
+
+        return play_main(argv[1:])
     if argv[:1] == ["bench"]:
         from . import bench
 

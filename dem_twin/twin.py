@@ -447,7 +447,8 @@ class Twin:
         )
 
     def diagnostics(self) -> dict:
-        """Solver health: kinetic energy [J], momentum [kg m/s], max overlap / radius, counts."""
+        """Solver health: particles (count, capacity, mass [kg]), kinetic energy [J], momentum
+        [kg m/s], max overlap / radius since the last call, counts."""
         p = self.particles()
         m = p["mass"]
         inertia = 0.4 * m * p["radius"] ** 2
@@ -455,6 +456,8 @@ class Twin:
         return {
             "time": self.time,
             "particle_count": int(len(m)),
+            "particle_capacity": self.solver.capacity,
+            "particle_mass": float(m.sum()),
             "kinetic_energy": float(
                 0.5 * np.sum(m * np.sum(p["velocity"] ** 2, axis=1))
                 + 0.5 * np.sum(inertia * np.sum(p["angular_velocity"] ** 2, axis=1))
@@ -473,12 +476,13 @@ class Twin:
         }
 
 
-def shipped_config(relative: str) -> Path:
-    """Path of a file shipped in config/: the source tree (editable installs and checkouts)
-    or ``<prefix>/share/dem_twin/config`` (installed package)."""
+def shipped_file(relative: str) -> Path:
+    """Path of a file shipped with the package (``config/...``, ``meshes/...``,
+    ``bags/demo_inputs.mcap``): the source tree (editable installs and checkouts) or
+    ``<prefix>/share/dem_twin/<relative>`` (installed package)."""
     candidates = [
-        Path(__file__).resolve().parent.parent / "config" / relative,
-        Path(sys.prefix) / "share" / "dem_twin" / "config" / relative,
+        Path(__file__).resolve().parent.parent / relative,
+        Path(sys.prefix) / "share" / "dem_twin" / relative,
     ]
     for path in candidates:
         if path.is_file():
@@ -486,6 +490,11 @@ def shipped_config(relative: str) -> Path:
     raise FileNotFoundError(
         f"shipped file {relative!r} not found in {[str(c) for c in candidates]}"
     )
+
+
+def shipped_config(relative: str) -> Path:
+    """Path of a file shipped in config/."""
+    return shipped_file(f"config/{relative}")
 
 
 def shipped_scene(name: str) -> Path:

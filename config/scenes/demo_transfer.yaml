@@ -20,6 +20,7 @@ materials:
     restitution: 0.3
     friction: 0.3              # particle-particle (seed Table 7)
     rolling_friction: 0.1
+    moisture: 4.0              # wt % (a live input; the scene allows up to liquid.max_moisture)
   steel:
     density: 7850.0
     youngs_modulus: 2.0e11
@@ -34,6 +35,9 @@ materials:
     restitution: 0.3
     friction: 0.7
     rolling_friction: 0.1
+
+liquid:
+  max_moisture: 10.0           # wt %: the wettest feed the live input may ask for
 
 interactions:
   - materials: [lime, steel]
@@ -87,3 +91,11 @@ outlets:
   - name: receiving_belt_end
     lower: [-0.6, 2.4, -2.2]
     upper: [0.8, 3.5, -1.0]
+
+sensors:
+  impact_grid: {lower: [-0.6, -0.6, -2.0], upper: [1.2, 2.6, 0.4], cell_size: 0.1}
+  microphones:
+    - name: mic_hood             # 1 m outside the impact plate
+      position: [2.0, 0.0, -0.5]
+    - name: mic_walkway          # beside the receiving belt, 1.5 m from the chute
+      position: [-1.5, 1.5, -1.5]

@@ -1,0 +1,38 @@
+# Parameters of the dem_twin node (dem-twin node --ros-args --params-file THIS_FILE).
+# These are the defaults the node declares (dem_twin/ros/parameters.py; a test keeps the two
+# equal). "At configure" parameters take effect at the next configure transition; the others
+# act at once. Ranges are enforced on every change; a rejected change keeps the old value.
+dem_twin:
+  ros__parameters:
+    # Scene YAML: a path, or the name of a file in config/scenes (share/dem_twin/config/scenes).
+    scene: demo_transfer.yaml            # at configure
+    # Where the solver runs: cpu, cuda or cuda:N.
+    device: cpu                          # at configure
+    # true: simulated time follows the wall clock (live twin); the real-time factor in
+    # ~/status and /diagnostics says when the device cannot keep up. false: as fast as
+    # possible, publishing simulated time on /clock (consumers set use_sim_time).
+    realtime: true
+    # Accumulation window of ~/impact_energy, its cloud and ~/sound_levels [s, simulated].
+    window: 1.0                          # 0.01 - 600, at configure
+    # Rate of ~/status and /diagnostics [Hz, wall clock].
+    publish_rate: 1.0                    # 0.1 - 50, at activate
+    # Particles as sensor_msgs/PointCloud2 on ~/particles [Hz]; 0 turns them off.
+    particles_rate: 0.0                  # 0 - 10, at activate
+    # frame_id of every output (the scene's coordinates, REP 103: z up).
+    frame_id: chute
+    # The belt that the belt_speed input drives; empty: the belt the first feeder loads.
+    belt: ""                             # at configure
+    # An input silent for this long [s, wall clock] is reported stale in /diagnostics (the
+    # twin keeps running on its last good value).
+    input_timeout: 5.0                   # 0.1 - 3600
+    # Configure and activate at start-up; false waits for lifecycle transitions.
+    autostart: true
+    # Input topics (std_msgs/Float32, sensor-data QoS); remapping works too.
+    belt_speed_topic: belt_speed         # [m/s], at configure
+    moisture_topic: moisture             # [wt %], at configure
+    feed_rate_topic: feed_rate           # [t/h], at configure
+    # Accepted input values [low, high]; anything else (and NaN or inf) is rejected, counted
+    # in /diagnostics and logged, and the last good value stays in force.
+    belt_speed_range: [0.0, 10.0]        # [m/s]
+    moisture_range: [0.0, 15.0]          # [wt %]; the scene's liquid.max_moisture also bounds it
+    feed_rate_range: [0.0, 5000.0]       # [t/h]

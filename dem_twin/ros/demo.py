@@ -1,0 +1,194 @@
+"""``dem-twin demo``: the live twin end to end on this machine.
+
+Starts the node (``dem_twin.ros.node``, its own process) on the demo transfer scene, plays
+bags/demo_inputs.mcap into it (a feed-belt speed ramp and a moisture step, as the plant would
+send them), listens to what the node publishes, and prints where the impact energy went, the
+sound levels and the real-time factor. The node runs as fast as the device allows and
+publishes /clock; the inputs are played on that clock, so each reaches the twin at the
+simulated instant it was recorded at whatever the device's speed.
+"""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
+
+from ..twin import shipped_file
+from .play import Player
+
+WINDOW = 0.5
+"""Accumulation window of the demo's grids and sound levels [s]."""
+
+
+class Monitor(Node):
+    """Collects the node's grids, sound levels and status."""
+
+    def __init__(self, **kwargs):
+        super().__init__(
+            "dem_twin_demo", parameter_overrides=[Parameter("use_sim_time", value=True)], **kwargs
+        )
+        self.grids, self.sounds, self.status, self.rtf = [], [], None, []
+        self.create_subscription(
+            ImpactEnergyGrid, "/dem_twin/impact_energy", self.grids.append, 10
+        )
+        self.create_subscription(SoundLevels, "/dem_twin/sound_levels", self.sounds.append, 10)
+        self.create_subscription(TwinStatus, "/dem_twin/status", self._on_status, 10)
+
+    def _on_status(self, msg: TwinStatus) -> None:
+        self.status = msg
+        self.rtf.append(msg.real_time_factor)
+        print(
+            f"t {msg.sim_time:5.2f} s | {msg.particle_count:5d} particles "
+            f"({msg.particle_mass:6.1f} kg) | belt {msg.belt_speed:.2f} m/s | "
+            f"moisture {msg.moisture:.1f} % | {msg.steps_per_second:6.0f} steps/s | "
+            f"RTF {msg.real_time_factor:.3f}",
+            flush=True,
+        )
+
+
+def summarise(monitor: Monitor, wall: float) -> dict:
+    """Where the impact energy went (the hottest cells), levels and speed, from the messages."""
+    grids = monitor.grids
+    if not grids:
+        return {"error": "no impact-energy grid received"}
+    energy = np.sum([np.frombuffer(g.energy, np.float32) for g in grids], axis=0)
+    g = grids[-1]
+    total = float(sum(m.energy_total for m in grids))
+    hot = np.argsort(energy)[::-1][:3]
+    cells = []
+    for k in hot[energy[hot] > 0]:
+        ix, iy, iz = k % g.nx, (k // g.nx) % g.ny, k // (g.nx * g.ny)
+        centre = [g.origin.x, g.origin.y, g.origin.z] + (
+            np.array([ix, iy, iz]) + 0.5
+        ) * g.cell_size
+        cells.append(
+            {
+                "centre_m": [round(float(c), 3) for c in centre],
+                "energy_J": round(float(energy[k]), 2),
+                "share": round(float(energy[k]) / total, 3) if total > 0 else 0.0,
+            }
+        )
+    levels = {}
+    for msg in monitor.sounds:
+        for level in msg.levels:
+            levels.setdefault(level.name, []).append(level.sound_pressure_level)
+    leq = {
+        name: round(10 * math.log10(np.mean(10 ** (np.array(v) / 10))), 1)
+        for name, v in levels.items()
+    }
+    s = monitor.status
+    sim = float(grids[-1].header.stamp.sec + grids[-1].header.stamp.nanosec * 1e-9)
+    return {
+        "scene": s.scene if s else None,
+        "simulated_s": round(sim, 3),
+        "wall_s": round(wall, 1),
+        "real_time_factor": round(sim / wall, 4),
+        "node_real_time_factor": round(float(np.mean(monitor.rtf)), 4) if monitor.rtf else None,
+        "windows": len(grids),
+        "impact_energy_J": round(total, 1),
+        "impacts": int(sum(m.impact_count_total for m in grids)),
+        "hottest_cells": cells,
+        "sound_level_dB": leq,
+        "particles": s.particle_count if s else None,
+        "inputs_in_force": {
+            "belt_speed_m_s": round(s.belt_speed, 3),
+            "moisture_wt_pct": round(s.moisture, 3),
+            "feed_rate_t_h": round(s.feed_rate, 1),
+        }
+        if s
+        else None,
+    }
+
+
+def report(s: dict) -> str:
+    """The summary as a few lines for people."""
+    if "error" in s:
+        return f"demo failed: {s['error']}"
+    inputs = s["inputs_in_force"] or {}
+    lines = [
+        f"demo: {s['scene']}, {s['simulated_s']:.2f} s simulated in {s['wall_s']:.0f} s on "
+        f"{s['device']} (real-time factor {s['real_time_factor']:.3f} with start-up, "
+        f"{s['node_real_time_factor']:.3f} while stepping)",
+        f"  impact energy on the walls: {s['impact_energy_J']:.0f} J in {s['impacts']} impacts "
+        f"over {s['windows']} windows; hottest cells:",
+    ]
+    for c in s["hottest_cells"]:
+        x, y, z = c["centre_m"]
+        lines.append(
+            f"    ({x:+.2f}, {y:+.2f}, {z:+.2f}) m: {c['energy_J']:.1f} J "
+            f"({100 * c['share']:.1f} %)"
+        )
+    levels = ", ".join(f"{name} {db:.1f} dB" for name, db in s["sound_level_dB"].items())
+    lines.append(f"  sound levels (Leq over the run): {levels}")
+    lines.append(
+        f"  inputs in force at the end: belt {inputs.get('belt_speed_m_s')} m/s, moisture "
+        f"{inputs.get('moisture_wt_pct')} wt %, feed {inputs.get('feed_rate_t_h')} t/h "
+        f"({s['inputs_played']} messages played from the bag)"
+    )
+    return "\n".join(lines)
+
+
+def run(duration: float, device: str) -> int:
+    env = dict(os.environ)
+    env.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    os.environ.update(env)
+    command = [
+        sys.executable, "-m", "dem_twin.ros.node", "--ros-args",
+        "-p", "realtime:=false", "-p", f"window:={WINDOW}", "-p", f"device:={device}",
+        "-p", "publish_rate:=1.0",
+    ]  # fmt: skip
+    print(f"demo: ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, node: {' '.join(command[1:])}", flush=True)
+    node_process = subprocess.Popen(command, env=env)
+    rclpy.init()
+    monitor = player = None
+    start = time.monotonic()
+    try:
+        monitor, player = (
+            Monitor(),
+            Player(str(shipped_file("bags/demo_inputs.mcap")), follow_clock=True),
+        )
+        executor = rclpy.executors.SingleThreadedExecutor()
+        executor.add_node(monitor)
+        executor.add_node(player)
+        wall = None
+        finish = math.inf  # wall time to stop listening, once the last window is in
+        while node_process.poll() is None and time.monotonic() < finish:
+            executor.spin_once(timeout_sec=0.05)
+            if monitor.grids and finish == math.inf:
+                last = monitor.grids[-1]
+                end = last.header.stamp.sec + last.header.stamp.nanosec * 1e-9
+                if end + 0.5 * last.window_duration > duration:  # the window ending there
+                    wall = time.monotonic() - start
+                    finish = time.monotonic() + 1.0  # its sound levels may still be in flight
+        if wall is None:
+            wall = time.monotonic() - start
+    finally:
+        if node_process.poll() is None:
+            node_process.send_signal(signal.SIGINT)
+            try:
+                node_process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                node_process.kill()
+        for n in (monitor, player):
+            if n is not None:
+                n.destroy_node()
+        rclpy.try_shutdown()
+    summary = summarise(monitor, wall)
+    summary["device"] = device
+    summary["inputs_played"] = player.published
+    summary["node_exit_code"] = node_process.returncode
+    print(report(summary))
+    print(json.dumps(summary))
+    return 0 if "error" not in summary and node_process.returncode == 0 else 1

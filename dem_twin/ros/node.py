@@ -1,0 +1,319 @@
+"""The live twin as a ROS 2 lifecycle node: plant inputs in, wear grids and sound levels out.
+
+A thin adapter over ``dem_twin.live.LiveTwin``: it declares and validates parameters, turns
+messages into ``offer`` calls and frames into messages, and reports health on /diagnostics.
+No physics here.
+
+Run: ``dem-twin node --ros-args -p scene:=chute_633.yaml`` (or ``python -m dem_twin.ros.node``).
+Transitions: configure (load the scene, compile the kernels), activate (run), deactivate
+(pause), cleanup (drop the twin: configure again to reset). ``autostart`` does the first two.
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float32
+
+from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
+
+from ..live import LiveTwin
+from . import messages
+from .parameters import INPUTS, declare, validate
+
+TICK_PERIOD = 0.02
+"""Wall seconds between ticks in real-time mode (fast mode ticks back to back)."""
+
+
+class TwinNode(LifecycleNode):
+    def __init__(self, **kwargs):
+        super().__init__("dem_twin", **kwargs)
+        declare(self)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.live: LiveTwin | None = None
+        self._run_timers = []
+        self._input_subscriptions = []
+        self._reported = {name: 0 for name in INPUTS}
+        self.errors = 0
+        self.last_error = ""
+        out = QoSProfile(depth=10)
+        self._pub = {
+            "grid": self.create_lifecycle_publisher(ImpactEnergyGrid, "~/impact_energy", out),
+            "cloud": self.create_lifecycle_publisher(PointCloud2, "~/impact_energy/cloud", out),
+            "sound": self.create_lifecycle_publisher(SoundLevels, "~/sound_levels", out),
+            "status": self.create_lifecycle_publisher(TwinStatus, "~/status", out),
+            "diagnostics": self.create_lifecycle_publisher(DiagnosticArray, "/diagnostics", out),
+            "particles": self.create_lifecycle_publisher(PointCloud2, "~/particles", out),
+            "clock": self.create_lifecycle_publisher(Clock, "/clock", out),
+        }
+
+    def p(self, name: str):
+        return self.get_parameter(name).value
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        reason = validate({p.name: p.value for p in params})
+        if not reason and self.live is not None:
+            self._apply_live_parameters({p.name: p.value for p in params})
+        return SetParametersResult(successful=not reason, reason=reason)
+
+    def _apply_live_parameters(self, values: dict) -> None:
+        """Parameters that act on a running twin; the rest take effect at configure."""
+        live = self.live
+        if "realtime" in values:
+            live.realtime = bool(values["realtime"])
+            live.start()
+            self._anchor()
+        for name in INPUTS:
+            if f"{name}_range" in values:
+                live.inputs[name].low, live.inputs[name].high = values[f"{name}_range"]
+
+    # ------------------------------------------------------------------------- lifecycle
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        from ..twin import Twin, shipped_scene
+
+        scene = self.p("scene")
+        path = Path(scene) if Path(scene).is_file() else None
+        try:
+            path = path or shipped_scene(scene)
+            twin = Twin(path, device=self.p("device"))
+            self.get_logger().info(
+                f"scene {twin.scene.name} ({path}) on {self.p('device')}: dt {twin.dt:.3e} s, "
+                f"capacity {twin.solver.capacity} particles; compiling kernels"
+            )
+            twin.step(1)  # compiles (or loads) the kernels now, not on the first tick
+            belt = self.p("belt") or None
+            self.live = LiveTwin(twin, self.p("realtime"), self.p("window"), belt=belt)
+        except (OSError, ValueError, RuntimeError) as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            return TransitionCallbackReturn.FAILURE
+        for name in INPUTS:
+            channel = self.live.inputs[name]
+            channel.low, channel.high = self.p(f"{name}_range")
+            self._input_subscriptions.append(
+                self.create_subscription(
+                    Float32,
+                    self.p(f"{name}_topic"),
+                    lambda msg, name=name: self._on_input(name, msg.data),
+                    qos_profile_sensor_data,
+                )
+            )
+        meta = twin.sink_meta()
+        self._meta = meta
+        self._centres = messages.cell_centres(meta) if meta["grid"] else None
+        self._mics = {m.name: m.position for m in twin.scene.microphones}
+        return super().on_configure(state)
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.live.start()
+        self._anchor()
+        period = TICK_PERIOD if self.live.realtime else 1e-3
+        self._run_timers = [
+            self.create_timer(period, self._tick),
+            self.create_timer(1.0 / self.p("publish_rate"), self._report),
+        ]
+        if self.p("particles_rate") > 0:
+            self._run_timers.append(
+                self.create_timer(1.0 / self.p("particles_rate"), self._publish_particles)
+            )
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._drop_timers()
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._drop_timers()
+        for sub in self._input_subscriptions:
+            self.destroy_subscription(sub)
+        self._input_subscriptions = []
+        self.live = None
+        return super().on_cleanup(state)
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._drop_timers()
+        return super().on_shutdown(state)
+
+    def _drop_timers(self) -> None:
+        for timer in self._run_timers:
+            self.destroy_timer(timer)
+        self._run_timers = []
+
+    # ------------------------------------------------------------------------- time
+    def _anchor(self) -> None:
+        """Match the simulated present to the node's clock (real time) or to zero (fast)."""
+        self._ros0 = self.get_clock().now().nanoseconds * 1e-9
+        self._wall0 = self.live.clock()
+
+    def stamp_of(self, sim_time: float) -> float:
+        """The stamp [s] of outputs describing simulated instant ``sim_time``: the ROS time
+        it stands for in real-time mode, simulated time itself in fast mode (see /clock)."""
+        if not self.live.realtime:
+            return sim_time
+        return self._ros0 + (self.live.wall_of(sim_time) - self._wall0)
+
+    # ------------------------------------------------------------------------- callbacks
+    def _on_input(self, name: str, value: float) -> None:
+        if self.live is None:
+            return
+        reason = self.live.offer(name, value)
+        if reason:
+            self.get_logger().warning(f"input rejected: {reason}", throttle_duration_sec=5.0)
+
+    def _tick(self) -> None:
+        live = self.live
+        try:
+            windows = live.advance()
+        except Exception as exc:  # keep the twin up; the error shows in diagnostics
+            self.errors += 1
+            self.last_error = f"{type(exc).__name__}: {exc}"
+            self.get_logger().error(f"step failed: {self.last_error}", throttle_duration_sec=5.0)
+            return
+        for w in windows:
+            self._publish_window(w)
+        if not live.realtime:
+            self._pub["clock"].publish(Clock(clock=messages.stamp(live.twin.time)))
+
+    def _publish_window(self, w) -> None:
+        frame, seconds, frame_id = w.frame, self.stamp_of(w.end), self.p("frame_id")
+        if "sensors" not in frame:
+            return
+        self._pub["grid"].publish(messages.impact_grid(frame, self._meta, seconds, frame_id))
+        self._pub["cloud"].publish(messages.impact_cloud(frame, self._centres, seconds, frame_id))
+        if self._mics:
+            self._pub["sound"].publish(
+                messages.sound_levels(
+                    frame["sound_levels"], self._mics, w.end - w.start, seconds, frame_id
+                )
+            )
+
+    def _publish_particles(self) -> None:
+        twin = self.live.twin
+        cloud = messages.particle_cloud(
+            twin.particles(), self.stamp_of(twin.time), self.p("frame_id")
+        )
+        self._pub["particles"].publish(cloud)
+
+    def _report(self) -> None:
+        """Status and diagnostics, once per publish period."""
+        live = self.live
+        rates = live.rates()
+        d = live.twin.diagnostics()
+        seconds = self.stamp_of(live.twin.time)
+        level, message = self._solver_level(rates, d)
+        self._pub["status"].publish(
+            messages.status(self._status(rates, d, level, message), seconds)
+        )
+        entries = [("dem_twin: solver", level, message, self._solver_values(rates, d))]
+        entries += [self._input_entry(name) for name in INPUTS]
+        self._pub["diagnostics"].publish(messages.diagnostics(entries, seconds))
+
+    def _solver_level(self, rates, d) -> tuple[str, str]:
+        if d["faults"] or self.errors:
+            return "ERROR", self.last_error or f"{len(d['faults'])} non-finite event(s)"
+        if self.live.realtime and rates.real_time_factor < 0.95:
+            return "WARN", f"real-time factor {rates.real_time_factor:.2f} < 0.95"
+        if d["insertion_shortfall"]:
+            return "WARN", f"particle capacity reached ({d['insertion_shortfall']} not inserted)"
+        if d["overflow_events"]:
+            return "WARN", f"{d['overflow_events']} contact buffer overflow(s), grown"
+        return "OK", "running" if self._run_timers else "paused"
+
+    def _status(self, rates, d, level: str, message: str) -> dict:
+        live = self.live
+        return {
+            "scene": live.twin.scene.name,
+            "mode": TwinStatus.MODE_LIVE if live.realtime else TwinStatus.MODE_OFFLINE,
+            "sim_time": float(live.twin.time),
+            "real_time_factor": rates.real_time_factor,
+            "time_step": float(live.twin.dt),
+            "steps_per_second": rates.steps_per_second,
+            "particle_count": d["particle_count"],
+            "particle_capacity": d["particle_capacity"],
+            "particle_mass": d["particle_mass"],
+            "belt_speed": live.inputs["belt_speed"].value,
+            "moisture": live.inputs["moisture"].value,
+            "feed_rate": live.inputs["feed_rate"].value,
+            "input_age": live.input_age(),
+            "level": level,
+            "message": message,
+        }
+
+    def _solver_values(self, rates, d) -> dict:
+        return {
+            "sim_time_s": float(self.live.twin.time),
+            "real_time_factor": rates.real_time_factor,
+            "steps_per_second": rates.steps_per_second,
+            "lag_dropped_s": rates.lag_dropped,
+            "time_step_s": float(self.live.twin.dt),
+            "particle_count": d["particle_count"],
+            "particle_capacity": d["particle_capacity"],
+            "particle_mass_kg": d["particle_mass"],
+            "kinetic_energy_J": d["kinetic_energy"],
+            "max_overlap_ratio": d["max_overlap_ratio"],
+            "overflow_events": d["overflow_events"],
+            "non_finite_events": len(d["faults"]),
+            "insertion_shortfall": d["insertion_shortfall"],
+            "step_errors": self.errors,
+        }
+
+    def _input_entry(self, name: str) -> tuple:
+        channel = self.live.inputs[name]
+        age = channel.age(self.live.clock())
+        new_rejections = channel.rejected - self._reported[name]
+        self._reported[name] = channel.rejected
+        timeout = self.p("input_timeout")
+        if math.isfinite(age) and age > timeout:
+            level, message = "WARN", f"stale: no value for {age:.1f} s (timeout {timeout:g} s)"
+        elif new_rejections:
+            level, message = "WARN", f"{new_rejections} rejected: {channel.last_reason}"
+        elif not math.isfinite(age):
+            level, message = "OK", "no value received yet: scene default in force"
+        else:
+            level, message = "OK", "ok"
+        values = {
+            "value": channel.value,
+            "unit": channel.unit,
+            "age_s": age,
+            "accepted": channel.accepted,
+            "rejected": channel.rejected,
+            "last_rejection": channel.last_reason,
+            "topic": self.p(f"{name}_topic"),
+        }
+        return f"dem_twin: input {name}", level, message, values
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``dem-twin node`` and ``python -m dem_twin.ros.node``."""
+    args = sys.argv if argv is None else ["dem-twin-node", *argv]
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = TwinNode()
+        if node.p("autostart"):
+            node.trigger_configure()
+            if node.live is not None:
+                node.trigger_activate()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, ParameterException) as exc:
+        print(f"dem-twin node: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

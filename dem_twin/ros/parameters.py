@@ -1,0 +1,117 @@
+"""The node's parameters: one table of names, types, defaults, ranges and meanings, declared
+with descriptors (so ``ros2 param describe`` and on-set checks see the same ranges) and
+validated whenever they change. config/dem_twin.params.yaml lists the same defaults."""
+
+import math
+import re
+
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+
+INPUTS = ("belt_speed", "moisture", "feed_rate")
+
+D, B, S, DA = (
+    ParameterType.PARAMETER_DOUBLE,
+    ParameterType.PARAMETER_BOOL,
+    ParameterType.PARAMETER_STRING,
+    ParameterType.PARAMETER_DOUBLE_ARRAY,
+)
+
+# name: (type, default, (low, high) or None, description)
+PARAMETERS = {
+    "scene": (S, "demo_transfer.yaml", None, "scene YAML: a path, or a file in config/scenes"),
+    "device": (S, "cpu", None, "cpu, cuda or cuda:N (at configure)"),
+    "realtime": (
+        B,
+        True,
+        None,
+        "pace simulated time to the wall clock; false: as fast as possible, publishing /clock",
+    ),
+    "window": (
+        D,
+        1.0,
+        (0.01, 600.0),
+        "accumulation window of grids and sound levels [s of simulated time] (at configure)",
+    ),
+    "publish_rate": (
+        D,
+        1.0,
+        (0.1, 50.0),
+        "status and /diagnostics rate [Hz, wall clock] (at activate)",
+    ),
+    "particles_rate": (
+        D,
+        0.0,
+        (0.0, 10.0),
+        "particles as PointCloud2 on ~/particles [Hz]; 0: off (at activate)",
+    ),
+    "frame_id": (S, "chute", None, "frame of the scene's coordinates in every output"),
+    "belt": (
+        S,
+        "",
+        None,
+        "belt the belt_speed input drives; empty: the belt the first feeder loads (at configure)",
+    ),
+    "input_timeout": (
+        D,
+        5.0,
+        (0.1, 3600.0),
+        "an input silent this long [s, wall clock] is reported stale",
+    ),
+    "autostart": (
+        B,
+        True,
+        None,
+        "configure and activate on start (else wait for lifecycle transitions)",
+    ),
+    "belt_speed_topic": (
+        S,
+        "belt_speed",
+        None,
+        "std_msgs/Float32 belt speed [m/s] (at configure)",
+    ),
+    "moisture_topic": (S, "moisture", None, "std_msgs/Float32 moisture [wt %] (at configure)"),
+    "feed_rate_topic": (S, "feed_rate", None, "std_msgs/Float32 feed rate [t/h] (at configure)"),
+    "belt_speed_range": (DA, [0.0, 10.0], None, "accepted belt speeds [m/s]: [low, high]"),
+    "moisture_range": (
+        DA,
+        [0.0, 15.0],
+        None,
+        "accepted moisture [wt %]: [low, high] (the scene's liquid.max_moisture also bounds it)",
+    ),
+    "feed_rate_range": (DA, [0.0, 5000.0], None, "accepted feed rates [t/h]: [low, high]"),
+}
+
+_DEVICE = re.compile(r"^(cpu|cuda(:\d+)?)$")
+_TOPIC = re.compile(r"^[~/]?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$")
+
+
+def declare(node) -> None:
+    """Declare every parameter on ``node`` with its descriptor (range included)."""
+    for name, (kind, default, bounds, text) in PARAMETERS.items():
+        descriptor = ParameterDescriptor(name=name, type=kind, description=text)
+        if bounds is not None:
+            descriptor.floating_point_range = [
+                FloatingPointRange(from_value=bounds[0], to_value=bounds[1], step=0.0)
+            ]
+        node.declare_parameter(name, default, descriptor)
+    reason = validate({name: node.get_parameter(name).value for name in PARAMETERS})
+    if reason:
+        raise ValueError(reason)
+
+
+def validate(values: dict) -> str:
+    """Why these parameter values are unacceptable, or "" (types and declared ranges are
+    checked by rclpy itself)."""
+    for name, value in values.items():
+        if name == "device" and not _DEVICE.match(value):
+            return f"device must be cpu, cuda or cuda:N, got {value!r}"
+        if name.endswith("_topic") and not _TOPIC.match(value):
+            return f"{name}: {value!r} is not a valid topic name"
+        if name == "scene" and not value.strip():
+            return "scene must name a scene file"
+        if name.endswith("_range"):
+            if len(value) != 2 or not all(math.isfinite(v) for v in value):
+                return f"{name} must be two finite numbers [low, high], got {list(value)}"
+            if value[0] > value[1]:
+                return f"{name}: low {value[0]} > high {value[1]}"
+    return ""

@@ -1,0 +1,119 @@
+"""Publish a recording's messages to ROS with their original timing (what ``ros2 bag play``
+does; rosbag2 is not installable here).
+
+Messages go out as recorded (raw CDR), at ``log_time`` offsets from the first one, scaled by
+``rate``. With ``follow_clock`` the offsets are taken on the ROS clock from /clock (sim time),
+so a twin running as fast as possible receives each input at the simulated instant it was
+recorded at.
+"""
+
+import argparse
+import importlib
+import sys
+import time
+
+import rclpy
+from mcap.reader import make_reader
+from rclpy.clock import Clock
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+
+
+def message_class(schema_name: str):
+    """The Python class of a ROS type named ``pkg/msg/Type``."""
+    package, kind, name = schema_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+class Player(Node):
+    """Plays one MCAP file; ``done`` turns true after the last message."""
+
+    def __init__(
+        self, path: str, rate: float = 1.0, topics=None, follow_clock: bool = False, **kwargs
+    ):
+        params = [Parameter("use_sim_time", value=True)] if follow_clock else []
+        super().__init__("dem_twin_player", parameter_overrides=params, **kwargs)
+        if not rate > 0:
+            raise ValueError(f"rate must be > 0, got {rate}")
+        self.rate, self.follow_clock = rate, follow_clock
+        self._file = open(path, "rb")  # noqa: SIM115 (read lazily while playing)
+        reader = make_reader(self._file)
+        summary = reader.get_summary()
+        channels = summary.channels.values() if summary else []
+        wanted = [c for c in channels if topics is None or c.topic in topics]
+        self._publishers_by_channel = {
+            c.id: self.create_publisher(
+                message_class(summary.schemas[c.schema_id].name), c.topic, QoSProfile(depth=100)
+            )
+            for c in wanted
+        }
+        self._messages = reader.iter_messages(
+            topics=[c.topic for c in wanted], log_time_order=True
+        )
+        self._pending = None
+        self._t0 = None  # first message's log time [ns]
+        self._start = None  # clock reading [s] the first message is played at
+        self.published = 0
+        self.done = not wanted
+        self.create_timer(0.005, self._play, clock=Clock())
+
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _play(self) -> None:
+        if self.done:
+            return
+        now = self._now()
+        if self.follow_clock and now == 0.0:
+            return  # no /clock yet
+        while True:
+            if self._pending is None:
+                self._pending = next(self._messages, None)
+                if self._pending is None:
+                    self.done = True
+                    self._file.close()
+                    return
+            _, channel, message = self._pending
+            if self._t0 is None:
+                self._t0, self._start = message.log_time, now
+            due = self._start + (message.log_time - self._t0) * 1e-9 / self.rate
+            if now < due:
+                return
+            self._publishers_by_channel[channel.id].publish(message.data)
+            self.published += 1
+            self._pending = None
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="dem-twin play", description=__doc__.split("\n")[0])
+    parser.add_argument("bag", help="MCAP file")
+    parser.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
+    parser.add_argument("--topics", nargs="+", default=None, help="play only these topics")
+    parser.add_argument(
+        "--clock", action="store_true", help="time by /clock (sim time) instead of wall time"
+    )
+    args, ros_args = parser.parse_known_args(argv)
+    rclpy.init(args=["dem-twin-play", *ros_args])
+    node = None
+    try:
+        node = Player(args.bag, args.rate, args.topics, args.clock)
+        start = time.monotonic()
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        print(f"played {node.published} messages in {time.monotonic() - start:.1f} s")
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (OSError, ValueError) as exc:
+        print(f"dem-twin play: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

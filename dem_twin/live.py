@@ -189,9 +189,10 @@ class LiveTwin:
             owed = int((begin - self.wall_of(twin.time)) / twin.dt)
             if owed <= 0:
                 return []
-            affordable = budget / self._step_cost if self._step_cost else 1
-            steps = max(1, min(owed, int(affordable)))
-            if steps < owed:
+            # Until a step has been timed, one step measures the cost (and drops nothing).
+            affordable = budget / self._step_cost if self._step_cost else owed
+            steps = max(1, min(owed, int(affordable))) if self._step_cost else 1
+            if self._step_cost and steps < owed:
                 # Further behind than one tick can catch up: drop the rest, honestly counted.
                 dropped = (owed - steps) * twin.dt
                 self.lag_dropped += dropped

@@ -2,9 +2,10 @@
 # accumulation window, binned on a regular grid of cubic cells (the wear map).
 #
 # An impact is a particle-wall contact that begins during the window; its energy is the
-# particle's kinetic energy at first touch, 0.5 * m * |v_rel|^2, with v_rel the particle
-# velocity relative to the wall surface (a moving belt or a rotating drum counts its surface
-# velocity). The impact is binned into the cell that holds the contact point. Energies are
+# normal impact energy at first touch, 0.5 * m * v_n^2 (the seed's measure), with v_n the
+# component along the contact normal of the particle velocity relative to the wall surface
+# (a moving belt or a rotating drum counts its surface velocity). The impact is binned into
+# the cell that holds the contact point. Energies are
 # those of the real material: when the twin coarse-grains (one parcel standing for several
 # particles) it scales the parcel energy to the mass it represents.
 #

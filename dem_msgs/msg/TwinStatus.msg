@@ -12,7 +12,8 @@ uint8 MODE_LIVE = 0
 uint8 MODE_REPLAY = 1
 uint8 MODE_OFFLINE = 2
 
-# stamp: time the status was taken, from the node's clock.
+# stamp: the simulated instant the status describes: the ROS time it stands for in live
+# runs, simulated time (as on /clock) in runs as fast as possible.
 std_msgs/Header header
 
 # Name of the scene being simulated (its file name without extension).

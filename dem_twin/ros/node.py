@@ -10,6 +10,7 @@ Transitions: configure (load the scene, compile the kernels), activate (run), de
 """
 
 import math
+import signal
 import sys
 from pathlib import Path
 
@@ -17,9 +18,10 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float32
@@ -177,10 +179,10 @@ class TwinNode(LifecycleNode):
             self.last_error = f"{type(exc).__name__}: {exc}"
             self.get_logger().error(f"step failed: {self.last_error}", throttle_duration_sec=5.0)
             return
+        if not live.realtime:  # time first, so that no output is stamped ahead of /clock
+            self._pub["clock"].publish(Clock(clock=messages.stamp(live.twin.time)))
         for w in windows:
             self._publish_window(w)
-        if not live.realtime:
-            self._pub["clock"].publish(Clock(clock=messages.stamp(live.twin.time)))
 
     def _publish_window(self, w) -> None:
         frame, seconds, frame_id = w.frame, self.stamp_of(w.end), self.p("frame_id")
@@ -292,9 +294,16 @@ class TwinNode(LifecycleNode):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``dem-twin node`` and ``python -m dem_twin.ros.node``."""
+    """Entry point of ``dem-twin node`` and ``python -m dem_twin.ros.node``.
+
+    SIGINT and SIGTERM end the spin between callbacks (never inside a step or a publish), then
+    the node deactivates, shuts down and is destroyed before the context goes.
+    """
     args = sys.argv if argv is None else ["dem-twin-node", *argv]
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda number, frame: stop.append(number))
     node = None
     try:
         node = TwinNode()
@@ -302,9 +311,12 @@ def main(argv: list[str] | None = None) -> int:
             node.trigger_configure()
             if node.live is not None:
                 node.trigger_activate()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        node.get_logger().info(f"signal {stop[0] if stop else '-'}: shutting down")
+        node.trigger_shutdown()
     except (ValueError, ParameterException) as exc:
         print(f"dem-twin node: {exc}", file=sys.stderr)
         return 2

@@ -1,0 +1,294 @@
+"""The dem_twin node in its own process, seen from this one over Fast DDS: what it publishes
+and when, how it treats bad inputs and parameter changes, its lifecycle, and its shutdown on
+SIGINT and SIGTERM.
+
+References: the scene's own numbers (microphone names, grid shape), the windows' arithmetic
+(stamps are the simulated instants the outputs describe: window ends, back to back), and the
+grid message itself (its cloud must hold exactly its struck cells and their energy).
+"""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
+from rcl_interfaces.srv import SetParameters
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float32
+
+from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
+
+from .test_msgs_roundtrip import next_domain_id
+
+ROOT = Path(__file__).resolve().parents[2]
+PARAMS = ROOT / "config" / "dem_twin.params.yaml"
+WINDOW = 0.02
+TIMEOUT = 60.0
+
+
+def _env(domain: int, tmp_path) -> dict:
+    env = dict(os.environ)
+    env.update(
+        ROS_DOMAIN_ID=str(domain),
+        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+        ROS_LOG_DIR=str(tmp_path / "ros_log"),
+    )
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    return env
+
+
+def start_node(domain: int, tmp_path, *params: str) -> subprocess.Popen:
+    command = [sys.executable, "-m", "dem_twin.ros.node", "--ros-args"]
+    command += ["--params-file", str(PARAMS)]
+    for p in params:
+        command += ["-p", p]
+    return subprocess.Popen(
+        command,
+        env=_env(domain, tmp_path),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+
+
+class Probe:
+    """A node in this process that records everything the twin publishes."""
+
+    def __init__(self, domain: int):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = Node("probe", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.got = {k: [] for k in ("grid", "cloud", "sound", "status", "diagnostics", "clock")}
+        for key, kind, topic in (
+            ("grid", ImpactEnergyGrid, "/dem_twin/impact_energy"),
+            ("cloud", PointCloud2, "/dem_twin/impact_energy/cloud"),
+            ("sound", SoundLevels, "/dem_twin/sound_levels"),
+            ("status", TwinStatus, "/dem_twin/status"),
+            ("diagnostics", DiagnosticArray, "/diagnostics"),
+            ("clock", Clock, "/clock"),
+        ):
+            self.node.create_subscription(kind, topic, self.got[key].append, 100)
+        self.inputs = {
+            name: self.node.create_publisher(Float32, name, qos_profile_sensor_data)
+            for name in ("belt_speed", "moisture", "feed_rate")
+        }
+
+    def spin_until(self, condition, timeout: float = TIMEOUT) -> None:
+        end = time.monotonic() + timeout
+        while not condition():
+            assert time.monotonic() < end, "timed out waiting for the node"
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def call(self, service_type, name: str, request):
+        client = self.node.create_client(service_type, name)
+        assert client.wait_for_service(timeout_sec=TIMEOUT)
+        future = client.call_async(request)
+        self.spin_until(future.done)
+        return future.result()
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def _seconds(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _key(msg) -> tuple[int, int]:
+    return msg.header.stamp.sec, msg.header.stamp.nanosec
+
+
+def _input_status(diagnostics: DiagnosticArray, name: str) -> dict:
+    for s in diagnostics.status:
+        if s.name == f"dem_twin: input {name}":
+            return {kv.key: kv.value for kv in s.values} | {"level": s.level[0]}
+    raise KeyError(name)
+
+
+@pytest.fixture(scope="module")
+def twin(tmp_path_factory):
+    """One node, as fast as possible (publishing /clock), and a probe beside it."""
+    tmp_path = tmp_path_factory.mktemp("node")
+    domain = next_domain_id()
+    process = start_node(
+        domain, tmp_path, "realtime:=false", f"window:={WINDOW}", "publish_rate:=5.0"
+    )
+    probe = Probe(domain)
+    yield process, probe
+    probe.close()
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=30)
+
+
+def test_outputs_describe_back_to_back_windows_in_simulated_time(twin):
+    process, probe = twin
+    probe.spin_until(lambda: len(probe.got["grid"]) >= 4 and len(probe.got["diagnostics"]) >= 2)
+    grids = probe.got["grid"][:4]
+    ends = np.array([_seconds(g.header.stamp) for g in grids])
+    durations = np.array([g.window_duration for g in grids])
+    # Each window starts where the one before ended; the first starts after configure's step.
+    np.testing.assert_allclose(ends[1:] - durations[1:], ends[:-1], atol=1e-9)
+    assert durations[0] == pytest.approx(WINDOW, rel=0.01)
+    # /clock publishes the simulated time the stamps are in (topics are not ordered with one
+    # another: the clock may arrive a little after the grid).
+    probe.spin_until(lambda: _seconds(probe.got["clock"][-1].clock) >= ends[-1] - 1e-9)
+    clock = [_seconds(c.clock) for c in probe.got["clock"]]
+    assert np.all(np.diff(clock) >= 0)
+
+    # A window whose grid, cloud and sound levels have all arrived.
+    def common():
+        keys = [{_key(m) for m in probe.got[k]} for k in ("grid", "cloud", "sound")]
+        return set.intersection(*keys)
+
+    probe.spin_until(common)
+    key = min(common())
+    g = next(m for m in probe.got["grid"] if _key(m) == key)
+    assert (g.nx, g.ny, g.nz) == (18, 32, 24)  # the demo scene's grid: 1.8 x 3.2 x 2.4 m / 0.1
+    assert g.header.frame_id == "chute"
+    energy = np.frombuffer(g.energy, np.float32)
+    assert g.energy_total == pytest.approx(energy.sum(dtype=np.float64), rel=1e-6)
+    assert g.impact_count_total == np.frombuffer(g.impact_count, np.uint32).sum()
+    # The cloud of the same window holds exactly the struck cells, with their energies.
+    cloud = next(m for m in probe.got["cloud"] if _key(m) == key)
+    names = [f.name for f in cloud.fields]
+    points = np.frombuffer(cloud.data, np.dtype([(n, "<f4") for n in names]))
+    assert names == ["x", "y", "z", "energy"] and cloud.width == np.count_nonzero(energy)
+    np.testing.assert_allclose(np.sort(points["energy"]), np.sort(energy[energy > 0]))
+    sound = next(m for m in probe.got["sound"] if _key(m) == key)
+    assert [lv.name for lv in sound.levels] == ["mic_hood", "mic_walkway"]
+    status = probe.got["status"][-1]
+    assert status.scene == "demo_transfer" and status.mode == TwinStatus.MODE_OFFLINE
+    assert status.particle_capacity == 4000 and status.time_step > 0
+    assert process.poll() is None
+
+
+def test_bad_inputs_are_rejected_counted_and_the_last_good_value_kept(twin):
+    _, probe = twin
+    probe.spin_until(lambda: probe.inputs["belt_speed"].get_subscription_count() > 0)
+    bad = [math.nan, math.inf, -1.0, 1e9]
+    for value in [3.6, *bad]:
+        probe.inputs["belt_speed"].publish(Float32(data=value))
+        time.sleep(0.05)  # sensor-data QoS keeps only the newest: let each one arrive
+    probe.inputs["moisture"].publish(Float32(data=40.0))  # beyond the scene's 10 wt %
+
+    def counted():
+        d = probe.got["diagnostics"]
+        return d and int(_input_status(d[-1], "belt_speed")["rejected"]) >= len(bad)
+
+    probe.spin_until(counted)
+    belt = _input_status(probe.got["diagnostics"][-1], "belt_speed")
+    assert (int(belt["accepted"]), int(belt["rejected"])) == (1, len(bad))
+    assert float(belt["value"]) == pytest.approx(3.6)
+    probe.spin_until(lambda: probe.got["status"][-1].belt_speed == pytest.approx(3.6))
+    assert int(_input_status(probe.got["diagnostics"][-1], "moisture")["rejected"]) == 1
+    assert probe.got["status"][-1].moisture == pytest.approx(4.0)  # the scene's, still
+
+
+def test_parameter_changes_are_validated(twin):
+    _, probe = twin
+    request = SetParameters.Request(
+        parameters=[
+            Parameter("publish_rate", value=500.0).to_parameter_msg(),  # range 0.1-50
+            Parameter("device", value="gpu0").to_parameter_msg(),
+            Parameter("belt_speed_range", value=[5.0, 1.0]).to_parameter_msg(),
+            Parameter("feed_rate_range", value=[0.0, 800.0]).to_parameter_msg(),
+        ]
+    )
+    results = probe.call(SetParameters, "/dem_twin/set_parameters", request).results
+    assert [r.successful for r in results] == [False, False, False, True]
+    assert "low 5.0 > high 1.0" in results[2].reason
+    probe.inputs["feed_rate"].publish(Float32(data=900.0))  # now outside the range
+
+    def rejected():
+        d = probe.got["diagnostics"]
+        return d and int(_input_status(d[-1], "feed_rate")["rejected"]) >= 1
+
+    probe.spin_until(rejected)
+
+
+def test_lifecycle_pauses_and_resumes(twin):
+    process, probe = twin
+    state = probe.call(GetState, "/dem_twin/get_state", GetState.Request()).current_state
+    assert state.label == "active"
+    change = ChangeState.Request(transition=Transition(id=Transition.TRANSITION_DEACTIVATE))
+    assert probe.call(ChangeState, "/dem_twin/change_state", change).success
+    probe.spin_for(0.5)  # messages already in flight
+    count = len(probe.got["grid"])
+    probe.spin_for(1.5)
+    assert len(probe.got["grid"]) == count  # paused: no windows
+    change = ChangeState.Request(transition=Transition(id=Transition.TRANSITION_ACTIVATE))
+    assert probe.call(ChangeState, "/dem_twin/change_state", change).success
+    probe.spin_until(lambda: len(probe.got["grid"]) > count + 1)
+    assert process.poll() is None
+
+
+def test_params_file_lists_the_declared_defaults():
+    from dem_twin.ros.parameters import PARAMETERS
+
+    listed = yaml.safe_load(PARAMS.read_text())["dem_twin"]["ros__parameters"]
+    assert listed == {name: spec[1] for name, spec in PARAMETERS.items()}
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signals_shut_the_node_down_cleanly(tmp_path, sig):
+    domain = next_domain_id()
+    process = start_node(domain, tmp_path, "realtime:=true", "window:=0.05")
+    probe = Probe(domain)
+    try:
+        probe.spin_until(lambda: len(probe.got["status"]) >= 2)
+    finally:
+        probe.close()
+    process.send_signal(sig)
+    output, _ = process.communicate(timeout=30)
+    assert process.returncode == 0, output
+    assert "Traceback" not in output
+
+
+def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):
+    """In real time on a CPU that cannot keep up, the reported factor matches the simulated
+    time the probe sees pass per wall second, and the status says so."""
+    domain = next_domain_id()
+    process = start_node(domain, tmp_path, "realtime:=true", "window:=0.05", "publish_rate:=2.0")
+    probe = Probe(domain)
+    try:
+        probe.spin_until(lambda: len(probe.got["status"]) >= 2)
+        first, t0 = probe.got["status"][-1], time.monotonic()
+        probe.spin_until(lambda: len(probe.got["status"]) >= 8)
+        last, t1 = probe.got["status"][-1], time.monotonic()
+    finally:
+        probe.close()
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=30)
+    seen = (last.sim_time - first.sim_time) / (t1 - t0)
+    reported = np.mean([s.real_time_factor for s in probe.got["status"][2:8]])
+    assert reported == pytest.approx(seen, rel=0.3)
+    assert last.mode == TwinStatus.MODE_LIVE
+    if reported < 0.95:
+        assert last.level == TwinStatus.WARN and "real-time factor" in last.message
+    # Live stamps are ROS (wall) times: near now, never ahead of it.
+    assert abs(_seconds(last.header.stamp) - time.time()) < 30.0

@@ -1,20 +1,43 @@
-"""The dem-twin command: the demo and the benchmark run for a few steps (smoke tests)."""
+"""The dem-twin command: the demo (the node driven by the demo bag) and the benchmark,
+run briefly (smoke tests)."""
 
 import json
+import os
+import subprocess
+import sys
+
+import pytest
 
 from dem_twin import cli
+
+from .ros.test_msgs_roundtrip import next_domain_id
 
 
 def _last_json(text: str) -> dict:
     return json.loads(text[text.index("{") :])
 
 
-def test_demo_runs_and_feeds_material(capsys):
-    assert cli.main(["demo", "--duration", "0.1", "--report-every", "0.05"]) == 0
-    summary = _last_json(capsys.readouterr().out)
-    assert summary["scene"] == "demo_transfer"
-    assert summary["particles"] > 0 and summary["inserted_kg"] > 0
-    assert abs(summary["simulated_s"] - 0.1) < 1e-3
+def test_demo_runs_the_node_from_the_bag(tmp_path):
+    """The main job, shortened to 1 s: the node in its own process, fed from the demo bag."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(next_domain_id()), ROS_LOG_DIR=str(tmp_path))
+    run = subprocess.run(
+        [sys.executable, "-m", "dem_twin.cli", "demo", "--duration", "1.0"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    summary = json.loads(run.stdout.strip().splitlines()[-1])
+    assert summary["scene"] == "demo_transfer" and summary["node_exit_code"] == 0
+    assert summary["simulated_s"] == pytest.approx(1.0, abs=1e-3)  # two 0.5 s windows
+    assert summary["windows"] == 2 and summary["impact_energy_J"] > 0
+    assert set(summary["sound_level_dB"]) == {"mic_hood", "mic_walkway"}
+    # The bag's first second: belt at 3.0 m/s (the ramp starts at 1.0 s), 4 wt %, 200 t/h.
+    assert summary["inputs_played"] >= 30
+    assert summary["inputs_in_force"]["belt_speed_m_s"] == pytest.approx(3.0, abs=0.05)
+    assert summary["inputs_in_force"]["moisture_wt_pct"] == 4.0
+    assert "impact energy on the walls" in run.stdout and "sound levels" in run.stdout
 
 
 def test_bad_scene_is_a_clear_error(tmp_path, capsys):

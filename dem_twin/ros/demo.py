@@ -157,7 +157,11 @@ def run(duration: float, device: str) -> int:
     try:
         monitor, player = (
             Monitor(),
-            Player(str(shipped_file("bags/demo_inputs.mcap")), follow_clock=True),
+            Player(
+                str(shipped_file("bags/demo_inputs.mcap")),
+                follow_clock=True,
+                wait_for_subscribers=120.0,
+            ),
         )
         executor = rclpy.executors.SingleThreadedExecutor()
         executor.add_node(monitor)

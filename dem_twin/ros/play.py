@@ -31,13 +31,21 @@ class Player(Node):
     """Plays one MCAP file; ``done`` turns true after the last message."""
 
     def __init__(
-        self, path: str, rate: float = 1.0, topics=None, follow_clock: bool = False, **kwargs
+        self,
+        path: str,
+        rate: float = 1.0,
+        topics=None,
+        follow_clock: bool = False,
+        wait_for_subscribers: float = 5.0,
+        **kwargs,
     ):
         params = [Parameter("use_sim_time", value=True)] if follow_clock else []
         super().__init__("dem_twin_player", parameter_overrides=params, **kwargs)
         if not rate > 0:
             raise ValueError(f"rate must be > 0, got {rate}")
         self.rate, self.follow_clock = rate, follow_clock
+        # Discovery takes a moment: messages published before a subscriber matches are lost.
+        self._wait_until = time.monotonic() + wait_for_subscribers
         self._file = open(path, "rb")  # noqa: SIM115 (read lazily while playing)
         reader = make_reader(self._file)
         summary = reader.get_summary()
@@ -68,6 +76,9 @@ class Player(Node):
         now = self._now()
         if self.follow_clock and now == 0.0:
             return  # no /clock yet
+        if self._t0 is None and time.monotonic() < self._wait_until:
+            if any(p.get_subscription_count() == 0 for p in self._publishers_by_channel.values()):
+                return
         while True:
             if self._pending is None:
                 self._pending = next(self._messages, None)
@@ -94,11 +105,17 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--clock", action="store_true", help="time by /clock (sim time) instead of wall time"
     )
+    parser.add_argument(
+        "--wait-for-subscribers",
+        type=float,
+        default=5.0,
+        help="start once every topic has a subscriber, or after this many seconds",
+    )
     args, ros_args = parser.parse_known_args(argv)
     rclpy.init(args=["dem-twin-play", *ros_args])
     node = None
     try:
-        node = Player(args.bag, args.rate, args.topics, args.clock)
+        node = Player(args.bag, args.rate, args.topics, args.clock, args.wait_for_subscribers)
         start = time.monotonic()
         while rclpy.ok() and not node.done:
             rclpy.spin_once(node, timeout_sec=0.05)

@@ -264,6 +264,9 @@ class TwinNode(LifecycleNode):
             "overflow_events": d["overflow_events"],
             "non_finite_events": len(d["faults"]),
             "insertion_shortfall": d["insertion_shortfall"],
+            "inserted_mass_kg": sum(f.mass_inserted for f in self.live.twin.feeders),
+            **{f"outlet_mass_kg.{name}": m for name, m in d["outlet_mass"].items()},
+            "lost_mass_kg": d["lost_mass"],
             "step_errors": self.errors,
         }
 

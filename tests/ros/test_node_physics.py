@@ -1,0 +1,130 @@
+"""Plant inputs sent to the node over ROS change the simulated flow as physics says they must.
+
+- Belt speed: the stream thrown off the demo's head pulley strikes the hood plate where a
+  ballistic trajectory puts it, so a faster belt moves the impact region up. In the scene the
+  feed belt is a flat surface whose end sits on top of the pulley: its edge launches the
+  material horizontally at belt speed whatever the speed (a real belt wraps the pulley, and
+  material slower than sqrt(g R) would ride it a little further round).
+- Moisture: dry fines roll off a 35 deg plate; wet ones are held by capillary bridges
+  (tests/ros/wet_plate.yaml). Reference: the feeders' and outlets' mass balance.
+"""
+
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+from std_msgs.msg import Float32
+
+from .test_msgs_roundtrip import next_domain_id
+from .test_node import Probe, _seconds, start_node
+
+HERE = Path(__file__).resolve().parent
+
+# The demo transfer (tools/make_meshes.py, config/scenes/demo_transfer.yaml): head pulley of
+# radius 0.25 m centred 0.25 m below the belt surface at x = 0; hood plate from (x 0.55,
+# z -1.40) to (x 1.10, z 0.35); lime of mean radius 0.025 m.
+PULLEY_RADIUS, PULLEY_Z, PARTICLE_RADIUS = 0.25, -0.25, 0.025
+HOOD = (np.array([0.55, -1.40]), np.array([1.10, 0.35]))
+
+
+def ballistic_hood_impact(v: float, g: float = 9.81) -> float:
+    """Height [m] at which a particle launched horizontally at v from the top of the pulley
+    (its centre one radius above the belt) first touches the hood."""
+    p0, v0 = np.array([0.0, PULLEY_Z + PULLEY_RADIUS + PARTICLE_RADIUS]), np.array([v, 0.0])
+    a, b = HOOD
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])
+    n = n if np.dot(n, p0 - a) > 0 else -n  # towards the pulley
+    # Contact when the centre is one radius from the plate: a t^2 + b t + c = 0.
+    roots = np.roots([-0.5 * g * n[1], np.dot(v0, n), np.dot(p0 - a, n) - PARTICLE_RADIUS])
+    t = min(r.real for r in roots if r.real > 0 and abs(r.imag) < 1e-12)
+    centre = p0 + v0 * t - [0.0, 0.5 * g * t * t]
+    return float((centre - PARTICLE_RADIUS * n)[1])
+
+
+def _hood_height(grids) -> float:
+    """Energy-weighted mean height [m] of the impacts on the hood (x > 0.5 m, above the
+    receiving belt's skirts) over these windows."""
+    g = grids[0]
+    energy = np.sum([np.frombuffer(m.energy, np.float32) for m in grids], axis=0)
+    k = np.arange(g.nx * g.ny * g.nz)
+    x = g.origin.x + (k % g.nx + 0.5) * g.cell_size
+    z = g.origin.z + (k // (g.nx * g.ny) + 0.5) * g.cell_size
+    hood = (x > 0.5) & (z > -1.35)
+    return float(np.sum(z[hood] * energy[hood]) / np.sum(energy[hood]))
+
+
+def _run(tmp_path, *params):
+    domain = next_domain_id()
+    process = start_node(domain, tmp_path, "realtime:=false", "publish_rate:=5.0", *params)
+    return process, Probe(domain)
+
+
+def _stop(process, probe):
+    probe.close()
+    process.send_signal(signal.SIGINT)
+    process.wait(timeout=30)
+
+
+def _windows(probe, start, end):
+    return [g for g in probe.got["grid"] if start < _seconds(g.header.stamp) <= end]
+
+
+def test_a_faster_belt_throws_the_stream_higher_onto_the_hood(tmp_path):
+    process, probe = _run(tmp_path, "window:=0.1")
+    try:
+        probe.spin_until(lambda: probe.inputs["belt_speed"].get_subscription_count() > 0)
+        probe.inputs["belt_speed"].publish(Float32(data=1.5))
+        probe.spin_until(
+            lambda: probe.got["grid"] and _seconds(probe.got["grid"][-1].header.stamp) >= 1.2
+        )
+        probe.inputs["belt_speed"].publish(Float32(data=5.0))
+        probe.spin_until(lambda: probe.got["status"][-1].belt_speed == pytest.approx(5.0))
+        switched = probe.got["status"][-1].sim_time
+        probe.spin_until(
+            lambda: _seconds(probe.got["grid"][-1].header.stamp) >= switched + 1.2, timeout=120
+        )
+    finally:
+        _stop(process, probe)
+    # From 1.0 s all the material on the pulley was fed at 1.5 m/s (the first feed went in at
+    # the scene's 3 m/s, before the input arrived).
+    slow = _hood_height(_windows(probe, 1.0, 1.6))
+    fast = _hood_height(_windows(probe, switched + 0.6, switched + 1.2))
+    # Within 1.5 cells of the ballistic heights (-0.95 m and -0.15 m).
+    assert slow == pytest.approx(ballistic_hood_impact(1.5), abs=0.15)
+    assert fast == pytest.approx(ballistic_hood_impact(5.0), abs=0.15)
+    assert fast - slow > 0.5
+
+
+def _mass(diagnostics, key: str) -> float:
+    for s in diagnostics.status:
+        if s.name == "dem_twin: solver":
+            return sum(float(kv.value) for kv in s.values if kv.key.startswith(key))
+    raise KeyError(key)
+
+
+def test_wet_fines_hold_up_on_a_plate_that_dry_fines_leave(tmp_path):
+    scene = HERE / "wet_plate.yaml"
+    process, probe = _run(tmp_path, f"scene:={scene}", "window:=0.1")
+    try:
+        probe.spin_until(lambda: probe.got["status"] and probe.got["status"][-1].sim_time >= 0.9)
+        dry = probe.got["diagnostics"][-1]
+        probe.inputs["moisture"].publish(Float32(data=10.0))
+        probe.spin_until(lambda: probe.got["status"][-1].moisture == pytest.approx(10.0))
+        wet_from = probe.got["diagnostics"][-1]
+        switched = probe.got["status"][-1].sim_time
+        probe.spin_until(lambda: probe.got["status"][-1].sim_time >= switched + 1.8, timeout=120)
+        end = probe.got["diagnostics"][-1]
+        held = probe.got["status"][-1].particle_mass
+    finally:
+        _stop(process, probe)
+    # Dry: the first feed has left by the outlet (mass balance closes on the outlet).
+    fed_dry = _mass(dry, "inserted_mass_kg")
+    assert fed_dry > 0.1
+    assert _mass(dry, "outlet_mass_kg") == pytest.approx(fed_dry, rel=0.05)
+    # Wet: what was fed after the switch stays on the plate.
+    fed_wet = _mass(end, "inserted_mass_kg") - _mass(wet_from, "inserted_mass_kg")
+    assert fed_wet > 0.1
+    assert held > 0.8 * fed_wet
+    assert _mass(end, "outlet_mass_kg") - _mass(wet_from, "outlet_mass_kg") < 0.2 * fed_wet

@@ -25,6 +25,10 @@ dem_twin:
     # An input silent for this long [s, wall clock] is reported stale in /diagnostics (the
     # twin keeps running on its last good value).
     input_timeout: 5.0                   # 0.1 - 3600
+    # Write the run's files here when it ends (cleanup, shutdown, SIGINT or SIGTERM): grid and
+    # wear npz, sound levels and flows csv, heat maps, summary.json. Empty: off. The windows
+    # are kept in memory until then: for runs of bounded length.
+    record_dir: ""                       # at configure
     # Configure and activate at start-up; false waits for lifecycle transitions.
     autostart: true
     # Input topics (std_msgs/Float32, sensor-data QoS); remapping works too.

@@ -11,7 +11,7 @@ def _demo(args) -> int:
     """The live twin end to end: the node on the demo scene, driven by the demo bag."""
     from .ros.demo import run
 
-    return run(args.duration, args.device)
+    return run(args.duration, args.device, args.out)
 
 
 def _run(args) -> int:
@@ -94,6 +94,7 @@ def main(argv=None) -> int:
         "--duration", type=float, default=5.0, help="simulated seconds (the bag lasts 5)"
     )
     demo.add_argument("--device", default="cpu", help="cpu or cuda")
+    demo.add_argument("--out", default=None, help="folder for the files (bags/demo_<time>/)")
     demo.set_defaults(func=_demo)
     p = sub.add_parser("run", help="run a scene offline for a simulated duration")
     p.add_argument("scene", help="scene YAML file")

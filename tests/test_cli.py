@@ -21,7 +21,7 @@ def test_demo_runs_the_node_from_the_bag(tmp_path):
     """The main job, shortened to 1 s: the node in its own process, fed from the demo bag."""
     env = dict(os.environ, ROS_DOMAIN_ID=str(next_domain_id()), ROS_LOG_DIR=str(tmp_path))
     run = subprocess.run(
-        [sys.executable, "-m", "dem_twin.cli", "demo", "--duration", "1.0"],
+        [sys.executable, "-m", "dem_twin.cli", "demo", "--duration", "1.0", "--out", tmp_path],
         env=env,
         capture_output=True,
         text=True,
@@ -38,6 +38,13 @@ def test_demo_runs_the_node_from_the_bag(tmp_path):
     assert summary["inputs_in_force"]["belt_speed_m_s"] == pytest.approx(3.0, abs=0.05)
     assert summary["inputs_in_force"]["moisture_wt_pct"] == 4.0
     assert "impact energy on the walls" in run.stdout and "sound levels" in run.stdout
+    # Its files in one place, named by the summary: the node's record (written on SIGINT),
+    # its log and the summary.
+    assert summary["files"]["directory"] == str(tmp_path)
+    for name in ("summary.json", "grids.npz", "energy_map.png", "node.log", "demo_summary.json"):
+        assert (tmp_path / name).is_file(), name
+    record = json.loads((tmp_path / "summary.json").read_text())
+    assert record["scene"] == "demo_transfer" and record["frames"] == 2
 
 
 def test_bad_scene_is_a_clear_error(tmp_path, capsys):

@@ -8,6 +8,7 @@ publishes /clock; the inputs are played on that clock, so each reaches the twin 
 simulated instant it was recorded at whatever the device's speed.
 """
 
+import datetime
 import json
 import math
 import os
@@ -15,6 +16,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import rclpy
@@ -135,10 +137,16 @@ def report(s: dict) -> str:
         f"{inputs.get('moisture_wt_pct')} wt %, feed {inputs.get('feed_rate_t_h')} t/h "
         f"({s['inputs_played']} messages played from the bag)"
     )
+    lines.append(f"  files: {s['files']['directory']} (node.log, summary.json, maps, grids)")
     return "\n".join(lines)
 
 
-def run(duration: float, device: str) -> int:
+def run(duration: float, device: str, out: Path | None = None) -> int:
+    """Run the demo; its files (the node's record, its log, the summary) go to ``out``
+    (default bags/demo_<UTC time>/ under the working directory)."""
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
+    out = Path(out) if out is not None else Path.cwd() / "bags" / f"demo_{stamp}"
+    out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ)
     env.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -147,10 +155,12 @@ def run(duration: float, device: str) -> int:
     command = [
         sys.executable, "-m", "dem_twin.ros.node", "--ros-args",
         "-p", "realtime:=false", "-p", f"window:={WINDOW}", "-p", f"device:={device}",
-        "-p", "publish_rate:=1.0",
+        "-p", "publish_rate:=1.0", "-p", f"record_dir:={out}",
     ]  # fmt: skip
     print(f"demo: ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, node: {' '.join(command[1:])}", flush=True)
-    node_process = subprocess.Popen(command, env=env)
+    print(f"demo: files in {out}", flush=True)
+    log = open(out / "node.log", "w")  # noqa: SIM115 (closed after the node exits)
+    node_process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)
     rclpy.init()
     monitor = player = None
     start = time.monotonic()
@@ -185,6 +195,7 @@ def run(duration: float, device: str) -> int:
                 node_process.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 node_process.kill()
+        log.close()
         for n in (monitor, player):
             if n is not None:
                 n.destroy_node()
@@ -193,6 +204,12 @@ def run(duration: float, device: str) -> int:
     summary["device"] = device
     summary["inputs_played"] = player.published
     summary["node_exit_code"] = node_process.returncode
+    summary["files"] = {
+        "directory": str(out),
+        **{p.name: str(p) for p in sorted(out.iterdir())},
+        "demo_summary.json": str(out / "demo_summary.json"),
+    }
+    (out / "demo_summary.json").write_text(json.dumps(summary, indent=2))
     print(report(summary))
     print(json.dumps(summary))
     return 0 if "error" not in summary and node_process.returncode == 0 else 1

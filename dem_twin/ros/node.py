@@ -42,6 +42,7 @@ class TwinNode(LifecycleNode):
         declare(self)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
+        self.sink = None  # FileSink of record_dir, if set
         self._run_timers = []
         self._input_subscriptions = []
         self._reported = {name: 0 for name in INPUTS}
@@ -112,6 +113,11 @@ class TwinNode(LifecycleNode):
         self._meta = meta
         self._centres = messages.cell_centres(meta) if meta["grid"] else None
         self._mics = {m.name: m.position for m in twin.scene.microphones}
+        if self.p("record_dir"):
+            from ..sinks.files import FileSink
+
+            self.sink = FileSink(Path(self.p("record_dir")))
+            self.sink.open(meta)
         return super().on_configure(state)
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -134,6 +140,7 @@ class TwinNode(LifecycleNode):
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
+        self._close_sink()
         for sub in self._input_subscriptions:
             self.destroy_subscription(sub)
         self._input_subscriptions = []
@@ -142,7 +149,19 @@ class TwinNode(LifecycleNode):
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
+        self._close_sink()
         return super().on_shutdown(state)
+
+    def _close_sink(self) -> None:
+        """Write record_dir's files (the windows so far); a failure is logged, not raised."""
+        sink, self.sink = self.sink, None
+        if sink is None or sink.last is None:
+            return
+        try:
+            summary = sink.close()
+            self.get_logger().info(f"wrote {len(summary['files'])} files to {sink.out}")
+        except (OSError, RuntimeError, ValueError) as exc:
+            self.get_logger().error(f"writing {sink.out} failed: {exc}")
 
     def _drop_timers(self) -> None:
         for timer in self._run_timers:
@@ -186,6 +205,8 @@ class TwinNode(LifecycleNode):
 
     def _publish_window(self, w) -> None:
         frame, seconds, frame_id = w.frame, self.stamp_of(w.end), self.p("frame_id")
+        if self.sink is not None:
+            self.sink.write(frame)
         if "sensors" not in frame:
             return
         self._pub["grid"].publish(messages.impact_grid(frame, self._meta, seconds, frame_id))

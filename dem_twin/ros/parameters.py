@@ -57,6 +57,13 @@ PARAMETERS = {
         (0.1, 3600.0),
         "an input silent this long [s, wall clock] is reported stale",
     ),
+    "record_dir": (
+        S,
+        "",
+        None,
+        "write the run's files here when it ends (grid and wear npz, levels and flows csv, "
+        "heat maps, summary.json); empty: off (at configure)",
+    ),
     "autostart": (
         B,
         True,

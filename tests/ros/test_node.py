@@ -52,11 +52,13 @@ def _env(domain: int, tmp_path) -> dict:
     return env
 
 
-def start_node(domain: int, tmp_path, *params: str) -> subprocess.Popen:
+def start_node(domain: int, tmp_path, *params: str, remaps=()) -> subprocess.Popen:
     command = [sys.executable, "-m", "dem_twin.ros.node", "--ros-args"]
     command += ["--params-file", str(PARAMS)]
     for p in params:
         command += ["-p", p]
+    for r in remaps:
+        command += ["-r", r]
     return subprocess.Popen(
         command,
         env=_env(domain, tmp_path),
@@ -271,15 +273,29 @@ def test_signals_shut_the_node_down_cleanly(tmp_path, sig):
 
 def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):
     """In real time on a CPU that cannot keep up, the reported factor matches the simulated
-    time the probe sees pass per wall second, and the status says so."""
+    time the probe sees pass per wall second, and the status says so. Also: a remapped input
+    topic, and particles as a point cloud."""
     domain = next_domain_id()
-    process = start_node(domain, tmp_path, "realtime:=true", "window:=0.05", "publish_rate:=2.0")
+    process = start_node(
+        domain,
+        tmp_path,
+        "realtime:=true",
+        "window:=0.05",
+        "publish_rate:=2.0",
+        "particles_rate:=2.0",
+        remaps=["belt_speed:=/plant/conveyor_633/speed"],
+    )
     probe = Probe(domain)
+    particles = []
+    probe.node.create_subscription(PointCloud2, "/dem_twin/particles", particles.append, 10)
+    remapped = probe.node.create_publisher(Float32, "/plant/conveyor_633/speed", 10)
     try:
         probe.spin_until(lambda: len(probe.got["status"]) >= 2)
         first, t0 = probe.got["status"][-1], time.monotonic()
-        probe.spin_until(lambda: len(probe.got["status"]) >= 8)
+        probe.spin_until(lambda: len(probe.got["status"]) >= 8 and particles)
         last, t1 = probe.got["status"][-1], time.monotonic()
+        assert remapped.get_subscription_count() == 1
+        assert probe.inputs["belt_speed"].get_subscription_count() == 0
     finally:
         probe.close()
         process.send_signal(signal.SIGINT)
@@ -292,3 +308,8 @@ def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):
         assert last.level == TwinStatus.WARN and "real-time factor" in last.message
     # Live stamps are ROS (wall) times: near now, never ahead of it.
     assert abs(_seconds(last.header.stamp) - time.time()) < 30.0
+    cloud = particles[-1]
+    assert [f.name for f in cloud.fields] == ["x", "y", "z", "radius", "speed"]
+    points = np.frombuffer(cloud.data, np.dtype([(f.name, "<f4") for f in cloud.fields]))
+    assert cloud.width == len(points) > 0
+    assert np.all((points["radius"] >= 0.015) & (points["radius"] <= 0.035))  # the feed's sizes

@@ -103,6 +103,21 @@ class Probe:
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=0.05)
 
+    def send_until(self, name: str, value: float, confirmed, timeout: float = TIMEOUT) -> None:
+        """Publish an input every 0.1 s until ``confirmed()``, as a plant sends its values
+        periodically: sensor-data QoS is best effort, and the node may match this publisher
+        a moment after this side sees its subscription."""
+        end = time.monotonic() + timeout
+        while not confirmed():
+            assert time.monotonic() < end, f"{name} {value} never confirmed"
+            self.inputs[name].publish(Float32(data=value))
+            self.spin_for(0.1)
+
+    def rejected(self, name: str) -> int:
+        """Rejections of an input in the latest diagnostics (-1 before any)."""
+        d = self.got["diagnostics"]
+        return int(_input_status(d[-1], name)["rejected"]) if d else -1
+
     def call(self, service_type, name: str, request):
         client = self.node.create_client(service_type, name)
         assert client.wait_for_service(timeout_sec=TIMEOUT)
@@ -191,23 +206,26 @@ def test_outputs_describe_back_to_back_windows_in_simulated_time(twin):
 
 def test_bad_inputs_are_rejected_counted_and_the_last_good_value_kept(twin):
     _, probe = twin
-    probe.spin_until(lambda: probe.inputs["belt_speed"].get_subscription_count() > 0)
-    bad = [math.nan, math.inf, -1.0, 1e9]
-    for value in [3.6, *bad]:
+
+    def in_force(value):
+        return lambda: (
+            probe.got["diagnostics"]
+            and float(_input_status(probe.got["diagnostics"][-1], "belt_speed")["value"])
+            == pytest.approx(value)
+        )
+
+    probe.send_until("belt_speed", 3.6, in_force(3.6))
+    for value in [math.nan, math.inf, -1.0, 1e9]:
+        before = probe.rejected("belt_speed")
         probe.inputs["belt_speed"].publish(Float32(data=value))
-        time.sleep(0.05)  # sensor-data QoS keeps only the newest: let each one arrive
-    probe.inputs["moisture"].publish(Float32(data=40.0))  # beyond the scene's 10 wt %
-
-    def counted():
-        d = probe.got["diagnostics"]
-        return d and int(_input_status(d[-1], "belt_speed")["rejected"]) >= len(bad)
-
-    probe.spin_until(counted)
-    belt = _input_status(probe.got["diagnostics"][-1], "belt_speed")
-    assert (int(belt["accepted"]), int(belt["rejected"])) == (1, len(bad))
-    assert float(belt["value"]) == pytest.approx(3.6)
+        probe.spin_until(lambda before=before: probe.rejected("belt_speed") == before + 1)
+        assert in_force(3.6)()  # the last good value stays in force
+        assert (
+            "belt_speed"
+            in _input_status(probe.got["diagnostics"][-1], "belt_speed")["last_rejection"]
+        )
     probe.spin_until(lambda: probe.got["status"][-1].belt_speed == pytest.approx(3.6))
-    assert int(_input_status(probe.got["diagnostics"][-1], "moisture")["rejected"]) == 1
+    probe.send_until("moisture", 40.0, lambda: probe.rejected("moisture") >= 1)  # above 10 wt %
     assert probe.got["status"][-1].moisture == pytest.approx(4.0)  # the scene's, still
 
 
@@ -224,13 +242,7 @@ def test_parameter_changes_are_validated(twin):
     results = probe.call(SetParameters, "/dem_twin/set_parameters", request).results
     assert [r.successful for r in results] == [False, False, False, True]
     assert "low 5.0 > high 1.0" in results[2].reason
-    probe.inputs["feed_rate"].publish(Float32(data=900.0))  # now outside the range
-
-    def rejected():
-        d = probe.got["diagnostics"]
-        return d and int(_input_status(d[-1], "feed_rate")["rejected"]) >= 1
-
-    probe.spin_until(rejected)
+    probe.send_until("feed_rate", 900.0, lambda: probe.rejected("feed_rate") >= 1)  # > 800 now
 
 
 def test_lifecycle_pauses_and_resumes(twin):

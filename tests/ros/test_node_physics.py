@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from std_msgs.msg import Float32
 
 from .test_msgs_roundtrip import next_domain_id
 from .test_node import Probe, _seconds, start_node
@@ -67,29 +66,35 @@ def _stop(process, probe):
     process.wait(timeout=30)
 
 
+def _simulated_to(probe) -> float:
+    """End [s] of the latest window received (0 before any)."""
+    return _seconds(probe.got["grid"][-1].header.stamp) if probe.got["grid"] else 0.0
+
+
 def _windows(probe, start, end):
     return [g for g in probe.got["grid"] if start < _seconds(g.header.stamp) <= end]
 
 
 def test_a_faster_belt_throws_the_stream_higher_onto_the_hood(tmp_path):
     process, probe = _run(tmp_path, "window:=0.1")
+
+    def belt_at(v):
+        return lambda: (
+            probe.got["status"] and probe.got["status"][-1].belt_speed == pytest.approx(v)
+        )
+
     try:
-        probe.spin_until(lambda: probe.inputs["belt_speed"].get_subscription_count() > 0)
-        probe.inputs["belt_speed"].publish(Float32(data=1.5))
-        probe.spin_until(
-            lambda: probe.got["grid"] and _seconds(probe.got["grid"][-1].header.stamp) >= 1.2
-        )
-        probe.inputs["belt_speed"].publish(Float32(data=5.0))
-        probe.spin_until(lambda: probe.got["status"][-1].belt_speed == pytest.approx(5.0))
+        probe.send_until("belt_speed", 1.5, belt_at(1.5))
+        slowed = probe.got["status"][-1].sim_time
+        probe.spin_until(lambda: _simulated_to(probe) >= slowed + 1.6)
+        probe.send_until("belt_speed", 5.0, belt_at(5.0))
         switched = probe.got["status"][-1].sim_time
-        probe.spin_until(
-            lambda: _seconds(probe.got["grid"][-1].header.stamp) >= switched + 1.2, timeout=120
-        )
+        probe.spin_until(lambda: _simulated_to(probe) >= switched + 1.2, timeout=120)
     finally:
         _stop(process, probe)
-    # From 1.0 s all the material on the pulley was fed at 1.5 m/s (the first feed went in at
-    # the scene's 3 m/s, before the input arrived).
-    slow = _hood_height(_windows(probe, 1.0, 1.6))
+    # From 1 s after the change all the material reaching the pulley was fed at 1.5 m/s (the
+    # first feed went in at the scene's 3 m/s, before the input arrived).
+    slow = _hood_height(_windows(probe, slowed + 1.0, slowed + 1.6))
     fast = _hood_height(_windows(probe, switched + 0.6, switched + 1.2))
     # Within 1.5 cells of the ballistic heights (-0.95 m and -0.15 m).
     assert slow == pytest.approx(ballistic_hood_impact(1.5), abs=0.15)
@@ -110,8 +115,9 @@ def test_wet_fines_hold_up_on_a_plate_that_dry_fines_leave(tmp_path):
     try:
         probe.spin_until(lambda: probe.got["status"] and probe.got["status"][-1].sim_time >= 0.9)
         dry = probe.got["diagnostics"][-1]
-        probe.inputs["moisture"].publish(Float32(data=10.0))
-        probe.spin_until(lambda: probe.got["status"][-1].moisture == pytest.approx(10.0))
+        probe.send_until(
+            "moisture", 10.0, lambda: probe.got["status"][-1].moisture == pytest.approx(10.0)
+        )
         wet_from = probe.got["diagnostics"][-1]
         switched = probe.got["status"][-1].sim_time
         probe.spin_until(lambda: probe.got["status"][-1].sim_time >= switched + 1.8, timeout=120)

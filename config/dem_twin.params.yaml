@@ -29,6 +29,13 @@ dem_twin:
     # wear npz, sound levels and flows csv, heat maps, summary.json. Empty: off. The windows
     # are kept in memory until then: for runs of bounded length.
     record_dir: ""                       # at configure
+    # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine
+    # only unless changed; connect with rerun rerun+http://127.0.0.1:PORT/proxy), and/or save
+    # it to view_rrd. At most view_max_particles particles are sent per window.
+    view_port: 0                         # 0 - 65535, at configure
+    view_bind: 127.0.0.1                 # at configure
+    view_rrd: ""                         # at configure
+    view_max_particles: 100000           # 0 - 10000000
     # Configure and activate at start-up; false waits for lifecycle transitions.
     autostart: true
     # Input topics (std_msgs/Float32, sensor-data QoS); remapping works too.

@@ -385,6 +385,7 @@ class Twin:
             "areas": triangle_areas(spec.triangles),
             "outlets": [name for name, _, _ in self.scene.outlets],
             "microphones": [m.name for m in self.scene.microphones],
+            "microphone_positions": [list(m.position) for m in self.scene.microphones],
             "acoustic_efficiency": self.scene.acoustic_efficiency,
             "triangle_walls": [spec.walls[w].name for w in spec.triangle_wall],
             "wear_coefficients": self._wear_coefficients(),

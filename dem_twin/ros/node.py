@@ -29,6 +29,7 @@ from std_msgs.msg import Float32
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
 from ..live import LiveTwin
+from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import INPUTS, declare, validate
 
@@ -42,7 +43,7 @@ class TwinNode(LifecycleNode):
         declare(self)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
-        self.sink = None  # FileSink of record_dir, if set
+        self.recorder = None  # files and rerun (record_dir, view_*), if any is on
         self._run_timers = []
         self._input_subscriptions = []
         self._reported = {name: 0 for name in INPUTS}
@@ -113,11 +114,17 @@ class TwinNode(LifecycleNode):
         self._meta = meta
         self._centres = messages.cell_centres(meta) if meta["grid"] else None
         self._mics = {m.name: m.position for m in twin.scene.microphones}
-        if self.p("record_dir"):
-            from ..sinks.files import FileSink
-
-            self.sink = FileSink(Path(self.p("record_dir")))
-            self.sink.open(meta)
+        recorder = Recorder(
+            self.p("record_dir"),
+            self.p("view_rrd"),
+            self.p("view_port"),
+            self.p("view_bind"),
+            self.p("view_max_particles"),
+        )
+        if recorder:
+            recorder.open(meta)
+            self.recorder = recorder
+            self._window_wall = self.live.clock()
         return super().on_configure(state)
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -153,15 +160,11 @@ class TwinNode(LifecycleNode):
         return super().on_shutdown(state)
 
     def _close_sink(self) -> None:
-        """Write record_dir's files (the windows so far); a failure is logged, not raised."""
-        sink, self.sink = self.sink, None
-        if sink is None or sink.last is None:
-            return
-        try:
-            summary = sink.close()
-            self.get_logger().info(f"wrote {len(summary['files'])} files to {sink.out}")
-        except (OSError, RuntimeError, ValueError) as exc:
-            self.get_logger().error(f"writing {sink.out} failed: {exc}")
+        """Finish the recorder's files (the windows so far); failures are logged."""
+        recorder, self.recorder = self.recorder, None
+        if recorder is not None:
+            for line in recorder.close():
+                self.get_logger().info(f"wrote {line}")
 
     def _drop_timers(self) -> None:
         for timer in self._run_timers:
@@ -188,6 +191,8 @@ class TwinNode(LifecycleNode):
         reason = self.live.offer(name, value)
         if reason:
             self.get_logger().warning(f"input rejected: {reason}", throttle_duration_sec=5.0)
+            if self.recorder is not None:
+                self.recorder.log_text(f"input rejected: {reason}", "WARN")
 
     def _tick(self) -> None:
         live = self.live
@@ -197,6 +202,8 @@ class TwinNode(LifecycleNode):
             self.errors += 1
             self.last_error = f"{type(exc).__name__}: {exc}"
             self.get_logger().error(f"step failed: {self.last_error}", throttle_duration_sec=5.0)
+            if self.recorder is not None:
+                self.recorder.log_text(f"step failed: {self.last_error}", "ERROR")
             return
         if not live.realtime:  # time first, so that no output is stamped ahead of /clock
             self._pub["clock"].publish(Clock(clock=messages.stamp(live.twin.time)))
@@ -205,8 +212,8 @@ class TwinNode(LifecycleNode):
 
     def _publish_window(self, w) -> None:
         frame, seconds, frame_id = w.frame, self.stamp_of(w.end), self.p("frame_id")
-        if self.sink is not None:
-            self.sink.write(frame)
+        if self.recorder is not None:
+            self._record(w)
         if "sensors" not in frame:
             return
         self._pub["grid"].publish(messages.impact_grid(frame, self._meta, seconds, frame_id))
@@ -217,6 +224,19 @@ class TwinNode(LifecycleNode):
                     frame["sound_levels"], self._mics, w.end - w.start, seconds, frame_id
                 )
             )
+
+    def _record(self, w) -> None:
+        """A window to the recorder, with what the viewer shows beside it."""
+        live, now = self.live, self.live.clock()
+        rtf = (w.end - w.start) / max(now - self._window_wall, 1e-9)
+        self._window_wall = now
+        extra = {
+            "inputs": {name: c.value for name, c in live.inputs.items()},
+            "rates": {"real_time_factor": rtf},
+        }
+        if self.recorder.wants_particles:
+            extra["particles"] = live.twin.particles()
+        self.recorder.write({**w.frame, **extra})
 
     def _publish_particles(self) -> None:
         twin = self.live.twin

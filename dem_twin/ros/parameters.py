@@ -5,18 +5,24 @@ validated whenever they change. config/dem_twin.params.yaml lists the same defau
 import math
 import re
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+)
 
 INPUTS = ("belt_speed", "moisture", "feed_rate")
 
-D, B, S, DA = (
+D, N, B, S, DA = (
     ParameterType.PARAMETER_DOUBLE,
+    ParameterType.PARAMETER_INTEGER,
     ParameterType.PARAMETER_BOOL,
     ParameterType.PARAMETER_STRING,
     ParameterType.PARAMETER_DOUBLE_ARRAY,
 )
 
-# name: (type, default, (low, high) or None, description)
+# name: (type, default, (low, high) or None, description); N: integer, D: double
 PARAMETERS = {
     "scene": (S, "demo_transfer.yaml", None, "scene YAML: a path, or a file in config/scenes"),
     "device": (S, "cpu", None, "cpu, cuda or cuda:N (at configure)"),
@@ -64,6 +70,26 @@ PARAMETERS = {
         "write the run's files here when it ends (grid and wear npz, levels and flows csv, "
         "heat maps, summary.json); empty: off (at configure)",
     ),
+    "view_port": (
+        N,
+        0,
+        (0, 65535),
+        "serve the rerun viewer stream on this port (rerun rerun+http://HOST:PORT/proxy); "
+        "0: off (at configure)",
+    ),
+    "view_bind": (S, "127.0.0.1", None, "address the rerun server listens on (at configure)"),
+    "view_rrd": (
+        S,
+        "",
+        None,
+        "also save the rerun stream to this .rrd file; empty: off (at configure)",
+    ),
+    "view_max_particles": (
+        N,
+        100000,
+        (0, 10000000),
+        "most particles sent to rerun per window (a subsample beyond; 0: none)",
+    ),
     "autostart": (
         B,
         True,
@@ -96,7 +122,11 @@ def declare(node) -> None:
     """Declare every parameter on ``node`` with its descriptor (range included)."""
     for name, (kind, default, bounds, text) in PARAMETERS.items():
         descriptor = ParameterDescriptor(name=name, type=kind, description=text)
-        if bounds is not None:
+        if bounds is not None and kind == N:
+            descriptor.integer_range = [
+                IntegerRange(from_value=bounds[0], to_value=bounds[1], step=1)
+            ]
+        elif bounds is not None:
             descriptor.floating_point_range = [
                 FloatingPointRange(from_value=bounds[0], to_value=bounds[1], step=0.0)
             ]
@@ -114,6 +144,8 @@ def validate(values: dict) -> str:
             return f"device must be cpu, cuda or cuda:N, got {value!r}"
         if name.endswith("_topic") and not _TOPIC.match(value):
             return f"{name}: {value!r} is not a valid topic name"
+        if name == "view_bind" and not re.match(r"^[0-9.]+$|^[0-9a-fA-F:]+$|^localhost$", value):
+            return f"view_bind must be an IP address, got {value!r}"
         if name == "scene" and not value.strip():
             return "scene must name a scene file"
         if name.endswith("_range"):

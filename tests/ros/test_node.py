@@ -7,6 +7,7 @@ References: the scene's own numbers (microphone names, grid shape), the windows'
 grid message itself (its cloud must hold exactly its struck cells and their energy).
 """
 
+import json
 import math
 import os
 import signal
@@ -269,18 +270,36 @@ def test_params_file_lists_the_declared_defaults():
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
-def test_signals_shut_the_node_down_cleanly(tmp_path, sig):
+def test_signals_shut_the_node_down_cleanly_and_flush_recordings(tmp_path, sig):
     domain = next_domain_id()
-    process = start_node(domain, tmp_path, "realtime:=true", "window:=0.05")
+    record, rrd = tmp_path / "record", tmp_path / "view.rrd"
+    process = start_node(
+        domain,
+        tmp_path,
+        "realtime:=false",
+        "window:=0.02",
+        f"record_dir:={record}",
+        f"view_rrd:={rrd}",
+    )
     probe = Probe(domain)
     try:
-        probe.spin_until(lambda: len(probe.got["status"]) >= 2)
+        probe.spin_until(lambda: len(probe.got["grid"]) >= 3)
     finally:
         probe.close()
     process.send_signal(sig)
-    output, _ = process.communicate(timeout=30)
+    output, _ = process.communicate(timeout=60)
     assert process.returncode == 0, output
     assert "Traceback" not in output
+    summary = json.loads((record / "summary.json").read_text())
+    assert summary["scene"] == "demo_transfer" and summary["frames"] >= 3
+    assert (record / "grids.npz").is_file() and (record / "energy_map.png").is_file()
+    verify = subprocess.run(
+        [str(Path(sys.executable).parent / "rerun"), "rrd", "verify", str(rrd)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert verify.returncode == 0, verify.stdout + verify.stderr
 
 
 def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):

@@ -1,0 +1,160 @@
+"""Frames to the rerun viewer: a live stream served on a local port and/or an .rrd file.
+
+What a plant engineer watches: the chute mesh coloured by the impact energy each triangle has
+taken (per square metre, cumulative, log scale), the particles coloured by speed, the
+microphones, and time series of the plant inputs, the sound levels and the real-time factor,
+with a text log of the twin's events. Simulated time is the ``sim_time`` duration timeline.
+
+The server binds to 127.0.0.1 unless told otherwise: it is a network service.
+"""
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+TIMELINE = "sim_time"
+
+
+def blueprint() -> rrb.Blueprint:
+    """3D view of the chute beside the time series and the log."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/chute", name="chute"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/inputs", name="plant inputs"),
+                rrb.TimeSeriesView(origin="/sound", name="sound level [dB]"),
+                rrb.TimeSeriesView(origin="/twin", name="real-time factor"),
+                rrb.TextLogView(origin="/log", name="log"),
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
+
+
+def colours(values: np.ndarray, cmap: str = "inferno") -> np.ndarray:
+    """RGBA [0-255] for non-negative values on a log scale over three decades below the
+    largest (zero: the colormap's bottom)."""
+    values = np.asarray(values, float)
+    top = values.max() if values.size and values.max() > 0 else 1.0
+    scaled = np.clip(np.log10(np.maximum(values, top * 1e-3) / top) / 3.0 + 1.0, 0.0, 1.0)
+    scaled[values <= 0] = 0.0
+    return (matplotlib.colormaps[cmap](scaled) * 255).astype(np.uint8)
+
+
+class RerunSink:
+    """Streams frames to rerun.
+
+    Args:
+        rrd: file to save the recording to (None: none).
+        port: gRPC port to serve viewers on (None: no server). Connect with
+            ``rerun rerun+http://127.0.0.1:PORT/proxy``.
+        bind: address the server listens on.
+        max_particles: most particles logged per frame (a deterministic subsample beyond).
+    """
+
+    def __init__(
+        self,
+        rrd: Path | None = None,
+        port: int | None = None,
+        bind: str = "127.0.0.1",
+        max_particles: int = 100_000,
+        recording_id: str | None = None,
+    ):
+        if rrd is None and port is None:
+            raise ValueError("a rerun sink needs an .rrd file, a port, or both")
+        self.rrd, self.port, self.bind = (Path(rrd) if rrd else None), port, bind
+        self.max_particles = int(max_particles)
+        self.rec = rr.RecordingStream("dem_twin", recording_id=recording_id)
+        self.meta: dict = {}
+
+    def open(self, meta: dict) -> None:
+        """``meta``: ``Twin.sink_meta()`` (triangles, areas, microphones and their positions)."""
+        self.meta = meta
+        sinks = []
+        if self.rrd is not None:
+            self.rrd.parent.mkdir(parents=True, exist_ok=True)
+            sinks.append(rr.FileSink(str(self.rrd)))
+        if self.port is not None:
+            sinks.append(rr.GrpcServerSink(bind_ip=self.bind, port=int(self.port)))
+        self.rec.set_sinks(*sinks, default_blueprint=blueprint())
+        rec = self.rec
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        rec.log("/log", rr.TextLog(f"scene {meta['scene']}", level="INFO"), static=False)
+        triangles = np.asarray(meta["triangles"], np.float32).reshape(-1, 3)
+        if len(triangles):
+            self._mesh_positions = np.ascontiguousarray(triangles)
+            self._mesh_indices = np.arange(len(triangles), dtype=np.uint32).reshape(-1, 3)
+            self._log_mesh(np.zeros(len(self._mesh_indices)))
+        positions = meta.get("microphone_positions", [])
+        if positions:
+            rec.log(
+                "/chute/microphones",
+                rr.Points3D(
+                    np.array(positions, np.float32),
+                    radii=0.08,
+                    colors=[80, 160, 255],
+                    labels=list(meta["microphones"]),
+                ),
+                static=True,
+            )
+
+    def _log_mesh(self, per_triangle: np.ndarray) -> None:
+        vertex_colours = np.repeat(colours(per_triangle), 3, axis=0)
+        self.rec.log(
+            "/chute/walls",
+            rr.Mesh3D(
+                vertex_positions=self._mesh_positions,
+                triangle_indices=self._mesh_indices,
+                vertex_colors=vertex_colours,
+            ),
+        )
+
+    def write(self, frame: dict) -> None:
+        """One frame: ``Twin.frame()``, plus optional ``particles`` (``Twin.particles()``),
+        ``inputs`` {name: value} and ``rates`` {name: value} (the live loop adds those)."""
+        rec = self.rec
+        rec.set_time(TIMELINE, duration=float(frame["time"]))
+        sensors = frame.get("sensors")
+        if sensors is not None and hasattr(self, "_mesh_indices"):
+            count = len(self._mesh_indices)
+            energy = sensors["cumulative"]["tri_impact_energy"][:count]
+            self._log_mesh(np.array(energy, float) / np.maximum(self.meta["areas"], 1e-12))
+        particles = frame.get("particles")
+        if particles is not None and len(particles["position"]):
+            self._log_particles(particles)
+        for name, level in frame.get("sound_levels", {}).items():
+            if np.isfinite(level):
+                rec.log(f"/sound/{name}", rr.Scalars(float(level)))
+        for name, value in frame.get("inputs", {}).items():
+            rec.log(f"/inputs/{name}", rr.Scalars(float(value)))
+        for name, value in frame.get("rates", {}).items():
+            rec.log(f"/twin/{name}", rr.Scalars(float(value)))
+
+    def _log_particles(self, particles: dict) -> None:
+        position, radius = particles["position"], particles["radius"]
+        speed = np.linalg.norm(particles["velocity"], axis=1)
+        stride = max(1, int(np.ceil(len(position) / self.max_particles)))
+        keep = slice(None, None, stride)
+        top = max(float(speed.max()), 1e-6)
+        rgba = (matplotlib.colormaps["viridis"](speed[keep] / top) * 255).astype(np.uint8)
+        self.rec.log(
+            "/chute/particles",
+            rr.Points3D(
+                np.array(position[keep], np.float32),  # copies: the caller may reuse arrays
+                radii=np.array(radius[keep], np.float32),
+                colors=rgba,
+            ),
+        )
+
+    def log_text(self, text: str, level: str = "INFO") -> None:
+        """An event for the viewer's log (input rejections, warnings)."""
+        self.rec.log("/log", rr.TextLog(text, level=level))
+
+    def close(self) -> None:
+        """Flush everything to the file and the server, and finish the file."""
+        self.rec.flush(timeout_sec=10.0)
+        self.rec.disconnect()

@@ -246,6 +246,27 @@ def test_parameter_changes_are_validated(twin):
     probe.send_until("feed_rate", 900.0, lambda: probe.rejected("feed_rate") >= 1)  # > 800 now
 
 
+def test_an_input_that_stops_arriving_is_flagged_stale(twin):
+    _, probe = twin
+    request = SetParameters.Request(
+        parameters=[Parameter("input_timeout", value=0.5).to_parameter_msg()]
+    )
+    assert probe.call(SetParameters, "/dem_twin/set_parameters", request).results[0].successful
+
+    def feed(key):
+        d = probe.got["diagnostics"]
+        return _input_status(d[-1], "feed_rate")[key] if d else None
+
+    probe.send_until("feed_rate", 250.0, lambda: feed("value") == "250")
+    probe.spin_until(lambda: feed("level") == 1)  # WARN, half a second after the last value
+    entry = next(s for s in probe.got["diagnostics"][-1].status if s.name.endswith("feed_rate"))
+    assert entry.message.startswith("stale")
+    assert float(feed("age_s")) > 0.5
+    assert probe.got["status"][-1].feed_rate == pytest.approx(250.0)  # still in force
+    request.parameters[0] = Parameter("input_timeout", value=5.0).to_parameter_msg()
+    probe.call(SetParameters, "/dem_twin/set_parameters", request)
+
+
 def test_lifecycle_pauses_and_resumes(twin):
     process, probe = twin
     state = probe.call(GetState, "/dem_twin/get_state", GetState.Request()).current_state

@@ -29,6 +29,12 @@ dem_twin:
     # wear npz, sound levels and flows csv, heat maps, summary.json. Empty: off. The windows
     # are kept in memory until then: for runs of bounded length.
     record_dir: ""                       # at configure
+    # Record every input as received and every output to an MCAP file (ros2 bag, Foxglove,
+    # rosbags and rerun read it), with the scene, its meshes and these parameters attached:
+    # enough to replay the run. The file is complete on disk every second (a killed node
+    # loses at most the last second); SIGINT and SIGTERM finish it.
+    record: false                        # at configure
+    record_path: ""                      # empty: bags/dem_twin_<UTC time>.mcap, at configure
     # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine
     # only unless changed; connect with rerun rerun+http://127.0.0.1:PORT/proxy), and/or save
     # it to view_rrd. At most view_max_particles particles are sent per window.

@@ -21,6 +21,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
@@ -31,7 +32,7 @@ from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 from ..live import LiveTwin
 from ..sinks.recorder import Recorder
 from . import messages
-from .parameters import INPUTS, declare, validate
+from .parameters import INPUTS, PARAMETERS, declare, validate
 
 TICK_PERIOD = 0.02
 """Wall seconds between ticks in real-time mode (fast mode ticks back to back)."""
@@ -44,6 +45,7 @@ class TwinNode(LifecycleNode):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
         self.recorder = None  # files and rerun (record_dir, view_*), if any is on
+        self.bag = None  # the MCAP recording (record), if on
         self._run_timers = []
         self._input_subscriptions = []
         self._reported = {name: 0 for name in INPUTS}
@@ -62,6 +64,14 @@ class TwinNode(LifecycleNode):
 
     def p(self, name: str):
         return self.get_parameter(name).value
+
+    def _publish(self, key: str, msg, seconds: float) -> None:
+        """Publish an output (stamped ``seconds``) and record it."""
+        publisher = self._pub[key]
+        publisher.publish(msg)
+        if self.bag is not None:
+            now = self.get_clock().now().nanoseconds
+            self.bag.output(publisher.topic_name, msg, now, int(round(seconds * 1e9)))
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         reason = validate({p.name: p.value for p in params})
@@ -106,8 +116,9 @@ class TwinNode(LifecycleNode):
                 self.create_subscription(
                     Float32,
                     self.p(f"{name}_topic"),
-                    lambda msg, name=name: self._on_input(name, msg.data),
+                    lambda raw, name=name: self._on_input(name, raw),
                     qos_profile_sensor_data,
+                    raw=True,  # kept as received for the recording
                 )
             )
         meta = twin.sink_meta()
@@ -125,7 +136,26 @@ class TwinNode(LifecycleNode):
             recorder.open(meta)
             self.recorder = recorder
             self._window_wall = self.live.clock()
+        if self.p("record"):
+            try:
+                self._open_bag(path, twin)
+            except (OSError, ValueError) as exc:
+                self.get_logger().error(f"recording not started: {exc}")
         return super().on_configure(state)
+
+    def _open_bag(self, scene: Path, twin) -> None:
+        from .bag import NodeBag
+
+        parameters = {name: self.p(name) for name in PARAMETERS}
+        info = {
+            "scene": twin.scene.name,
+            "device": self.p("device"),
+            "time_step_s": f"{twin.dt!r}",
+            "realtime": str(self.p("realtime")),
+        }
+        self.bag = NodeBag(self.p("record_path"), scene, parameters, info)
+        self._bag_timer = self.create_timer(1.0, self.bag.checkpoint)
+        self.get_logger().info(f"recording to {self.bag.path}")
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         self.live.start()
@@ -160,11 +190,18 @@ class TwinNode(LifecycleNode):
         return super().on_shutdown(state)
 
     def _close_sink(self) -> None:
-        """Finish the recorder's files (the windows so far); failures are logged."""
+        """Finish the recordings (the windows so far); failures are logged."""
         recorder, self.recorder = self.recorder, None
         if recorder is not None:
             for line in recorder.close():
                 self.get_logger().info(f"wrote {line}")
+        bag, self.bag = self.bag, None
+        if bag is not None:
+            self.destroy_timer(self._bag_timer)
+            try:
+                self.get_logger().info(f"wrote {bag.close()}")
+            except OSError as exc:
+                self.get_logger().error(f"finishing {bag.path} failed: {exc}")
 
     def _drop_timers(self) -> None:
         for timer in self._run_timers:
@@ -185,10 +222,15 @@ class TwinNode(LifecycleNode):
         return self._ros0 + (self.live.wall_of(sim_time) - self._wall0)
 
     # ------------------------------------------------------------------------- callbacks
-    def _on_input(self, name: str, value: float) -> None:
+    def _on_input(self, name: str, raw: bytes) -> None:
         if self.live is None:
             return
-        reason = self.live.offer(name, value)
+        received = self.get_clock().now().nanoseconds
+        reason = self.live.offer(name, deserialize_message(raw, Float32).data)
+        if self.bag is not None:
+            topic = self._input_subscriptions[INPUTS.index(name)].topic_name
+            applied = int(round(self.stamp_of(self.live.twin.time) * 1e9))
+            self.bag.input(topic, raw, received, applied)
         if reason:
             self.get_logger().warning(f"input rejected: {reason}", throttle_duration_sec=5.0)
             if self.recorder is not None:
@@ -206,7 +248,7 @@ class TwinNode(LifecycleNode):
                 self.recorder.log_text(f"step failed: {self.last_error}", "ERROR")
             return
         if not live.realtime:  # time first, so that no output is stamped ahead of /clock
-            self._pub["clock"].publish(Clock(clock=messages.stamp(live.twin.time)))
+            self._publish("clock", Clock(clock=messages.stamp(live.twin.time)), live.twin.time)
         for w in windows:
             self._publish_window(w)
 
@@ -216,14 +258,14 @@ class TwinNode(LifecycleNode):
             self._record(w)
         if "sensors" not in frame:
             return
-        self._pub["grid"].publish(messages.impact_grid(frame, self._meta, seconds, frame_id))
-        self._pub["cloud"].publish(messages.impact_cloud(frame, self._centres, seconds, frame_id))
+        self._publish("grid", messages.impact_grid(frame, self._meta, seconds, frame_id), seconds)
+        cloud = messages.impact_cloud(frame, self._centres, seconds, frame_id)
+        self._publish("cloud", cloud, seconds)
         if self._mics:
-            self._pub["sound"].publish(
-                messages.sound_levels(
-                    frame["sound_levels"], self._mics, w.end - w.start, seconds, frame_id
-                )
+            levels = messages.sound_levels(
+                frame["sound_levels"], self._mics, w.end - w.start, seconds, frame_id
             )
+            self._publish("sound", levels, seconds)
 
     def _record(self, w) -> None:
         """A window to the recorder, with what the viewer shows beside it."""
@@ -240,10 +282,9 @@ class TwinNode(LifecycleNode):
 
     def _publish_particles(self) -> None:
         twin = self.live.twin
-        cloud = messages.particle_cloud(
-            twin.particles(), self.stamp_of(twin.time), self.p("frame_id")
-        )
-        self._pub["particles"].publish(cloud)
+        seconds = self.stamp_of(twin.time)
+        cloud = messages.particle_cloud(twin.particles(), seconds, self.p("frame_id"))
+        self._publish("particles", cloud, seconds)
 
     def _report(self) -> None:
         """Status and diagnostics, once per publish period."""
@@ -252,12 +293,11 @@ class TwinNode(LifecycleNode):
         d = live.twin.diagnostics()
         seconds = self.stamp_of(live.twin.time)
         level, message = self._solver_level(rates, d)
-        self._pub["status"].publish(
-            messages.status(self._status(rates, d, level, message), seconds)
-        )
+        status = messages.status(self._status(rates, d, level, message), seconds)
+        self._publish("status", status, seconds)
         entries = [("dem_twin: solver", level, message, self._solver_values(rates, d))]
         entries += [self._input_entry(name) for name in INPUTS]
-        self._pub["diagnostics"].publish(messages.diagnostics(entries, seconds))
+        self._publish("diagnostics", messages.diagnostics(entries, seconds), seconds)
 
     def _solver_level(self, rates, d) -> tuple[str, str]:
         if d["faults"] or self.errors:

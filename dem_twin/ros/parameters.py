@@ -70,6 +70,13 @@ PARAMETERS = {
         "write the run's files here when it ends (grid and wear npz, levels and flows csv, "
         "heat maps, summary.json); empty: off (at configure)",
     ),
+    "record": (B, False, None, "record inputs and outputs to an MCAP file (at configure)"),
+    "record_path": (
+        S,
+        "",
+        None,
+        "the MCAP file; empty: bags/dem_twin_<UTC time>.mcap under the working directory",
+    ),
     "view_port": (
         N,
         0,

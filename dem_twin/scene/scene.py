@@ -233,6 +233,23 @@ def _read_with_bases(source: Path, chain: list[Path]) -> dict:
     return _merge(merged, data)
 
 
+def bundle(source: Path) -> dict[str, bytes]:
+    """A scene file as self-contained files (for a recording): ``scene.yaml`` (its
+    ``extends`` chain merged, mesh and belt files pointing to ``meshes/``) and each mesh."""
+    source = Path(source)
+    data = _read_with_bases(source, [])
+    files: dict[str, bytes] = {}
+    for key in ("meshes", "belts"):
+        for entry in data.get(key) or []:
+            if isinstance(entry, dict) and isinstance(entry.get("file"), str):
+                mesh = (source.parent / entry["file"]).resolve()
+                name = f"meshes/{mesh.name}"
+                files[name] = mesh.read_bytes()
+                entry["file"] = name
+    files["scene.yaml"] = yaml.safe_dump(data, sort_keys=False).encode()
+    return files
+
+
 def _merge(base: dict, over: dict) -> dict:
     out = dict(base)
     for key, value in over.items():

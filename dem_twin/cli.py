@@ -129,6 +129,10 @@ def main(argv=None) -> int:
         from .ros.node import main as node_main
 
         return node_main(argv[1:])
+    if argv[:1] == ["replay"]:
+        from .ros.replay import main as replay_main
+
+        return replay_main(argv[1:])
     if argv[:1] == ["play"]:
         from .ros.play import main as play_main
 

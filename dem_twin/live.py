@@ -201,20 +201,36 @@ class LiveTwin:
             steps = max(1, int(budget / self._step_cost)) if self._step_cost else 1
         windows = []
         while steps > 0:
-            chunk = min(steps, self._window_steps - self._steps_in_window)
-            t0 = self.clock()
-            twin.step(chunk)
-            cost = (self.clock() - t0) / chunk
-            self._step_cost = cost if self._step_cost is None else 0.5 * (self._step_cost + cost)
-            self._steps_in_window += chunk
-            steps -= chunk
-            if self._steps_in_window == self._window_steps:
-                start = twin.time - self._window_steps * twin.dt
-                windows.append(Window(twin.frame(), start, twin.time))
-                self._steps_in_window = 0
+            done, window = self._chunk(steps)
+            windows += window
+            steps -= done
             if self.clock() - begin > 2.0 * budget:
                 break  # a cost estimate far off (first steps, a rebuild): end the tick
         return windows
+
+    def run_steps(self, steps: int) -> list[Window]:
+        """Exactly ``steps`` steps, whatever the clock (replays); returns the windows."""
+        windows = []
+        while steps > 0:
+            done, window = self._chunk(steps)
+            windows += window
+            steps -= done
+        return windows
+
+    def _chunk(self, steps: int) -> tuple[int, list[Window]]:
+        """Up to ``steps`` steps, stopping at the end of the current window."""
+        twin = self.twin
+        chunk = min(steps, self._window_steps - self._steps_in_window)
+        t0 = self.clock()
+        twin.step(chunk)
+        cost = (self.clock() - t0) / chunk
+        self._step_cost = cost if self._step_cost is None else 0.5 * (self._step_cost + cost)
+        self._steps_in_window += chunk
+        if self._steps_in_window < self._window_steps:
+            return chunk, []
+        self._steps_in_window = 0
+        start = twin.time - self._window_steps * twin.dt
+        return chunk, [Window(twin.frame(), start, twin.time)]
 
     def rates(self) -> Rates:
         """Real-time factor and step rate since the last call (or since ``start``)."""

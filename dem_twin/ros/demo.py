@@ -137,7 +137,10 @@ def report(s: dict) -> str:
         f"{inputs.get('moisture_wt_pct')} wt %, feed {inputs.get('feed_rate_t_h')} t/h "
         f"({s['inputs_played']} messages played from the bag)"
     )
-    lines.append(f"  files: {s['files']['directory']} (node.log, summary.json, maps, grids)")
+    lines.append(
+        f"  files in {s['files']['directory']}: the recording demo.mcap (replay it with "
+        f"dem-twin replay), the viewer's demo.rrd (rerun demo.rrd), maps, grids, node.log"
+    )
     return "\n".join(lines)
 
 
@@ -156,6 +159,8 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
         sys.executable, "-m", "dem_twin.ros.node", "--ros-args",
         "-p", "realtime:=false", "-p", f"window:={WINDOW}", "-p", f"device:={device}",
         "-p", "publish_rate:=1.0", "-p", f"record_dir:={out}",
+        "-p", "record:=true", "-p", f"record_path:={out / 'demo.mcap'}",
+        "-p", f"view_rrd:={out / 'demo.rrd'}",
     ]  # fmt: skip
     print(f"demo: ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, node: {' '.join(command[1:])}", flush=True)
     print(f"demo: files in {out}", flush=True)

@@ -1,0 +1,175 @@
+"""``dem-twin replay BAG``: re-simulate a recording offline, as fast as possible.
+
+The recording carries what a replay needs: the scene bundled with its meshes, the node's
+parameters, every input as received, and the status messages that tie output stamps to
+simulated time. Each input is applied at the simulated instant it took effect in the recorded
+run; the new recording holds the same inputs and the replay's outputs (stamped in simulated
+time). On the CPU two replays of one bag are identical. ``--scene`` replays the same plant
+inputs through another design.
+"""
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import yaml
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from rclpy.serialization import serialize_message
+
+from ..live import LiveTwin
+from ..twin import Twin
+from . import messages
+from .bag import type_name
+from .parameters import INPUTS
+
+
+def read_bag(path: Path) -> dict:
+    """Attachments, parameters, inputs [(stamp s, name, value, raw, log ns)], the status
+    pairs (stamp s, simulated s) and the last window's stamp [s] of a recording."""
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        attachments = {a.name: a.data for a in reader.iter_attachments()}
+        if "parameters.yaml" not in attachments or "scene.yaml" not in attachments:
+            raise ValueError(f"{path}: not a dem_twin recording (no scene or parameters)")
+        parameters = yaml.safe_load(attachments["parameters.yaml"])
+        topics = {f"/{parameters[f'{n}_topic'].lstrip('/')}": n for n in INPUTS}
+        inputs, status, windows = [], [], [0.0]
+        for _, channel, message, decoded in reader.iter_decoded_messages(
+            topics=[*topics, "/dem_twin/status", "/dem_twin/impact_energy"]
+        ):
+            if channel.topic == "/dem_twin/impact_energy":
+                windows.append(message.publish_time * 1e-9)
+            elif channel.topic == "/dem_twin/status":
+                stamp = decoded.header.stamp.sec + decoded.header.stamp.nanosec * 1e-9
+                status.append((stamp, decoded.sim_time))
+            else:
+                name = topics[channel.topic]
+                inputs.append(
+                    (
+                        message.publish_time * 1e-9,
+                        name,
+                        decoded.data,
+                        message.data,
+                        message.log_time,
+                    )
+                )
+    if not status:
+        raise ValueError(f"{path}: no /dem_twin/status messages to map stamps to simulated time")
+    return {
+        "source": str(path),
+        "attachments": attachments,
+        "parameters": parameters,
+        "inputs": inputs,
+        "status": status,
+        "last_window": max(windows),
+    }
+
+
+def to_sim_time(stamps, status) -> np.ndarray:
+    """Simulated time [s] of stamps, interpolated between the status messages (their offset
+    shifts when a live run drops lag) and extrapolated at the recorded offset beyond."""
+    s = np.array(sorted(status))
+    offset = s[:, 0] - s[:, 1]
+    return np.asarray(stamps, float) - np.interp(stamps, s[:, 0], offset)
+
+
+def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu") -> dict:
+    data = read_bag(bag)
+    params = data["parameters"]
+    with tempfile.TemporaryDirectory() as tmp:
+        if scene is None:
+            for name, content in data["attachments"].items():
+                if name == "scene.yaml" or name.startswith("meshes/"):
+                    (Path(tmp) / name).parent.mkdir(parents=True, exist_ok=True)
+                    (Path(tmp) / name).write_bytes(content)
+            scene = Path(tmp) / "scene.yaml"
+        twin = Twin(scene, device=device)
+        twin.step(1)  # as the node's configure does
+        live = LiveTwin(twin, realtime=False, window=params["window"], belt=params["belt"] or None)
+        for name in INPUTS:
+            live.inputs[name].low, live.inputs[name].high = params[f"{name}_range"]
+        return _run(live, data, out, scene, params)
+
+
+def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> dict:
+    from .bag import NodeBag
+
+    twin = live.twin
+    inputs = data["inputs"]
+    applied = to_sim_time([i[0] for i in inputs], data["status"]) if inputs else []
+    # To the last recorded window (or status, if later).
+    end = max(
+        max(s for _, s in data["status"]), *to_sim_time([data["last_window"]], data["status"])
+    )
+    bag = NodeBag(str(out), scene, params, {"replay_of": data["source"], "mode": "replay"})
+    meta = twin.sink_meta()
+    centres = messages.cell_centres(meta) if meta["grid"] else None
+    mics = {m.name: m.position for m in twin.scene.microphones}
+    frame_id, windows, rejected = params["frame_id"], 0, 0
+    events = sorted(zip(applied, range(len(inputs)), strict=True))
+    for t, k in [*events, (end, None)]:
+        target = int(round(t / twin.dt))
+        while twin.solver.step_count < target:
+            for w in live.run_steps(target - twin.solver.step_count):
+                windows += 1
+                for topic, msg in _outputs(w, meta, centres, mics, frame_id):
+                    stamp = int(round(w.end * 1e9))
+                    bag.recorder.write(topic, type_name(msg), serialize_message(msg), stamp, stamp)
+        if k is not None:
+            _, name, value, raw, log_ns = inputs[k]
+            rejected += bool(live.offer(name, value))
+            topic = f"/{params[f'{name}_topic'].lstrip('/')}"
+            bag.input(topic, raw, log_ns, int(round(twin.time * 1e9)))
+    bag.close()
+    return {
+        "recording": str(out),
+        "scene": twin.scene.name,
+        "simulated_s": float(twin.time),
+        "windows": windows,
+        "inputs": len(inputs),
+        "rejected": rejected,
+    }
+
+
+def _outputs(w, meta, centres, mics, frame_id):
+    frame = w.frame
+    if "sensors" not in frame:
+        return []
+    out = [
+        ("/dem_twin/impact_energy", messages.impact_grid(frame, meta, w.end, frame_id)),
+        ("/dem_twin/impact_energy/cloud", messages.impact_cloud(frame, centres, w.end, frame_id)),
+    ]
+    if mics:
+        out.append(
+            (
+                "/dem_twin/sound_levels",
+                messages.sound_levels(
+                    frame["sound_levels"], mics, w.end - w.start, w.end, frame_id
+                ),
+            )
+        )
+    return out
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="dem-twin replay", description=__doc__.split("\n")[0])
+    parser.add_argument("bag", type=Path, help="a dem_twin MCAP recording")
+    parser.add_argument("--out", type=Path, default=None, help="new recording (BAG_replay.mcap)")
+    parser.add_argument("--scene", type=Path, default=None, help="replay through this scene")
+    parser.add_argument("--device", default="cpu")
+    args = parser.parse_args(argv)
+    out = args.out or args.bag.with_name(f"{args.bag.stem}_replay.mcap")
+    try:
+        result = replay(args.bag, out, args.scene, args.device)
+    except (OSError, ValueError) as exc:
+        print(f"dem-twin replay: {exc}", file=sys.stderr)
+        return 2
+    print(yaml.safe_dump(result, sort_keys=False), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,163 @@
+"""The node's MCAP recording, read back by mcap (CRCs validated) and rosbags; replays of it
+(identical to each other and, for a run as fast as possible on the CPU, to the recorded run
+itself); another scene under the same inputs; and a recording cut short by SIGKILL."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from rosbags.highlevel import AnyReader
+from std_msgs.msg import Float32
+
+from .test_msgs_roundtrip import next_domain_id
+from .test_node import Probe, start_node
+
+HERE = Path(__file__).resolve().parent
+
+OUTPUTS = {
+    "/dem_twin/impact_energy": "dem_msgs/msg/ImpactEnergyGrid",
+    "/dem_twin/impact_energy/cloud": "sensor_msgs/msg/PointCloud2",
+    "/dem_twin/sound_levels": "dem_msgs/msg/SoundLevels",
+    "/dem_twin/status": "dem_msgs/msg/TwinStatus",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/belt_speed": "std_msgs/msg/Float32",
+}
+
+
+def grids(path) -> dict:
+    """Decoded impact-energy windows of a recording: stamp [ns] -> energy per cell."""
+    out = {}
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()], validate_crcs=True)
+        for _, _, message, grid in reader.iter_decoded_messages(
+            topics=["/dem_twin/impact_energy"]
+        ):
+            out[message.publish_time] = np.array(grid.energy, np.float32)
+    return out
+
+
+def _belt(probe):
+    return probe.got["status"][-1].belt_speed if probe.got["status"] else None
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    """A run as fast as possible, recorded, with one good and one bad belt speed sent."""
+    tmp = tmp_path_factory.mktemp("record")
+    bag = tmp / "run.mcap"
+    domain = next_domain_id()
+    process = start_node(
+        domain, tmp, "realtime:=false", "window:=0.05", "record:=true", f"record_path:={bag}"
+    )
+    probe = Probe(domain)
+    try:
+        probe.send_until("belt_speed", 3.4, lambda: _belt(probe) == pytest.approx(3.4))
+        before = probe.rejected("belt_speed")
+        probe.inputs["belt_speed"].publish(Float32(data=math.nan))
+        probe.spin_until(lambda: probe.rejected("belt_speed") > before)
+        probe.spin_until(lambda: len(probe.got["grid"]) >= 8)
+    finally:
+        probe.close()
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=60)
+    assert process.returncode == 0
+    return bag, probe
+
+
+def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording):
+    bag, probe = recording
+    with open(bag, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        types = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
+        attachments = {a.name for a in reader.iter_attachments()}
+        metadata = {m.name: m.metadata for m in reader.iter_metadata()}
+        assert sum(1 for _ in reader.iter_messages()) == summary.statistics.message_count
+    for topic, kind in OUTPUTS.items():
+        assert types[topic] == kind, topic
+    assert {"scene.yaml", "meshes/demo_chute.stl", "parameters.yaml"} <= attachments
+    assert metadata["dem_twin"]["scene"] == "demo_transfer"
+    assert "rosbag2" in metadata
+    with AnyReader([bag]) as reader:
+        speeds = [
+            reader.deserialize(raw, c.msgtype).data
+            for c, _, raw in reader.messages()
+            if c.topic == "/belt_speed"
+        ]
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    # Inputs as received: the repeats of the good value and the rejected NaN.
+    assert speeds[:-1] == pytest.approx([3.4] * (len(speeds) - 1)) and math.isnan(speeds[-1])
+    # Every window the probe saw is in the recording, equal.
+    recorded = grids(bag)
+    assert counts["/dem_twin/impact_energy"] >= len(probe.got["grid"])
+    for g in probe.got["grid"]:
+        key = g.header.stamp.sec * 1_000_000_000 + g.header.stamp.nanosec
+        np.testing.assert_array_equal(recorded[key], np.frombuffer(g.energy, np.float32))
+
+
+def _replay(bag, out, *extra) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "dem_twin.cli", "replay", str(bag), "--out", str(out), *extra],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_replays_are_identical_and_reproduce_the_recorded_run(recording, tmp_path):
+    bag, _ = recording
+    for name in ("a.mcap", "b.mcap"):
+        run = _replay(bag, tmp_path / name)
+        assert run.returncode == 0, run.stderr
+    a, b, original = grids(tmp_path / "a.mcap"), grids(tmp_path / "b.mcap"), grids(bag)
+    assert list(a) == list(b) and len(a) >= 8
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+    # Recorded as fast as possible on the CPU, the inputs land on the same steps again.
+    shared = sorted(set(a) & set(original))
+    assert len(shared) >= len(original) - 1
+    for key in shared:
+        np.testing.assert_array_equal(a[key], original[key])
+
+
+def test_replay_through_another_scene(recording, tmp_path):
+    bag, _ = recording
+    run = _replay(bag, tmp_path / "other.mcap", "--scene", str(HERE / "wet_plate.yaml"))
+    assert run.returncode == 0, run.stderr
+    assert "scene: wet_plate" in run.stdout
+    with open(tmp_path / "other.mcap", "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        scene = next(a.data for a in reader.iter_attachments() if a.name == "scene.yaml")
+    assert b"wet_plate" in scene
+    assert len(grids(tmp_path / "other.mcap")) >= 8
+
+
+def test_sigkill_leaves_a_recording_missing_at_most_the_last_second(tmp_path):
+    bag = tmp_path / "killed.mcap"
+    domain = next_domain_id()
+    process = start_node(
+        domain, tmp_path, "realtime:=true", "window:=0.05", "record:=true", f"record_path:={bag}"
+    )
+    probe = Probe(domain)
+    try:
+        probe.spin_until(lambda: len(probe.got["status"]) >= 4)
+    finally:
+        probe.close()
+    killed_at = time.time_ns()
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait(timeout=30)
+    with open(bag, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        last = max(m.log_time for _, _, m in reader.iter_messages())
+    assert killed_at - last < 1.2e9
+    with AnyReader([bag]) as reader:
+        assert any(c.topic == "/dem_twin/status" and c.msgcount > 0 for c in reader.connections)

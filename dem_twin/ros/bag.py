@@ -10,7 +10,9 @@ from rclpy.serialization import serialize_message
 from ..scene.scene import bundle
 from ..sinks.mcap_record import McapRecorder, qos_profile
 
-VERSION_FILE = Path(__file__).resolve().parents[2] / "package.xml"
+APPLIED = "/dem_twin/applied"
+"""Recording-only channels: each input as offered to the twin, stamped when it took effect."""
+FLOAT32 = "std_msgs/msg/Float32"
 
 
 def type_name(msg) -> str:
@@ -50,12 +52,20 @@ class NodeBag:
         )
         self.recorder.checkpoint()
 
-    def input(self, topic: str, raw: bytes, received_ns: int, applied_ns: int) -> None:
-        """An input as it arrived: log time = when received, publish time = the stamp of the
-        simulated instant it took effect at (what a replay applies it at)."""
-        if topic not in self.recorder.topics:
-            self.recorder.channel(topic, "std_msgs/msg/Float32", qos_profile(reliable=False))
-        self.recorder.write(topic, "std_msgs/msg/Float32", raw, received_ns, applied_ns)
+    def input(
+        self, name: str, topic: str, raw: bytes, received_ns: int, source_ns: int, applied_ns: int
+    ) -> None:
+        """An input as it arrived on ``topic`` (log time: received, publish time: the
+        sender's source timestamp, as rosbag2 records), and as applied on
+        ``/dem_twin/applied/<name>`` (publish time: the stamp of the simulated instant it was
+        offered to the twin at, which is what a replay applies it at)."""
+        for channel, publish_ns, reliable in (
+            (topic, source_ns, False),
+            (f"{APPLIED}/{name}", applied_ns, True),
+        ):
+            if channel not in self.recorder.topics:
+                self.recorder.channel(channel, FLOAT32, qos_profile(reliable=reliable))
+            self.recorder.write(channel, FLOAT32, raw, received_ns, publish_ns)
 
     def output(self, topic: str, msg, log_ns: int, stamp_ns: int) -> None:
         """An output: log time = when published, publish time = its stamp."""

@@ -116,7 +116,7 @@ class TwinNode(LifecycleNode):
                 self.create_subscription(
                     Float32,
                     self.p(f"{name}_topic"),
-                    lambda raw, name=name: self._on_input(name, raw),
+                    lambda raw, info, name=name: self._on_input(name, raw, info),
                     qos_profile_sensor_data,
                     raw=True,  # kept as received for the recording
                 )
@@ -222,15 +222,16 @@ class TwinNode(LifecycleNode):
         return self._ros0 + (self.live.wall_of(sim_time) - self._wall0)
 
     # ------------------------------------------------------------------------- callbacks
-    def _on_input(self, name: str, raw: bytes) -> None:
+    def _on_input(self, name: str, raw: bytes, info: dict) -> None:
         if self.live is None:
             return
-        received = self.get_clock().now().nanoseconds
+        received = info.get("received_timestamp") or self.get_clock().now().nanoseconds
         reason = self.live.offer(name, deserialize_message(raw, Float32).data)
         if self.bag is not None:
             topic = self._input_subscriptions[INPUTS.index(name)].topic_name
             applied = int(round(self.stamp_of(self.live.twin.time) * 1e9))
-            self.bag.input(topic, raw, received, applied)
+            source = info.get("source_timestamp") or received
+            self.bag.input(name, topic, raw, received, source, applied)
         if reason:
             self.get_logger().warning(f"input rejected: {reason}", throttle_duration_sec=5.0)
             if self.recorder is not None:

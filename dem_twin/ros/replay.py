@@ -22,7 +22,7 @@ from rclpy.serialization import serialize_message
 from ..live import LiveTwin
 from ..twin import Twin
 from . import messages
-from .bag import type_name
+from .bag import APPLIED, type_name
 from .parameters import INPUTS
 
 
@@ -35,7 +35,7 @@ def read_bag(path: Path) -> dict:
         if "parameters.yaml" not in attachments or "scene.yaml" not in attachments:
             raise ValueError(f"{path}: not a dem_twin recording (no scene or parameters)")
         parameters = yaml.safe_load(attachments["parameters.yaml"])
-        topics = {f"/{parameters[f'{n}_topic'].lstrip('/')}": n for n in INPUTS}
+        topics = {f"{APPLIED}/{n}": n for n in INPUTS}
         inputs, status, windows = [], [], [0.0]
         for _, channel, message, decoded in reader.iter_decoded_messages(
             topics=[*topics, "/dem_twin/status", "/dem_twin/impact_energy"]
@@ -122,7 +122,7 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
             _, name, value, raw, log_ns = inputs[k]
             rejected += bool(live.offer(name, value))
             topic = f"/{params[f'{name}_topic'].lstrip('/')}"
-            bag.input(topic, raw, log_ns, int(round(twin.time * 1e9)))
+            bag.input(name, topic, raw, log_ns, log_ns, int(round(twin.time * 1e9)))
     bag.close()
     return {
         "recording": str(out),

@@ -85,6 +85,15 @@ def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording
     for topic, kind in OUTPUTS.items():
         assert types[topic] == kind, topic
     assert {"scene.yaml", "meshes/demo_chute.stl", "parameters.yaml"} <= attachments
+    # Inputs: log time when received, publish time the sender's source timestamp (a moment
+    # before); the same values again on the applied channel, stamped when they took effect.
+    with open(bag, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        sent = [m for _, _, m in reader.iter_messages(topics=["/belt_speed"])]
+        applied = [m for _, _, m in reader.iter_messages(topics=["/dem_twin/applied/belt_speed"])]
+    assert len(sent) == len(applied) > 1
+    assert all(0 <= m.log_time - m.publish_time < 1e9 for m in sent)
+    assert [m.data for m in sent] == [m.data for m in applied]
     assert metadata["dem_twin"]["scene"] == "demo_transfer"
     assert "rosbag2" in metadata
     with AnyReader([bag]) as reader:

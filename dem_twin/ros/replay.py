@@ -122,7 +122,8 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
             _, name, value, raw, log_ns = inputs[k]
             rejected += bool(live.offer(name, value))
             topic = f"/{params[f'{name}_topic'].lstrip('/')}"
-            bag.input(name, topic, raw, log_ns, log_ns, int(round(twin.time * 1e9)))
+            now = int(round(twin.time * 1e9))  # the replay runs on simulated time
+            bag.input(name, topic, raw, now, log_ns, now)
     bag.close()
     return {
         "recording": str(out),

@@ -37,12 +37,13 @@ def blueprint() -> rrb.Blueprint:
 
 def colours(values: np.ndarray, cmap: str = "inferno") -> np.ndarray:
     """RGBA [0-255] for non-negative values on a log scale over three decades below the
-    largest (zero: the colormap's bottom)."""
+    largest (zero: the colormap's bottom, kept off black so bare walls stay visible on the
+    viewer's dark background)."""
     values = np.asarray(values, float)
     top = values.max() if values.size and values.max() > 0 else 1.0
     scaled = np.clip(np.log10(np.maximum(values, top * 1e-3) / top) / 3.0 + 1.0, 0.0, 1.0)
     scaled[values <= 0] = 0.0
-    return (matplotlib.colormaps[cmap](scaled) * 255).astype(np.uint8)
+    return (matplotlib.colormaps[cmap](0.15 + 0.85 * scaled) * 255).astype(np.uint8)
 
 
 class RerunSink:

@@ -16,12 +16,26 @@ def _demo(args) -> int:
 
 def _run(args) -> int:
     return _run_scene(
-        args.scene, args.duration, args.device, args.report_every, args.out, args.steady_after
+        args.scene,
+        args.duration,
+        args.device,
+        args.report_every,
+        args.out,
+        args.steady_after,
+        args.record,
+        args.rrd,
     )
 
 
 def _run_scene(
-    path, duration: float, device: str, report_every: float, out=None, steady_after=0.0
+    path,
+    duration: float,
+    device: str,
+    report_every: float,
+    out=None,
+    steady_after=0.0,
+    record=None,
+    rrd=None,
 ) -> int:
     from . import SceneError, Twin
 
@@ -43,12 +57,28 @@ def _run_scene(
 
         sink = FileSink(out, steady_after)
         sink.open(twin.sink_meta())
+    recording = view = None
+    if record is not None:
+        from .ros.bag import OfflineRecording
+
+        recording = OfflineRecording(record, path, twin, duration / reports, device)
+    if rrd is not None:
+        from .sinks.rerun_view import RerunSink
+
+        view = RerunSink(rrd)
+        view.open(twin.sink_meta())
     start = time.perf_counter()
     for k in range(reports):
+        begin = twin.time
         twin.step(total * (k + 1) // reports - total * k // reports)
-        if sink is not None:
+        if sink is not None or recording is not None or view is not None:
             frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
-            sink.write(frame)
+            if sink is not None:
+                sink.write(frame)
+            if recording is not None:
+                recording.write(frame, begin, twin.time)
+            if view is not None:
+                view.write({**frame, "particles": twin.particles()})
             d = frame["diagnostics"]
         else:
             d = twin.diagnostics()
@@ -79,6 +109,11 @@ def _run_scene(
     if sink is not None:
         summary["outputs"] = sink.close()["files"]
         summary["output_dir"] = str(out)
+    if recording is not None:
+        summary["recording"] = str(recording.close())
+    if view is not None:
+        view.close()
+        summary["rrd"] = str(rrd)
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -105,6 +140,14 @@ def main(argv=None) -> int:
         default=0.0,
         help="summary figures cover only the time after this [s] (steady flow)",
     )
+    p.add_argument(
+        "--record",
+        nargs="?",
+        const="",
+        default=None,
+        help="record an MCAP (default bags/dem_twin_<UTC time>.mcap), replayable",
+    )
+    p.add_argument("--rrd", default=None, help="save a rerun recording to this .rrd file")
     p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")

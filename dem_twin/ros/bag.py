@@ -9,6 +9,7 @@ from rclpy.serialization import serialize_message
 
 from ..scene.scene import bundle
 from ..sinks.mcap_record import McapRecorder, qos_profile
+from . import messages
 
 APPLIED = "/dem_twin/applied"
 """Recording-only channels: each input as offered to the twin, stamped when it took effect."""
@@ -76,3 +77,74 @@ class NodeBag:
 
     def close(self) -> Path:
         return self.recorder.close()
+
+
+class WindowWriter:
+    """Writes a twin's windows to a recording as the node would publish them, stamped in
+    simulated time (offline runs and replays): grid, cloud, sound levels and a status."""
+
+    def __init__(self, bag: NodeBag, twin, frame_id: str, mode: int):
+        self.bag, self.twin, self.frame_id, self.mode = bag, twin, frame_id, mode
+        self.meta = twin.sink_meta()
+        self.centres = messages.cell_centres(self.meta) if self.meta["grid"] else None
+        self.mics = {m.name: m.position for m in twin.scene.microphones}
+
+    def _write(self, topic: str, msg, seconds: float) -> None:
+        ns = int(round(seconds * 1e9))
+        self.bag.recorder.write(topic, type_name(msg), serialize_message(msg), ns, ns)
+
+    def write(self, frame: dict, start: float, end: float, live=None) -> None:
+        """One window ``Twin.frame()`` spanning [start, end] [s]; ``live``: its inputs."""
+        if "sensors" in frame:
+            self._write(
+                "/dem_twin/impact_energy",
+                messages.impact_grid(frame, self.meta, end, self.frame_id),
+                end,
+            )
+            cloud = messages.impact_cloud(frame, self.centres, end, self.frame_id)
+            self._write("/dem_twin/impact_energy/cloud", cloud, end)
+            if self.mics:
+                levels = messages.sound_levels(
+                    frame["sound_levels"], self.mics, end - start, end, self.frame_id
+                )
+                self._write("/dem_twin/sound_levels", levels, end)
+        d = frame["diagnostics"]
+        inputs = {n: c.value for n, c in live.inputs.items()} if live is not None else {}
+        status = {
+            "scene": self.twin.scene.name,
+            "mode": self.mode,
+            "sim_time": float(end),
+            "real_time_factor": 0.0,  # not measured: offline work is not paced
+            "time_step": float(self.twin.dt),
+            "steps_per_second": 0.0,
+            "particle_count": d["particle_count"],
+            "particle_capacity": d["particle_capacity"],
+            "particle_mass": d["particle_mass"],
+            "belt_speed": inputs.get("belt_speed", 0.0),
+            "moisture": inputs.get("moisture", 0.0),
+            "feed_rate": inputs.get("feed_rate", 0.0),
+            "input_age": float("inf"),
+            "level": "ERROR" if d["faults"] else "OK",
+            "message": "offline" if self.mode == 2 else "replay",
+        }
+        self._write("/dem_twin/status", messages.status(status, end), end)
+
+
+class OfflineRecording:
+    """An offline run (``dem-twin run --record``) recorded like the node's, replayable."""
+
+    def __init__(self, path: str, scene: Path, twin, window: float, device: str):
+        from .parameters import PARAMETERS
+
+        parameters = {name: spec[1] for name, spec in PARAMETERS.items()}
+        parameters.update(scene=str(scene), device=device, realtime=False, window=window)
+        info = {"scene": twin.scene.name, "device": device, "time_step_s": f"{twin.dt!r}"}
+        self.bag = NodeBag(path, Path(scene), parameters, {**info, "mode": "offline"})
+        self.writer = WindowWriter(self.bag, twin, parameters["frame_id"], 2)
+        self.path = self.bag.path
+
+    def write(self, frame: dict, start: float, end: float) -> None:
+        self.writer.write(frame, start, end)
+
+    def close(self) -> Path:
+        return self.bag.close()

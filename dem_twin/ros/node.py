@@ -9,6 +9,7 @@ Transitions: configure (load the scene, compile the kernels), activate (run), de
 (pause), cleanup (drop the twin: configure again to reset). ``autostart`` does the first two.
 """
 
+import collections
 import math
 import signal
 import sys
@@ -45,6 +46,9 @@ class TwinNode(LifecycleNode):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
         self.recorder = None  # files and rerun (record_dir, view_*), if any is on
+        # Inputs wait here until applied between steps, in order of arrival (while paused
+        # they wait; beyond 10000 the oldest go).
+        self._inbox = collections.deque(maxlen=10000)
         self.bag = None  # the MCAP recording (record), if on
         self._run_timers = []
         self._input_subscriptions = []
@@ -116,7 +120,7 @@ class TwinNode(LifecycleNode):
                 self.create_subscription(
                     Float32,
                     self.p(f"{name}_topic"),
-                    lambda raw, info, name=name: self._on_input(name, raw, info),
+                    lambda raw, info, name=name: self._inbox.append((name, raw, info)),
                     qos_profile_sensor_data,
                     raw=True,  # kept as received for the recording
                 )
@@ -181,6 +185,7 @@ class TwinNode(LifecycleNode):
         for sub in self._input_subscriptions:
             self.destroy_subscription(sub)
         self._input_subscriptions = []
+        self._inbox.clear()
         self.live = None
         return super().on_cleanup(state)
 
@@ -222,6 +227,21 @@ class TwinNode(LifecycleNode):
         return self._ros0 + (self.live.wall_of(sim_time) - self._wall0)
 
     # ------------------------------------------------------------------------- callbacks
+    def _apply_inputs(self) -> None:
+        """Apply every input received since the last call, in order of arrival. The executor
+        hands a subscription one message per wait, and a tick can work for 0.1 s: so each tick
+        first drains the readers, before sensor-data QoS (which keeps only the newest few)
+        drops what arrived meanwhile."""
+        for name, sub in zip(INPUTS, self._input_subscriptions, strict=True):
+            with sub.handle:
+                while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+                    self._inbox.append((name, *taken))
+        for name, raw, info in sorted(
+            self._inbox, key=lambda item: item[2].get("received_timestamp", 0)
+        ):
+            self._on_input(name, raw, info)
+        self._inbox.clear()
+
     def _on_input(self, name: str, raw: bytes, info: dict) -> None:
         if self.live is None:
             return
@@ -239,6 +259,7 @@ class TwinNode(LifecycleNode):
 
     def _tick(self) -> None:
         live = self.live
+        self._apply_inputs()
         try:
             windows = live.advance()
         except Exception as exc:  # keep the twin up; the error shows in diagnostics
@@ -289,6 +310,7 @@ class TwinNode(LifecycleNode):
 
     def _report(self) -> None:
         """Status and diagnostics, once per publish period."""
+        self._apply_inputs()
         live = self.live
         rates = live.rates()
         d = live.twin.diagnostics()

@@ -17,26 +17,27 @@ import numpy as np
 import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
-from rclpy.serialization import serialize_message
+
+from dem_msgs.msg import TwinStatus
 
 from ..live import LiveTwin
 from ..twin import Twin
-from . import messages
-from .bag import APPLIED, type_name
+from .bag import APPLIED, WindowWriter
 from .parameters import INPUTS
 
 
 def read_bag(path: Path) -> dict:
     """Attachments, parameters, inputs [(stamp s, name, value, raw, log ns)], the status
-    pairs (stamp s, simulated s) and the last window's stamp [s] of a recording."""
+    pairs (stamp s, simulated s) and the windows' end stamps [s] of a recording."""
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         attachments = {a.name: a.data for a in reader.iter_attachments()}
+        info = next((m.metadata for m in reader.iter_metadata() if m.name == "dem_twin"), {})
         if "parameters.yaml" not in attachments or "scene.yaml" not in attachments:
             raise ValueError(f"{path}: not a dem_twin recording (no scene or parameters)")
         parameters = yaml.safe_load(attachments["parameters.yaml"])
         topics = {f"{APPLIED}/{n}": n for n in INPUTS}
-        inputs, status, windows = [], [], [0.0]
+        inputs, status, windows = [], [], []
         for _, channel, message, decoded in reader.iter_decoded_messages(
             topics=[*topics, "/dem_twin/status", "/dem_twin/impact_energy"]
         ):
@@ -64,7 +65,8 @@ def read_bag(path: Path) -> dict:
         "parameters": parameters,
         "inputs": inputs,
         "status": status,
-        "last_window": max(windows),
+        "windows": sorted(windows),
+        "offline": info.get("mode") == "offline",
     }
 
 
@@ -87,7 +89,8 @@ def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu")
                     (Path(tmp) / name).write_bytes(content)
             scene = Path(tmp) / "scene.yaml"
         twin = Twin(scene, device=device)
-        twin.step(1)  # as the node's configure does
+        if not data["offline"]:
+            twin.step(1)  # as the node's configure does
         live = LiveTwin(twin, realtime=False, window=params["window"], belt=params["belt"] or None)
         for name in INPUTS:
             live.inputs[name].low, live.inputs[name].high = params[f"{name}_range"]
@@ -100,30 +103,32 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
     twin = live.twin
     inputs = data["inputs"]
     applied = to_sim_time([i[0] for i in inputs], data["status"]) if inputs else []
-    # To the last recorded window (or status, if later).
-    end = max(
-        max(s for _, s in data["status"]), *to_sim_time([data["last_window"]], data["status"])
-    )
+    # Windows end where the recorded run's did (the live loop's, or an offline run's reports);
+    # without recorded windows, every ``window`` seconds, to the last status.
+    ends = list(to_sim_time(data["windows"], data["status"])) if data["windows"] else []
+    if not ends:
+        last = max(s for _, s in data["status"])
+        ends = list(np.arange(1, int(last / params["window"] + 1e-9) + 1) * params["window"])
     bag = NodeBag(str(out), scene, params, {"replay_of": data["source"], "mode": "replay"})
-    meta = twin.sink_meta()
-    centres = messages.cell_centres(meta) if meta["grid"] else None
-    mics = {m.name: m.position for m in twin.scene.microphones}
-    frame_id, windows, rejected = params["frame_id"], 0, 0
-    events = sorted(zip(applied, range(len(inputs)), strict=True))
-    for t, k in [*events, (end, None)]:
-        target = int(round(t / twin.dt))
-        while twin.solver.step_count < target:
-            for w in live.run_steps(target - twin.solver.step_count):
-                windows += 1
-                for topic, msg in _outputs(w, meta, centres, mics, frame_id):
-                    stamp = int(round(w.end * 1e9))
-                    bag.recorder.write(topic, type_name(msg), serialize_message(msg), stamp, stamp)
-        if k is not None:
-            _, name, value, raw, log_ns = inputs[k]
-            rejected += bool(live.offer(name, value))
-            topic = f"/{params[f'{name}_topic'].lstrip('/')}"
-            now = int(round(twin.time * 1e9))  # the replay runs on simulated time
-            bag.input(name, topic, raw, now, log_ns, now)
+    writer = WindowWriter(bag, twin, params["frame_id"], TwinStatus.MODE_REPLAY)
+    windows, rejected, start = 0, 0, twin.time
+    # Inputs before window ends at the same step: the node applies an input between ticks.
+    events = sorted(
+        [(int(round(t / twin.dt)), 0, k) for k, t in enumerate(applied)]
+        + [(int(round(t / twin.dt)), 1, None) for t in ends]
+    )
+    for target, kind, k in events:
+        if target > twin.solver.step_count:
+            twin.step(target - twin.solver.step_count)
+        if kind == 1:
+            writer.write(twin.frame(), start, twin.time, live)
+            windows, start = windows + 1, twin.time
+            continue
+        _, name, value, raw, log_ns = inputs[k]
+        rejected += bool(live.offer(name, value))
+        topic = f"/{params[f'{name}_topic'].lstrip('/')}"
+        now = int(round(twin.time * 1e9))  # the replay runs on simulated time
+        bag.input(name, topic, raw, now, log_ns, now)
     bag.close()
     return {
         "recording": str(out),
@@ -133,26 +138,6 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
         "inputs": len(inputs),
         "rejected": rejected,
     }
-
-
-def _outputs(w, meta, centres, mics, frame_id):
-    frame = w.frame
-    if "sensors" not in frame:
-        return []
-    out = [
-        ("/dem_twin/impact_energy", messages.impact_grid(frame, meta, w.end, frame_id)),
-        ("/dem_twin/impact_energy/cloud", messages.impact_cloud(frame, centres, w.end, frame_id)),
-    ]
-    if mics:
-        out.append(
-            (
-                "/dem_twin/sound_levels",
-                messages.sound_levels(
-                    frame["sound_levels"], mics, w.end - w.start, w.end, frame_id
-                ),
-            )
-        )
-    return out
 
 
 def main(argv=None) -> int:

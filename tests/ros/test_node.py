@@ -23,6 +23,7 @@ import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
+from mcap.reader import make_reader
 from rcl_interfaces.srv import SetParameters
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -301,6 +302,8 @@ def test_signals_shut_the_node_down_cleanly_and_flush_recordings(tmp_path, sig):
         "window:=0.02",
         f"record_dir:={record}",
         f"view_rrd:={rrd}",
+        "record:=true",
+        f"record_path:={tmp_path / 'run.mcap'}",
     )
     probe = Probe(domain)
     try:
@@ -321,6 +324,10 @@ def test_signals_shut_the_node_down_cleanly_and_flush_recordings(tmp_path, sig):
         timeout=120,
     )
     assert verify.returncode == 0, verify.stdout + verify.stderr
+    with open(tmp_path / "run.mcap", "rb") as f:  # finished: the rosbag2 record is written last
+        reader = make_reader(f, validate_crcs=True)
+        assert "rosbag2" in {m.name for m in reader.iter_metadata()}
+        assert reader.get_summary().statistics.message_count > 0
 
 
 def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):

@@ -97,6 +97,14 @@ def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording
     assert [m.data for m in sent] == [m.data for m in applied]
     assert metadata["dem_twin"]["scene"] == "demo_transfer"
     assert "rosbag2" in metadata
+    # rerun's MCAP reader (a third, independent one) checks the file's structure too.
+    check = subprocess.run(
+        [str(Path(sys.executable).parent / "rerun"), "mcap", "check", str(bag)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert check.returncode == 0, check.stdout + check.stderr
     with AnyReader([bag]) as reader:
         speeds = [
             reader.deserialize(raw, c.msgtype).data

@@ -44,6 +44,10 @@ class NodeBag:
         for name, data in bundle(scene).items():
             media = "text/yaml" if name.endswith(".yaml") else "model/stl"
             self.recorder.attach(name, data, media)
+        # The file as written (comments and all; scene.yaml above is what a replay loads).
+        self.recorder.attach(
+            f"scene_source/{Path(scene).name}", Path(scene).read_bytes(), "text/yaml"
+        )
         self.recorder.attach(
             "parameters.yaml", yaml.safe_dump(parameters, sort_keys=True).encode(), "text/yaml"
         )

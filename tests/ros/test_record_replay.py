@@ -85,7 +85,12 @@ def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording
         assert sum(1 for _ in reader.iter_messages()) == summary.statistics.message_count
     for topic, kind in OUTPUTS.items():
         assert types[topic] == kind, topic
-    assert {"scene.yaml", "meshes/demo_chute.stl", "parameters.yaml"} <= attachments
+    assert {
+        "scene.yaml",
+        "meshes/demo_chute.stl",
+        "parameters.yaml",
+        "scene_source/demo_transfer.yaml",
+    } <= attachments
     # Inputs: log time when received, publish time the sender's source timestamp (a moment
     # before); the same values again on the applied channel, stamped when they took effect.
     with open(bag, "rb") as f:

@@ -15,10 +15,14 @@ import time
 import rclpy
 from mcap.reader import make_reader
 from rclpy.clock import Clock
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
+
+MATCH_SETTLE = 0.5
+"""Seconds to wait after every topic has a subscriber, for the subscribers' side to match."""
 
 
 def message_class(schema_name: str):
@@ -44,8 +48,11 @@ class Player(Node):
         if not rate > 0:
             raise ValueError(f"rate must be > 0, got {rate}")
         self.rate, self.follow_clock = rate, follow_clock
-        # Discovery takes a moment: messages published before a subscriber matches are lost.
+        # Discovery takes a moment, and each side matches the other in its own time: messages
+        # published before both have are lost. Start once every topic has a subscriber and
+        # half a second more has passed (or after ``wait_for_subscribers`` in any case).
         self._wait_until = time.monotonic() + wait_for_subscribers
+        self._matched_at = None
         self._file = open(path, "rb")  # noqa: SIM115 (read lazily while playing)
         reader = make_reader(self._file)
         summary = reader.get_summary()
@@ -67,6 +74,11 @@ class Player(Node):
         self.done = not wanted
         self.create_timer(0.005, self._play, clock=Clock())
 
+    def wait_for_delivery(self, timeout: float = 2.0) -> None:
+        """Let reliable subscribers acknowledge the last messages before the process ends."""
+        for publisher in self._publishers_by_channel.values():
+            publisher.wait_for_all_acked(Duration(seconds=timeout))
+
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
@@ -78,6 +90,9 @@ class Player(Node):
             return  # no /clock yet
         if self._t0 is None and time.monotonic() < self._wait_until:
             if any(p.get_subscription_count() == 0 for p in self._publishers_by_channel.values()):
+                return
+            self._matched_at = self._matched_at or time.monotonic()
+            if time.monotonic() < self._matched_at + MATCH_SETTLE:
                 return
         while True:
             if self._pending is None:
@@ -119,6 +134,7 @@ def main(argv=None) -> int:
         start = time.monotonic()
         while rclpy.ok() and not node.done:
             rclpy.spin_once(node, timeout_sec=0.05)
+        node.wait_for_delivery()
         print(f"played {node.published} messages in {time.monotonic() - start:.1f} s")
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

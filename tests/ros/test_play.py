@@ -71,7 +71,7 @@ def test_play_sends_the_bag_with_its_timing(tmp_path):
     recorded = _recorded()
     for topic, messages in recorded.items():
         values = [v for _, v in got[topic]]
-        assert len(values) == len(messages), topic
+        assert len(values) == len(messages), (topic, values[:3], [v for _, v in messages][:3])
         assert values == pytest.approx([v for _, v in messages]), topic
         # Offsets from the first message, played RATE times faster (timer jitter ~10 ms).
         played = np.array([t for t, _ in got[topic]])

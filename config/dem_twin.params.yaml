@@ -31,8 +31,8 @@ dem_twin:
     record_dir: ""                       # at configure
     # Record every input as received and every output to an MCAP file (ros2 bag, Foxglove,
     # rosbags and rerun read it), with the scene, its meshes and these parameters attached:
-    # enough to replay the run. The file is complete on disk every second (a killed node
-    # loses at most the last second); SIGINT and SIGTERM finish it.
+    # enough to replay the run. The file is complete on disk every half second (a killed
+    # node loses at most the last second); SIGINT and SIGTERM finish it.
     record: false                        # at configure
     record_path: ""                      # empty: bags/dem_twin_<UTC time>.mcap, at configure
     # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine

@@ -158,7 +158,9 @@ class TwinNode(LifecycleNode):
             "realtime": str(self.p("realtime")),
         }
         self.bag = NodeBag(self.p("record_path"), scene, parameters, info)
-        self._bag_timer = self.create_timer(1.0, self.bag.checkpoint)
+        # Half-second checkpoints: a tick may hold a timer up to 0.2 s, and a killed node
+        # must lose at most the last second.
+        self._bag_timer = self.create_timer(0.5, self.bag.checkpoint)
         self.get_logger().info(f"recording to {self.bag.path}")
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:

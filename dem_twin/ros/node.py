@@ -183,7 +183,7 @@ class TwinNode(LifecycleNode):
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
-        self._close_sink()
+        self._close_recordings()
         for sub in self._input_subscriptions:
             self.destroy_subscription(sub)
         self._input_subscriptions = []
@@ -193,10 +193,10 @@ class TwinNode(LifecycleNode):
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
-        self._close_sink()
+        self._close_recordings()
         return super().on_shutdown(state)
 
-    def _close_sink(self) -> None:
+    def _close_recordings(self) -> None:
         """Finish the recordings (the windows so far); failures are logged."""
         recorder, self.recorder = self.recorder, None
         if recorder is not None:

@@ -79,6 +79,15 @@ class Player(Node):
         for publisher in self._publishers_by_channel.values():
             publisher.wait_for_all_acked(Duration(seconds=timeout))
 
+    def _ready(self) -> bool:
+        """Every topic has had a subscriber for MATCH_SETTLE s (or the wait is over)."""
+        if self._t0 is not None or time.monotonic() >= self._wait_until:
+            return True
+        if any(p.get_subscription_count() == 0 for p in self._publishers_by_channel.values()):
+            return False
+        self._matched_at = self._matched_at or time.monotonic()
+        return time.monotonic() >= self._matched_at + MATCH_SETTLE
+
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
@@ -88,12 +97,10 @@ class Player(Node):
         now = self._now()
         if self.follow_clock and now == 0.0:
             return  # no /clock yet
-        if self._t0 is None and time.monotonic() < self._wait_until:
-            if any(p.get_subscription_count() == 0 for p in self._publishers_by_channel.values()):
-                return
-            self._matched_at = self._matched_at or time.monotonic()
-            if time.monotonic() < self._matched_at + MATCH_SETTLE:
-                return
+        if self.follow_clock and self._start is None:
+            self._start = now  # the bag's first message belongs to the clock's first reading
+        if not self._ready():
+            return  # (on /clock, messages falling due meanwhile go out at once after)
         while True:
             if self._pending is None:
                 self._pending = next(self._messages, None)
@@ -103,7 +110,8 @@ class Player(Node):
                     return
             _, channel, message = self._pending
             if self._t0 is None:
-                self._t0, self._start = message.log_time, now
+                self._t0 = message.log_time
+                self._start = now if self._start is None else self._start
             due = self._start + (message.log_time - self._t0) * 1e-9 / self.rate
             if now < due:
                 return

@@ -89,7 +89,6 @@ class Solver:
         self.options = options
         self.capacity = capacity
         self.device = model.device
-        self.time = 0.0
         self.step_count = 0
         self._next_id = 0
         self._rebuilds_at_sort = 0
@@ -453,9 +452,18 @@ class Solver:
         """Neighbour rebuilds so far (read from the device)."""
         return int(self.contacts.flags.numpy()[FLAG_REBUILDS])
 
+    def _sort_due(self) -> bool:
+        interval = self.options.sort_interval
+        return bool(interval) and self.rebuild_count - self._rebuilds_at_sort >= interval
+
     def _maybe_rebuild(self) -> None:
         if self._rebuild_flag.numpy()[0] != 0:
-            self._rebuild()
+            # The sort rides on a displacement rebuild: it happens at the same step however
+            # the steps are batched (the contact sums' order, and so the last bits, follow it).
+            if self._sort_due():
+                self._sort()
+            else:
+                self._rebuild()
             self._grow_if_overflowed()
 
     # ----------------------------------------------------------------------------- stepping
@@ -538,13 +546,12 @@ class Solver:
         """
         if count <= 0:
             return
-        interval = self.options.sort_interval
-        if interval and self.rebuild_count - self._rebuilds_at_sort >= interval:
-            self._sort()
         if use_graph is None:
             use_graph = self.device.is_cuda and not self._moving_mesh
         use_graph = use_graph and not self._graphs_failed
         if use_graph:
+            if self._sort_due():  # a graph replays on the device: sort between batches
+                self._sort()
             self._step_graph(count)
         else:
             for _ in range(count):
@@ -554,8 +561,13 @@ class Solver:
                     self._move_walls()
                 self._remove_outside()
         self.step_count += count
-        self.time += count * self.options.dt
         self.check()
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]: steps times the time step, so that it does not depend on how
+        the steps were batched (a sum of batch durations would, in its last bits)."""
+        return self.step_count * self.options.dt
 
     def _step_graph(self, count: int) -> None:
         if self._graph is not None and self.x[0] is not self._graph_home:

@@ -1,5 +1,5 @@
 """The node's MCAP recording, read back by mcap (CRCs validated) and rosbags; replays of it
-(identical to each other, and with the recorded run's windows and impact energy); another
+(identical to each other and to the recorded run, window for window); another
 scene under the same inputs; offline runs' recordings; dem-twin play driving a node; and a
 recording cut short by SIGKILL."""
 
@@ -145,11 +145,11 @@ def test_replays_are_identical_and_reproduce_the_recorded_run(recording, tmp_pat
     assert list(a) == list(b) and len(a) >= 8
     for key in a:
         np.testing.assert_array_equal(a[key], b[key])
-    # The replay's windows are the recorded run's, with the same impact energy (to rounding:
-    # the inputs land on the steps they took effect at).
+    # The replay's windows are the recorded run's, cell for cell: on the CPU the inputs land
+    # on the steps they took effect at, and simulated time does not depend on batching.
     assert list(a) == list(original)
     for key in a:
-        np.testing.assert_allclose(a[key].sum(), original[key].sum(), rtol=1e-3)
+        np.testing.assert_array_equal(a[key], original[key])
 
 
 def test_replay_through_another_scene(recording, tmp_path):

@@ -164,12 +164,11 @@ def run(
     graph: bool,
     profile: bool = False,
     skin: float = 0.4,
-    layout: str = "auto",
+    layout: str = "particle",
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
-    entry_major = {"auto": None, "entry": True, "particle": False}[layout]
-    solver = dense_bed(count, device, rolling, skin=skin, entry_major=entry_major)
+    solver = dense_bed(count, device, rolling, skin=skin, entry_major=layout == "entry")
     dev = solver.device
     batch = 50
     solver.step(batch, use_graph=graph)  # compile and capture
@@ -229,9 +228,9 @@ def main(argv=None) -> None:
     parser.add_argument("--skin", type=float, default=0.4, help="Verlet skin [largest radii]")
     parser.add_argument(
         "--layout",
-        default="auto",
-        choices=["auto", "entry", "particle"],
-        help="per-contact storage: entry-major, particle-major, or by device (auto)",
+        default="particle",
+        choices=["particle", "entry"],
+        help="per-contact storage: particle-major (the solver's default) or entry-major",
     )
     parser.add_argument(
         "--profile",

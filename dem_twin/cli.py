@@ -101,7 +101,7 @@ def _run_scene(
         "steps": twin.solver.step_count,
         "dt_s": twin.dt,
         "particles": d["particle_count"],
-        "inserted_kg": sum(f.mass_inserted for f in twin.feeders),
+        "inserted_kg": d["inserted_mass"],
         "outlet_kg": d["outlet_mass"],
         "lost_kg": d["lost_mass"],
         "rebuilds": d["rebuilds"],

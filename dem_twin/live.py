@@ -47,6 +47,10 @@ class InputChannel:
         """Wall-clock seconds since the last value arrived (inf before the first)."""
         return now - self.received_at
 
+    def stale(self, now: float, timeout: float) -> bool:
+        """Received before, but not for ``timeout`` wall seconds."""
+        return self.received_at > -math.inf and self.age(now) > timeout
+
 
 @dataclass
 class Window:
@@ -161,11 +165,7 @@ class LiveTwin:
     def stale_inputs(self, timeout: float) -> list[str]:
         """Inputs that have been received before but not for ``timeout`` wall seconds."""
         now = self.clock()
-        return [
-            c.name
-            for c in self.inputs.values()
-            if c.received_at > -math.inf and c.age(now) > timeout
-        ]
+        return [c.name for c in self.inputs.values() if c.stale(now, timeout)]
 
     # --------------------------------------------------------------------------- time
     def start(self) -> None:
@@ -189,10 +189,10 @@ class LiveTwin:
             owed = int((begin - self.wall_of(twin.time)) / twin.dt)
             if owed <= 0:
                 return []
-            # Until a step has been timed, one step measures the cost (and drops nothing).
-            affordable = budget / self._step_cost if self._step_cost else owed
-            steps = max(1, min(owed, int(affordable))) if self._step_cost else 1
-            if self._step_cost and steps < owed:
+            if not self._step_cost:
+                steps = 1  # until a step has been timed, one measures the cost (drops nothing)
+            else:
+                steps = max(1, min(owed, int(budget / self._step_cost)))
                 # Further behind than one tick can catch up: drop the rest, honestly counted.
                 dropped = (owed - steps) * twin.dt
                 self.lag_dropped += dropped
@@ -206,15 +206,6 @@ class LiveTwin:
             steps -= done
             if self.clock() - begin > 2.0 * budget:
                 break  # a cost estimate far off (first steps, a rebuild): end the tick
-        return windows
-
-    def run_steps(self, steps: int) -> list[Window]:
-        """Exactly ``steps`` steps, whatever the clock (replays); returns the windows."""
-        windows = []
-        while steps > 0:
-            done, window = self._chunk(steps)
-            windows += window
-            steps -= done
         return windows
 
     def _chunk(self, steps: int) -> tuple[int, list[Window]]:

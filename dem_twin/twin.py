@@ -448,7 +448,8 @@ class Twin:
         )
 
     def diagnostics(self) -> dict:
-        """Solver health: particles (count, capacity, mass [kg]), kinetic energy [J], momentum
+        """Solver health: particles (count, capacity, mass [kg]), mass fed so far [kg], kinetic
+        energy [J], momentum
         [kg m/s], max overlap / radius since the last call, counts."""
         p = self.particles()
         m = p["mass"]
@@ -472,6 +473,7 @@ class Twin:
                 name: float(outlet_mass[k]) for k, (name, _, _) in enumerate(self.scene.outlets)
             },
             "lost_mass": float(outlet_mass[-1]),
+            "inserted_mass": sum(f.mass_inserted for f in self.feeders),
             "feeder_mass_owed": {f.spec.name: f.mass_owed for f in self.feeders},
             "insertion_shortfall": self.insertion_shortfall,
         }

@@ -2,7 +2,6 @@
 run briefly (smoke tests)."""
 
 import json
-import os
 import subprocess
 import sys
 
@@ -10,7 +9,7 @@ import pytest
 
 from dem_twin import cli
 
-from .ros.test_msgs_roundtrip import next_domain_id
+from .ros.test_msgs_roundtrip import next_domain_id, ros_env
 
 
 def _last_json(text: str) -> dict:
@@ -19,7 +18,7 @@ def _last_json(text: str) -> dict:
 
 def test_demo_runs_the_node_from_the_bag(tmp_path):
     """The main job, shortened to 1 s: the node in its own process, fed from the demo bag."""
-    env = dict(os.environ, ROS_DOMAIN_ID=str(next_domain_id()), ROS_LOG_DIR=str(tmp_path))
+    env = ros_env(tmp_path, next_domain_id())
     run = subprocess.run(
         [sys.executable, "-m", "dem_twin.cli", "demo", "--duration", "1.0", "--out", tmp_path],
         env=env,

@@ -69,9 +69,9 @@ class SolverOptions:
     """Impact-energy grid; None records nothing."""
     bridge_reach: float = 0.0
     """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
-    entry_major: bool | None = None
-    """Store per-contact arrays entry-major (True) or particle-major (False); None picks
-    entry-major on CUDA and particle-major on the CPU (see ``Solver._entries``)."""
+    entry_major: bool = False
+    """Store per-contact arrays entry-major instead of particle-major (see
+    ``Solver._entries``); off until a GPU measurement shows it pays."""
 
 
 class Solver:
@@ -128,16 +128,14 @@ class Solver:
     def _entries(self, m: int, dtype, fill=0):
         """A per-entry array (m entries per particle), indexed [entry, particle] in kernels.
 
-        Entry-major storage suits CUDA: the threads of a warp reading one entry of
-        neighbouring particles touch neighbouring words (coalesced loads). Particle-major
-        storage, seen through a transposed view, suits the CPU, where one thread walks one
-        particle's entries and they share cache lines. Results are the same either way.
+        Particle-major storage (the default), seen through a transposed view, keeps one
+        particle's entries in shared cache lines: 1.47 times faster on the CPU than
+        entry-major (BENCHMARKS.md). Entry-major storage should coalesce a warp's loads on CUDA
+        (its threads read one entry of neighbouring particles); ``dem-twin bench --layout``
+        measures it. Results are the same either way.
         """
         n = self.capacity
-        entry_major = self.options.entry_major
-        if entry_major is None:
-            entry_major = self.device.is_cuda
-        if entry_major:
+        if self.options.entry_major:
             return wp.full((m, n), fill, dtype=dtype, device=self.device)
         return wp.full((n, m), fill, dtype=dtype, device=self.device).transpose()
 

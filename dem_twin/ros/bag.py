@@ -7,6 +7,8 @@ from pathlib import Path
 import yaml
 from rclpy.serialization import serialize_message
 
+from dem_msgs.msg import TwinStatus
+
 from ..scene.scene import bundle
 from ..sinks.mcap_record import McapRecorder, qos_profile
 from . import messages
@@ -21,9 +23,13 @@ def type_name(msg) -> str:
     return f"{type(msg).__module__.split('.')[0]}/msg/{type(msg).__name__}"
 
 
+def utc_stamp() -> str:
+    """Now, for file names: 20261216T171032Z."""
+    return datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
+
+
 def default_path() -> Path:
-    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
-    return Path.cwd() / "bags" / f"dem_twin_{stamp}.mcap"
+    return Path.cwd() / "bags" / f"dem_twin_{utc_stamp()}.mcap"
 
 
 def software_version() -> str:
@@ -90,28 +96,20 @@ class WindowWriter:
     def __init__(self, bag: NodeBag, twin, frame_id: str, mode: int):
         self.bag, self.twin, self.frame_id, self.mode = bag, twin, frame_id, mode
         self.meta = twin.sink_meta()
-        self.centres = messages.cell_centres(self.meta) if self.meta["grid"] else None
+        self.centres = messages.cell_centres(self.meta)
         self.mics = {m.name: m.position for m in twin.scene.microphones}
 
-    def _write(self, topic: str, msg, seconds: float) -> None:
+    def _write(self, key: str, msg, seconds: float) -> None:
         ns = int(round(seconds * 1e9))
+        topic = f"/dem_twin/{messages.TOPICS[key]}"
         self.bag.recorder.write(topic, type_name(msg), serialize_message(msg), ns, ns)
 
     def write(self, frame: dict, start: float, end: float, live=None) -> None:
         """One window ``Twin.frame()`` spanning [start, end] [s]; ``live``: its inputs."""
-        if "sensors" in frame:
-            self._write(
-                "/dem_twin/impact_energy",
-                messages.impact_grid(frame, self.meta, end, self.frame_id),
-                end,
-            )
-            cloud = messages.impact_cloud(frame, self.centres, end, self.frame_id)
-            self._write("/dem_twin/impact_energy/cloud", cloud, end)
-            if self.mics:
-                levels = messages.sound_levels(
-                    frame["sound_levels"], self.mics, end - start, end, self.frame_id
-                )
-                self._write("/dem_twin/sound_levels", levels, end)
+        for key, msg in messages.window(
+            frame, self.meta, self.centres, self.mics, end - start, end, self.frame_id
+        ):
+            self._write(key, msg, end)
         d = frame["diagnostics"]
         inputs = {n: c.value for n, c in live.inputs.items()} if live is not None else {}
         status = {
@@ -129,9 +127,9 @@ class WindowWriter:
             "feed_rate": inputs.get("feed_rate", 0.0),
             "input_age": float("inf"),
             "level": "ERROR" if d["faults"] else "OK",
-            "message": "offline" if self.mode == 2 else "replay",
+            "message": "offline" if self.mode == TwinStatus.MODE_OFFLINE else "replay",
         }
-        self._write("/dem_twin/status", messages.status(status, end), end)
+        self._write("status", messages.status(status, end), end)
 
 
 class OfflineRecording:
@@ -144,8 +142,7 @@ class OfflineRecording:
         parameters.update(scene=str(scene), device=device, realtime=False, window=window)
         info = {"scene": twin.scene.name, "device": device, "time_step_s": f"{twin.dt!r}"}
         self.bag = NodeBag(path, Path(scene), parameters, {**info, "mode": "offline"})
-        self.writer = WindowWriter(self.bag, twin, parameters["frame_id"], 2)
-        self.path = self.bag.path
+        self.writer = WindowWriter(self.bag, twin, parameters["frame_id"], TwinStatus.MODE_OFFLINE)
 
     def write(self, frame: dict, start: float, end: float) -> None:
         self.writer.write(frame, start, end)

@@ -8,7 +8,6 @@ publishes /clock; the inputs are played on that clock, so each reaches the twin 
 simulated instant it was recorded at whatever the device's speed.
 """
 
-import datetime
 import json
 import math
 import os
@@ -25,7 +24,10 @@ from rclpy.parameter import Parameter
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
+from ..core import acoustics
 from ..twin import shipped_file
+from .bag import utc_stamp
+from .messages import seconds_of
 from .play import Player
 
 WINDOW = 0.5
@@ -68,11 +70,11 @@ def summarise(monitor: Monitor, wall: float) -> dict:
     total = float(sum(m.energy_total for m in grids))
     hot = np.argsort(energy)[::-1][:3]
     cells = []
+    centres = acoustics.cell_centres(
+        (g.origin.x, g.origin.y, g.origin.z), g.cell_size, (g.nx, g.ny, g.nz)
+    )
     for k in hot[energy[hot] > 0]:
-        ix, iy, iz = k % g.nx, (k // g.nx) % g.ny, k // (g.nx * g.ny)
-        centre = [g.origin.x, g.origin.y, g.origin.z] + (
-            np.array([ix, iy, iz]) + 0.5
-        ) * g.cell_size
+        centre = centres[k]
         cells.append(
             {
                 "centre_m": [round(float(c), 3) for c in centre],
@@ -89,7 +91,7 @@ def summarise(monitor: Monitor, wall: float) -> dict:
         for name, v in levels.items()
     }
     s = monitor.status
-    sim = float(grids[-1].header.stamp.sec + grids[-1].header.stamp.nanosec * 1e-9)
+    sim = seconds_of(grids[-1].header.stamp)
     return {
         "scene": s.scene if s else None,
         "simulated_s": round(sim, 3),
@@ -147,8 +149,7 @@ def report(s: dict) -> str:
 def run(duration: float, device: str, out: Path | None = None) -> int:
     """Run the demo; its files (the node's record, its log, the summary) go to ``out``
     (default bags/demo_<UTC time>/ under the working directory)."""
-    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
-    out = Path(out) if out is not None else Path.cwd() / "bags" / f"demo_{stamp}"
+    out = Path(out) if out is not None else Path.cwd() / "bags" / f"demo_{utc_stamp()}"
     out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ)
     env.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
@@ -187,7 +188,7 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
             executor.spin_once(timeout_sec=0.05)
             if monitor.grids and finish == math.inf:
                 last = monitor.grids[-1]
-                end = last.header.stamp.sec + last.header.stamp.nanosec * 1e-9
+                end = seconds_of(last.header.stamp)
                 if end + 0.5 * last.window_duration > duration:  # the window ending there
                     wall = time.monotonic() - start
                     finish = time.monotonic() + 1.0  # its sound levels may still be in flight

@@ -16,13 +16,28 @@ from std_msgs.msg import Header
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevel, SoundLevels, TwinStatus
 
+from ..core import acoustics
+
 LEVELS = {"OK": 0, "WARN": 1, "ERROR": 2, "STALE": 3}
+TOPICS = {
+    "grid": "impact_energy",
+    "cloud": "impact_energy/cloud",
+    "sound": "sound_levels",
+    "status": "status",
+    "particles": "particles",
+}
+"""The node's outputs, relative to its namespace (``~/``; ``/dem_twin/`` once resolved)."""
 
 
 def stamp(seconds: float) -> Time:
     """A ROS time from seconds (>= 0)."""
     ns = int(round(max(seconds, 0.0) * 1e9))
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def seconds_of(time: Time) -> float:
+    """Seconds of a ROS time (the inverse of ``stamp``)."""
+    return time.sec + time.nanosec * 1e-9
 
 
 def header(seconds: float, frame_id: str) -> Header:
@@ -53,13 +68,10 @@ def impact_grid(frame: dict, meta: dict, seconds: float, frame_id: str) -> Impac
     )
 
 
-def cell_centres(meta: dict) -> np.ndarray:
-    """Centres of the grid's cells [m], x fastest, shape [cells, 3]."""
-    grid = meta["grid"]
-    nx, ny, nz = grid["shape"]
-    iz, iy, ix = np.meshgrid(np.arange(nz), np.arange(ny), np.arange(nx), indexing="ij")
-    index = np.stack([ix.ravel(), iy.ravel(), iz.ravel()], axis=1)
-    return np.asarray(grid["lower"], float) + (index + 0.5) * grid["cell_size"]
+def cell_centres(meta: dict) -> np.ndarray | None:
+    """Centres [m] of the grid's cells, x fastest (None without a grid)."""
+    g = meta["grid"]
+    return acoustics.cell_centres(g["lower"], g["cell_size"], g["shape"]) if g else None
 
 
 def point_cloud(points: np.ndarray, channels: dict, seconds: float, frame_id: str) -> PointCloud2:
@@ -100,6 +112,23 @@ def particle_cloud(particles: dict, seconds: float, frame_id: str) -> PointCloud
     speed = np.linalg.norm(particles["velocity"], axis=1)
     channels = {"radius": particles["radius"], "speed": speed}
     return point_cloud(particles["position"], channels, seconds, frame_id)
+
+
+def window(
+    frame: dict, meta: dict, centres, mics: dict, duration: float, seconds: float, frame_id: str
+) -> list[tuple[str, object]]:
+    """The messages of one window (``Twin.frame()``), keyed as ``TOPICS``: the grid, its
+    cloud and, with microphones, the sound levels (none for a scene without a grid)."""
+    if "sensors" not in frame:
+        return []
+    out = [
+        ("grid", impact_grid(frame, meta, seconds, frame_id)),
+        ("cloud", impact_cloud(frame, centres, seconds, frame_id)),
+    ]
+    if mics:
+        levels = sound_levels(frame["sound_levels"], mics, duration, seconds, frame_id)
+        out.append(("sound", levels))
+    return out
 
 
 def sound_levels(

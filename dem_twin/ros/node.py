@@ -56,15 +56,21 @@ class TwinNode(LifecycleNode):
         self.errors = 0
         self.last_error = ""
         out = QoSProfile(depth=10)
-        self._pub = {
-            "grid": self.create_lifecycle_publisher(ImpactEnergyGrid, "~/impact_energy", out),
-            "cloud": self.create_lifecycle_publisher(PointCloud2, "~/impact_energy/cloud", out),
-            "sound": self.create_lifecycle_publisher(SoundLevels, "~/sound_levels", out),
-            "status": self.create_lifecycle_publisher(TwinStatus, "~/status", out),
-            "diagnostics": self.create_lifecycle_publisher(DiagnosticArray, "/diagnostics", out),
-            "particles": self.create_lifecycle_publisher(PointCloud2, "~/particles", out),
-            "clock": self.create_lifecycle_publisher(Clock, "/clock", out),
+        kinds = {
+            "grid": ImpactEnergyGrid,
+            "cloud": PointCloud2,
+            "sound": SoundLevels,
+            "status": TwinStatus,
+            "particles": PointCloud2,
         }
+        self._pub = {
+            key: self.create_lifecycle_publisher(kind, f"~/{messages.TOPICS[key]}", out)
+            for key, kind in kinds.items()
+        }
+        self._pub["diagnostics"] = self.create_lifecycle_publisher(
+            DiagnosticArray, "/diagnostics", out
+        )
+        self._pub["clock"] = self.create_lifecycle_publisher(Clock, "/clock", out)
 
     def p(self, name: str):
         return self.get_parameter(name).value
@@ -127,7 +133,7 @@ class TwinNode(LifecycleNode):
             )
         meta = twin.sink_meta()
         self._meta = meta
-        self._centres = messages.cell_centres(meta) if meta["grid"] else None
+        self._centres = messages.cell_centres(meta)
         self._mics = {m.name: m.position for m in twin.scene.microphones}
         recorder = Recorder(
             self.p("record_dir"),
@@ -280,16 +286,10 @@ class TwinNode(LifecycleNode):
         frame, seconds, frame_id = w.frame, self.stamp_of(w.end), self.p("frame_id")
         if self.recorder is not None:
             self._record(w)
-        if "sensors" not in frame:
-            return
-        self._publish("grid", messages.impact_grid(frame, self._meta, seconds, frame_id), seconds)
-        cloud = messages.impact_cloud(frame, self._centres, seconds, frame_id)
-        self._publish("cloud", cloud, seconds)
-        if self._mics:
-            levels = messages.sound_levels(
-                frame["sound_levels"], self._mics, w.end - w.start, seconds, frame_id
-            )
-            self._publish("sound", levels, seconds)
+        for key, msg in messages.window(
+            frame, self._meta, self._centres, self._mics, w.end - w.start, seconds, frame_id
+        ):
+            self._publish(key, msg, seconds)
 
     def _record(self, w) -> None:
         """A window to the recorder, with what the viewer shows beside it."""
@@ -370,19 +370,19 @@ class TwinNode(LifecycleNode):
             "overflow_events": d["overflow_events"],
             "non_finite_events": len(d["faults"]),
             "insertion_shortfall": d["insertion_shortfall"],
-            "inserted_mass_kg": sum(f.mass_inserted for f in self.live.twin.feeders),
+            "inserted_mass_kg": d["inserted_mass"],
             **{f"outlet_mass_kg.{name}": m for name, m in d["outlet_mass"].items()},
             "lost_mass_kg": d["lost_mass"],
             "step_errors": self.errors,
         }
 
     def _input_entry(self, name: str) -> tuple:
-        channel = self.live.inputs[name]
-        age = channel.age(self.live.clock())
+        channel, now = self.live.inputs[name], self.live.clock()
+        age = channel.age(now)
         new_rejections = channel.rejected - self._reported[name]
         self._reported[name] = channel.rejected
         timeout = self.p("input_timeout")
-        if math.isfinite(age) and age > timeout:
+        if channel.stale(now, timeout):
             level, message = "WARN", f"stale: no value for {age:.1f} s (timeout {timeout:g} s)"
         elif new_rejections:
             level, message = "WARN", f"{new_rejections} rejected: {channel.last_reason}"

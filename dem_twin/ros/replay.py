@@ -23,7 +23,10 @@ from dem_msgs.msg import TwinStatus
 from ..live import LiveTwin
 from ..twin import Twin
 from .bag import APPLIED, WindowWriter
+from .messages import TOPICS, seconds_of
 from .parameters import INPUTS
+
+GRID, STATUS = f"/dem_twin/{TOPICS['grid']}", f"/dem_twin/{TOPICS['status']}"
 
 
 def read_bag(path: Path) -> dict:
@@ -37,15 +40,13 @@ def read_bag(path: Path) -> dict:
             raise ValueError(f"{path}: not a dem_twin recording (no scene or parameters)")
         parameters = yaml.safe_load(attachments["parameters.yaml"])
         topics = {f"{APPLIED}/{n}": n for n in INPUTS}
-        inputs, status, windows = [], [], []
-        for _, channel, message, decoded in reader.iter_decoded_messages(
-            topics=[*topics, "/dem_twin/status", "/dem_twin/impact_energy"]
-        ):
-            if channel.topic == "/dem_twin/impact_energy":
-                windows.append(message.publish_time * 1e-9)
-            elif channel.topic == "/dem_twin/status":
-                stamp = decoded.header.stamp.sec + decoded.header.stamp.nanosec * 1e-9
-                status.append((stamp, decoded.sim_time))
+        inputs, status = [], []
+        # Window ends are the grids' stamps: no need to decode the grids themselves.
+        grids = reader.iter_messages(topics=[GRID])
+        windows = [message.publish_time * 1e-9 for _, _, message in grids]
+        for _, channel, message, decoded in reader.iter_decoded_messages(topics=[*topics, STATUS]):
+            if channel.topic == STATUS:
+                status.append((seconds_of(decoded.header.stamp), decoded.sim_time))
             else:
                 name = topics[channel.topic]
                 inputs.append(
@@ -112,15 +113,16 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
     bag = NodeBag(str(out), scene, params, {"replay_of": data["source"], "mode": "replay"})
     writer = WindowWriter(bag, twin, params["frame_id"], TwinStatus.MODE_REPLAY)
     windows, rejected, start = 0, 0, twin.time
-    # Inputs before window ends at the same step: the node applies an input between ticks.
+    # Where a window ends on the step an input took effect at, the window goes first, as in
+    # the node (windows close inside a tick, inputs apply at the next one).
     events = sorted(
-        [(int(round(t / twin.dt)), 0, k) for k, t in enumerate(applied)]
-        + [(int(round(t / twin.dt)), 1, None) for t in ends]
+        [(int(round(t / twin.dt)), 0, None) for t in ends]
+        + [(int(round(t / twin.dt)), 1, k) for k, t in enumerate(applied)]
     )
     for target, kind, k in events:
         if target > twin.solver.step_count:
             twin.step(target - twin.solver.step_count)
-        if kind == 1:
+        if kind == 0:
             writer.write(twin.frame(), start, twin.time, live)
             windows, start = windows + 1, twin.time
             continue

@@ -85,11 +85,17 @@ class RerunSink:
         rec = self.rec
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         rec.log("/log", rr.TextLog(f"scene {meta['scene']}", level="INFO"), static=False)
-        triangles = np.asarray(meta["triangles"], np.float32).reshape(-1, 3)
-        if len(triangles):
-            self._mesh_positions = np.ascontiguousarray(triangles)
-            self._mesh_indices = np.arange(len(triangles), dtype=np.uint32).reshape(-1, 3)
-            self._log_mesh(np.zeros(len(self._mesh_indices)))
+        self._triangle_count = len(meta["triangles"])
+        if self._triangle_count:
+            # Geometry once (static); each window updates only the colours.
+            vertices = np.asarray(meta["triangles"], np.float32).reshape(-1, 3)
+            indices = np.arange(len(vertices), dtype=np.uint32).reshape(-1, 3)
+            rec.log(
+                "/chute/walls",
+                rr.Mesh3D(vertex_positions=vertices, triangle_indices=indices),
+                static=True,
+            )
+            self._log_mesh(np.zeros(self._triangle_count))
         positions = meta.get("microphone_positions", [])
         if positions:
             rec.log(
@@ -105,14 +111,7 @@ class RerunSink:
 
     def _log_mesh(self, per_triangle: np.ndarray) -> None:
         vertex_colours = np.repeat(colours(per_triangle), 3, axis=0)
-        self.rec.log(
-            "/chute/walls",
-            rr.Mesh3D(
-                vertex_positions=self._mesh_positions,
-                triangle_indices=self._mesh_indices,
-                vertex_colors=vertex_colours,
-            ),
-        )
+        self.rec.log("/chute/walls", rr.Mesh3D.from_fields(vertex_colors=vertex_colours))
 
     def write(self, frame: dict) -> None:
         """One frame: ``Twin.frame()``, plus optional ``particles`` (``Twin.particles()``),
@@ -120,9 +119,8 @@ class RerunSink:
         rec = self.rec
         rec.set_time(TIMELINE, duration=float(frame["time"]))
         sensors = frame.get("sensors")
-        if sensors is not None and hasattr(self, "_mesh_indices"):
-            count = len(self._mesh_indices)
-            energy = sensors["cumulative"]["tri_impact_energy"][:count]
+        if sensors is not None and self._triangle_count:
+            energy = sensors["cumulative"]["tri_impact_energy"][: self._triangle_count]
             self._log_mesh(np.array(energy, float) / np.maximum(self.meta["areas"], 1e-12))
         particles = frame.get("particles")
         if particles is not None and len(particles["position"]):

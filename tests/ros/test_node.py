@@ -9,7 +9,6 @@ grid message itself (its cloud must hold exactly its struck cells and their ener
 
 import json
 import math
-import os
 import signal
 import subprocess
 import sys
@@ -35,23 +34,13 @@ from std_msgs.msg import Float32
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
-from .test_msgs_roundtrip import next_domain_id
+from ..sinks.test_rerun_view import rerun_cli
+from .test_msgs_roundtrip import next_domain_id, ros_env
 
 ROOT = Path(__file__).resolve().parents[2]
 PARAMS = ROOT / "config" / "dem_twin.params.yaml"
 WINDOW = 0.02
 TIMEOUT = 60.0
-
-
-def _env(domain: int, tmp_path) -> dict:
-    env = dict(os.environ)
-    env.update(
-        ROS_DOMAIN_ID=str(domain),
-        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-        ROS_LOG_DIR=str(tmp_path / "ros_log"),
-    )
-    env.pop("ROS_LOCALHOST_ONLY", None)
-    return env
 
 
 def start_node(domain: int, tmp_path, *params: str, remaps=()) -> subprocess.Popen:
@@ -63,7 +52,7 @@ def start_node(domain: int, tmp_path, *params: str, remaps=()) -> subprocess.Pop
         command += ["-r", r]
     return subprocess.Popen(
         command,
-        env=_env(domain, tmp_path),
+        env=ros_env(tmp_path, domain),
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
@@ -317,12 +306,7 @@ def test_signals_shut_the_node_down_cleanly_and_flush_recordings(tmp_path, sig):
     summary = json.loads((record / "summary.json").read_text())
     assert summary["scene"] == "demo_transfer" and summary["frames"] >= 3
     assert (record / "grids.npz").is_file() and (record / "energy_map.png").is_file()
-    verify = subprocess.run(
-        [str(Path(sys.executable).parent / "rerun"), "rrd", "verify", str(rrd)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    verify = rerun_cli("rrd", "verify", str(rrd))
     assert verify.returncode == 0, verify.stdout + verify.stderr
     with open(tmp_path / "run.mcap", "rb") as f:  # finished: the rosbag2 record is written last
         reader = make_reader(f, validate_crcs=True)

@@ -1,7 +1,6 @@
 """dem-twin play publishes a bag's messages from another process with their recorded values,
 order and timing (scaled by --rate). Reference: the bag itself, read with mcap's reader."""
 
-import os
 import subprocess
 import sys
 import time
@@ -16,7 +15,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import Float32
 
-from .test_msgs_roundtrip import next_domain_id
+from .test_msgs_roundtrip import next_domain_id, ros_env
 
 BAG = Path(__file__).resolve().parents[2] / "bags" / "demo_inputs.mcap"
 RATE = 5.0
@@ -46,9 +45,7 @@ def test_play_sends_the_bag_with_its_timing(tmp_path):
             lambda m, t=topic: got.setdefault(t, []).append((time.monotonic(), m.data)),
             200,
         )
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_LOG_DIR=str(tmp_path))
-    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    env.pop("ROS_LOCALHOST_ONLY", None)
+    env = ros_env(tmp_path, domain)
     player = subprocess.Popen(
         [sys.executable, "-m", "dem_twin.cli", "play", str(BAG), "--rate", str(RATE)],
         env=env,

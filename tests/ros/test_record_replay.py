@@ -18,7 +18,8 @@ from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float32
 
-from .test_msgs_roundtrip import next_domain_id
+from ..sinks.test_rerun_view import rerun_cli
+from .test_msgs_roundtrip import next_domain_id, ros_env
 from .test_node import Probe, start_node
 
 HERE = Path(__file__).resolve().parent
@@ -103,12 +104,7 @@ def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording
     assert metadata["dem_twin"]["scene"] == "demo_transfer"
     assert "rosbag2" in metadata
     # rerun's MCAP reader (a third, independent one) checks the file's structure too.
-    check = subprocess.run(
-        [str(Path(sys.executable).parent / "rerun"), "mcap", "check", str(bag)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    check = rerun_cli("mcap", "check", str(bag))
     assert check.returncode == 0, check.stdout + check.stderr
     with AnyReader([bag]) as reader:
         speeds = [
@@ -197,12 +193,7 @@ def test_offline_run_records_a_replayable_mcap_and_an_rrd(tmp_path):
         timeout=300,
     )
     assert run.returncode == 0, run.stderr
-    verify = subprocess.run(
-        [str(Path(sys.executable).parent / "rerun"), "rrd", "verify", str(rrd)],
-        capture_output=True,
-        timeout=120,
-    )
-    assert verify.returncode == 0
+    assert rerun_cli("rrd", "verify", str(rrd)).returncode == 0
     assert _replay(bag, tmp_path / "again.mcap").returncode == 0
     original, again = grids(bag), grids(tmp_path / "again.mcap")
     assert len(original) == 3 and list(original) == list(again)
@@ -216,9 +207,7 @@ def test_play_drives_a_node_in_another_process(tmp_path):
     domain = next_domain_id()
     process = start_node(domain, tmp_path, "realtime:=true", "window:=0.1", "publish_rate:=5.0")
     probe = Probe(domain)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_LOG_DIR=str(tmp_path))
-    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    env.pop("ROS_LOCALHOST_ONLY", None)
+    env = ros_env(tmp_path, domain)
     bag = Path(__file__).resolve().parents[2] / "bags" / "demo_inputs.mcap"
     try:
         probe.spin_until(lambda: len(probe.got["status"]) >= 1)

@@ -142,6 +142,40 @@ def _array_bytes(solver: Solver) -> int:
     return total
 
 
+def step_traffic_bytes(solver: Solver) -> float:
+    """Compulsory memory traffic of one step [bytes]: each array element the step kernel reads
+    or writes, counted once (a neighbour's state that other threads also read counts as
+    cached). The step can move no less, so bytes / time is a lower bound of the bandwidth used.
+    """
+    c = solver.contacts
+    active = solver.particles.flags.numpy() == 1
+    entries = np.minimum(c.neighbour_count.numpy(), c.neighbour.shape[0])[active].sum()
+    touching = (c.touching.numpy() != 0).sum()
+    candidates = np.minimum(c.wall_candidate_count.numpy(), c.wall_candidate.shape[0])[active]
+    rolling_c = c.spring_r.shape != (1, 1)
+    spring = 12 * (2 if rolling_c else 1)
+    slots = c.wall_slot_wall.shape[0] * 4  # each slot's wall body is read (its history only
+    # where a wall touches: not counted)
+    per_particle = (
+        36
+        + 4  # x, v, w and bridge count in
+        + 20  # radius, mass, inertia, material, flags
+        + 12
+        + 4
+        + 4  # position at build, neighbour and wall candidate counts
+        + 36
+        + 4  # state out
+        + slots
+    )
+    per_entry = 4 + 4 + spring  # neighbour index, touching bits, history read
+    return float(
+        active.sum() * per_particle
+        + entries * per_entry
+        + touching * spring  # history written
+        + candidates.sum() * 4
+    )
+
+
 def kernel_profile(solver: Solver, steps: int) -> dict[str, float]:
     """Device time of each kernel and memory operation [ms per step], from Warp's activity
     timing over ``steps`` plain (graph-free) steps that include one forced rebuild."""
@@ -170,7 +204,7 @@ def run(
     wp.init()
     solver = dense_bed(count, device, rolling, skin=skin, entry_major=layout == "entry")
     dev = solver.device
-    batch = 50
+    batch = 64  # one CUDA graph of 64 steps
     solver.step(batch, use_graph=graph)  # compile and capture
     for _ in range(max(settle // batch, 0)):
         solver.step(batch, use_graph=graph)
@@ -189,6 +223,7 @@ def run(
         solver._rebuild()
     t4 = _synced(dev)
     touching = solver.contacts.touching.numpy().sum()
+    traffic = step_traffic_bytes(solver)
     total = t1 - t0
     extra = {"kernel_ms_per_step": kernel_profile(solver, batch)} if profile else {}
     return {
@@ -208,6 +243,8 @@ def run(
             "rebuilds_per_step": (solver.rebuild_count - rebuilds0) / timed,
         },
         "particle_steps_per_s": count * timed / total,
+        "step_traffic_bytes": traffic,
+        "step_kernel_GB_per_s": traffic / ((t3 - t2) / timed) / 1e9,
         "contacts_per_particle": float(touching) / count,
         "device_array_bytes": _array_bytes(solver),
         "bytes_per_particle": _array_bytes(solver) / count,

@@ -152,7 +152,12 @@ def main(argv=None) -> int:
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
     p.set_defaults(func=_run)
-    sub.add_parser("bench", help="throughput on a dense bed (dem-twin bench -h)", add_help=False)
+    sub.add_parser(
+        "bench",
+        help="throughput on a dense bed; 'bench live SCENE': the live loop's real-time factor "
+        "(dem-twin bench [live] -h)",
+        add_help=False,
+    )
     sub.add_parser(
         "sound-calibrate",
         help="microphone efficiency from one measured level (dem-twin sound-calibrate -h)",
@@ -180,6 +185,11 @@ def main(argv=None) -> int:
         from .ros.play import main as play_main
 
         return play_main(argv[1:])
+    if argv[:2] == ["bench", "live"]:
+        from . import bench_live
+
+        bench_live.main(argv[2:])
+        return 0
     if argv[:1] == ["bench"]:
         from . import bench
 

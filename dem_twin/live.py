@@ -12,6 +12,9 @@ from dataclasses import dataclass, field
 from .scene.scene import TONNES_PER_HOUR
 from .twin import Twin
 
+TICK_PERIOD = 0.02
+"""Wall-clock period [s] of the real-time loop's ticks (the node's timer)."""
+
 
 @dataclass
 class InputChannel:

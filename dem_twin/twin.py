@@ -129,7 +129,7 @@ class Twin:
                 p["material"],
                 self._liquid(p["radius"], p["material"]),
             )
-        self.graph_steps = 50 if self.model.device.is_cuda else 0
+        self.graph_steps = 64 if self.model.device.is_cuda else 0
         for w in self.scene.walls:
             if w.follow_belt is not None:
                 self._follow(w)

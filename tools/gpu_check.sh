@@ -1,21 +1,33 @@
 #!/usr/bin/env bash
-# On a CUDA machine, from the repository root: the core tests on the GPU, then the dense-bed
-# benchmark at 1M particles with each contact layout (the ratio is the layout's gain, measured
-# in one call on one card). Results go to $OUT (default ./gpu_out).
+# On a CUDA machine, from the repository root: the core tests on the GPU; the dense-bed
+# benchmark at 100k and 1M particles with each contact layout (the ratio is the layout's gain,
+# measured in one call on one card); the live loop's real-time factor on the 633 chute at the
+# scene's fidelity and at a coarser time step. Results go to $OUT (default ./gpu_out).
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
-nvidia-smi --query-gpu=name,memory.total --format=csv
-(time DEM_TWIN_TEST_DEVICE=cuda python3 -m pytest tests/core -q -p no:cacheprovider \
+nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
+(time DEM_TWIN_TEST_DEVICE=cuda timeout 300 python3 -m pytest tests/core -q -p no:cacheprovider \
     -o addopts="--import-mode=importlib" 2>&1 | tail -15) 2>&1 | tee "$OUT/cuda_tests.txt"
-for layout in entry particle; do
-    python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1000 --settle 500 \
-        --skin 0.6 --layout $layout --profile >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
+for layout in particle entry; do
+    timeout 150 python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1024 \
+        --settle 512 --skin 0.6 --layout $layout --profile >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 done
-python3 - "$OUT/bench.jsonl" <<'PY'
-import json, sys
-for line in open(sys.argv[1]):
+for factor in 0.05 0.15; do
+    timeout 120 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
+        --fill 3 --wall 15 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
+        2>> "$OUT/live.err"
+done
+python3 - "$OUT" <<'PY'
+import json, pathlib, sys
+out = pathlib.Path(sys.argv[1])
+for line in (out / "bench.jsonl").read_text().splitlines():
     d = json.loads(line)
     print(d["device"], d["particles"], "entry-major" if d["entry_major"] else "particle-major",
-          f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s")
+          f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
+          f"step kernel {d['step_kernel_GB_per_s']:.0f} GB/s (compulsory traffic)")
+for line in (out / "live.jsonl").read_text().splitlines():
+    d = json.loads(line)
+    print(d["scene"], d["overrides"], f"dt {d['dt_s']:.3g}", d["particles_active"], "particles",
+          f"fast RTF {d['fast_real_time_factor']:.2f}", f"live RTF {d['live_real_time_factor']:.2f}")
 PY

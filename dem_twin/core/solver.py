@@ -115,8 +115,8 @@ class Solver:
         self.params.surface_tension = model.spec.surface_tension
         self.params.contact_angle = model.spec.contact_angle
         self.params.bridge_reach = options.bridge_reach
-        self._graph = None
-        self._graph_steps = 0
+        self._graphs: dict[int, object] = {}
+        """CUDA graphs by the (even, power-of-two) number of steps each replays."""
         self._graphs_failed = False
         self.overflow_events = 0
         """Builds that overflowed a contact buffer (grown since) or wall-slot overflows."""
@@ -443,7 +443,7 @@ class Solver:
         self._row_of = self._row_identity
         self._id_before_sort = self.ids
         self._rebuilds_at_sort = self.rebuild_count
-        self._graph = None  # arrays were replaced
+        self._graphs = {}  # arrays were replaced
 
     @property
     def rebuild_count(self) -> int:
@@ -546,18 +546,13 @@ class Solver:
             return
         if use_graph is None:
             use_graph = self.device.is_cuda and not self._moving_mesh
-        use_graph = use_graph and not self._graphs_failed
+        use_graph = use_graph and self.device.is_cuda and not self._graphs_failed
         if use_graph:
             if self._sort_due():  # a graph replays on the device: sort between batches
                 self._sort()
             self._step_graph(count)
         else:
-            for _ in range(count):
-                self._maybe_rebuild()
-                self._launch_step()
-                if self._moving_mesh:
-                    self._move_walls()
-                self._remove_outside()
+            self._plain_steps(count)
         self.step_count += count
         self.check()
 
@@ -568,43 +563,54 @@ class Solver:
         return self.step_count * self.options.dt
 
     def _step_graph(self, count: int) -> None:
-        if self._graph is not None and self.x[0] is not self._graph_home:
-            # An odd plain batch left the state in the other buffer of each pair: the graph
-            # reads the buffers it was captured with, so move the state back there.
+        """``count`` steps as CUDA graphs of power-of-two sizes (each captured once, so a batch
+        cut short by a feeder event reuses the graphs instead of capturing anew); an odd last
+        step runs plainly."""
+        if self._graphs and self.x[0] is not self._graph_home:
+            # An odd plain step left the state in the other buffer of each pair: the graphs
+            # read the buffers they were captured with, so move the state back there.
             for buffers in (self.x, self.v, self.w, self.bridges):
                 wp.copy(buffers[1], buffers[0])
                 buffers[0], buffers[1] = buffers[1], buffers[0]
-        if self._graph is None or self._graph_steps != count:
-            # Capture an even number of steps so the double buffers end where they began.
-            if count % 2:
-                for _ in range(count):
-                    self._maybe_rebuild()
-                    self._launch_step()
-                    self._remove_outside()
-                return
+        size = 1 << max(count.bit_length() - 1, 0)
+        while size >= 2:
+            if count & size:
+                graph = self._graphs.get(size) or self._capture(size)
+                if graph is None:  # capture unsupported: the rest runs plainly
+                    self._plain_steps(count & (2 * size - 1))
+                    return
+                wp.capture_launch(graph)
+            size >>= 1
+        if count % 2:
+            self._plain_steps(1)
+
+    def _plain_steps(self, count: int) -> None:
+        for _ in range(count):
             self._maybe_rebuild()
-            # Sort once outside the capture so the radix sort's scratch memory already exists
-            # at full size: memory allocated while capturing would be baked into the graph.
-            self._compute_order()
-            try:
-                with wp.ScopedCapture(device=self.device) as capture:
-                    for _ in range(count):
-                        wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
-                        self._launch_step()
-                        self._remove_outside()
-            except Exception as exc:  # capture is unsupported by this driver or build
-                log.warning("CUDA graph capture failed (%s); stepping without graphs", exc)
-                self._graphs_failed = True
-                for _ in range(count):
-                    self._maybe_rebuild()
+            self._launch_step()
+            if self._moving_mesh:
+                self._move_walls()
+            self._remove_outside()
+
+    def _capture(self, size: int):
+        """Capture ``size`` (even) steps as a graph; None if this build cannot capture."""
+        self._maybe_rebuild()
+        # Sort once outside the capture so the radix sort's scratch memory already exists
+        # at full size: memory allocated while capturing would be baked into the graph.
+        self._compute_order()
+        try:
+            with wp.ScopedCapture(device=self.device) as capture:
+                for _ in range(size):
+                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
                     self._launch_step()
                     self._remove_outside()
-                return
-            self._graph = capture.graph
-            self._graph_steps = count
-            self._graph_home = self.x[0]
-            # Capturing recorded the launches without running them: run once now.
-        wp.capture_launch(self._graph)
+        except Exception as exc:  # capture is unsupported by this driver or build
+            log.warning("CUDA graph capture failed (%s); stepping without graphs", exc)
+            self._graphs_failed = True
+            return None
+        self._graphs[size] = capture.graph
+        self._graph_home = self.x[0]
+        return capture.graph  # capturing recorded the launches without running them
 
     # ----------------------------------------------------------------------------- checks
     def flags(self) -> dict:
@@ -678,7 +684,7 @@ class Solver:
             p[key].assign(wide)
         wp.copy(p["count"], old.neighbour_count)
         self._build_lists()
-        self._graph = None
+        self._graphs = {}
         f = self.flags()
         if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
             raise ContactOverflowError(f"contact buffers still overflow after growing: {f}")

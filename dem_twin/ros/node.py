@@ -30,13 +30,10 @@ from std_msgs.msg import Float32
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
-from ..live import LiveTwin
+from ..live import TICK_PERIOD, LiveTwin
 from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import INPUTS, PARAMETERS, declare, validate
-
-TICK_PERIOD = 0.02
-"""Wall seconds between ticks in real-time mode (fast mode ticks back to back)."""
 
 
 class TwinNode(LifecycleNode):

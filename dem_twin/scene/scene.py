@@ -118,8 +118,14 @@ class Scene:
         raise KeyError(name)
 
 
-def load_scene(path_or_dict) -> Scene:
+def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
     """Read and validate a scene from a YAML file path or a dict.
+
+    Args:
+        path_or_dict: a scene file (paths in it are relative to its folder) or a scene dict
+            (paths relative to the working directory).
+        overrides: keys merged onto the scene as ``extends`` merges a variant onto its base
+            (``{"solver": {"time_step_factor": 0.2}}``), validated like the rest.
 
     Raises:
         SceneError: naming the file, the key and what was expected.
@@ -131,6 +137,8 @@ def load_scene(path_or_dict) -> Scene:
         source = Path(path_or_dict)
         label, base = str(source), source.parent
         data = _read_with_bases(source, [])
+    if overrides:
+        data = _merge(data, copy.deepcopy(overrides))
     root = Section(data, "", label)
     name = root.string("name", "scene")
     gravity = root.vector("gravity", [0.0, 0.0, -9.81])
@@ -572,3 +580,24 @@ def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     margin = np.maximum(0.1 * (hi - lo), 0.5)
     return tuple((lo - margin).tolist()), tuple((hi + margin).tolist())
+
+
+def parse_overrides(items: list[str]) -> dict:
+    """``KEY.PATH=VALUE`` strings (VALUE read as YAML) as a nested overrides dict for
+    ``load_scene``: ``["solver.time_step_factor=0.2"]`` -> ``{"solver": {...: 0.2}}``."""
+    out: dict = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        path = key.strip().split(".")
+        if not sep or not all(path):
+            raise SceneError(f"--set {item!r}: expected KEY.PATH=VALUE")
+        node = out
+        for part in path[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise SceneError(f"--set {item!r}: {part} is set to a value already")
+        try:
+            node[path[-1]] = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            raise SceneError(f"--set {item!r}: value is not valid YAML ({exc})") from None
+    return out

@@ -2,6 +2,7 @@
 contact storage layout does not change results."""
 
 import numpy as np
+import pytest
 
 from dem_twin.bench import dense_bed
 
@@ -89,8 +90,8 @@ def test_same_scene_twice_is_bit_identical():
 
 
 def test_storage_layout_does_not_change_results():
-    """Entry-major contact storage (the CUDA default) and particle-major (the CPU default) give
-    bit-identical runs: a dense bed in a mesh box whose lists overflow and grow, sorted at
+    """Entry-major contact storage (opt-in) and particle-major (the default) give bit-identical
+    runs: a dense bed in a mesh box whose lists overflow and grow, sorted at
     every rebuild."""
     runs = []
     for entry_major in (True, False):
@@ -102,5 +103,20 @@ def test_storage_layout_does_not_change_results():
         assert solver.overflow_events > 0 and solver.rebuild_count > 2
         order = np.argsort(solver.ids.numpy())
         runs.append(np.concatenate([a[0].numpy()[order] for a in (solver.x, solver.v, solver.w)]))
+    assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
+    assert np.array_equal(runs[0], runs[1])
+
+
+@pytest.mark.skipif(not DEVICE.startswith("cuda"), reason="CUDA graphs exist on CUDA only")
+def test_graph_batches_equal_plain_steps():
+    """Steps replayed as CUDA graphs (batches of odd and uneven sizes, as feeder events cut
+    them, with rebuilds inside the graphs) give the run that plain launches give."""
+    runs = []
+    for batches, graph in (((300,), False), ((64, 1, 37, 2, 128, 68), True)):
+        solver = dense_bed(800, DEVICE, sort_interval=0)
+        for count in batches:
+            solver.step(count, use_graph=graph)
+        assert solver.rebuild_count > 2
+        runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])

@@ -54,6 +54,75 @@ def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
     return sites + 0.5 * spacing, cells * a, layers * a + spacing
 
 
+LIME = Material("lime", 2600.0, 5e7, 0.25, 0.5, 0.5, 0.1)
+"""The bed's bulk material (E reduced to 50 MPa, as DEM practice does)."""
+STEEL = Material("steel", 7850.0, 2e11, 0.3, 0.5, 0.4, 0.1)
+"""The walls' material."""
+
+
+def granular_solver(
+    position: np.ndarray,
+    radius: np.ndarray,
+    triangles: np.ndarray,
+    device: str,
+    rolling: str = "constant_torque",
+    skin: float = 0.4,
+    **options,
+) -> Solver:
+    """A solver holding lime spheres at rest at ``position`` with ``radius`` [m], among steel
+    ``triangles`` [m], with the Hertz time step (factor 0.05 at 2 m/s) and a Verlet skin of
+    ``skin`` largest radii. ``options`` override SolverOptions fields."""
+    count = len(radius)
+    spec = ModelSpec(
+        materials=[LIME, STEEL],
+        rolling_model=rolling,
+        walls=[WallBody("walls", 1)],
+        triangles=triangles,
+        triangle_wall=np.zeros(len(triangles), dtype=np.int32),
+        characteristic_velocity=2.0,
+    )
+    model = Model(spec, device)
+    shear = [m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio)) for m in (LIME, STEEL)]
+    report = time_step_limits(
+        model.pair_table,
+        "hertz",
+        {0: (radius.min(), radius.max())},
+        {1},
+        np.array([LIME.density, STEEL.density]),
+        np.array([LIME.poisson_ratio, STEEL.poisson_ratio]),
+        np.array(shear),
+        2.0,
+        0.05,
+    )
+    lower, upper = triangles.reshape(-1, 3).min(0), triangles.reshape(-1, 3).max(0)
+    settings = {
+        "dt": report.recommended,
+        "skin": skin * radius.max(),
+        "max_radius": radius.max(),
+        "neighbour_capacity": 16,
+        "wall_candidate_capacity": 8,
+        "domain_lower": tuple(lower - 1.0),
+        "domain_upper": tuple(upper + 1.0),
+    }
+    options = SolverOptions(**{**settings, **options})
+    solver = Solver(model, count, options)
+    solver.add_particles(
+        position, np.zeros((count, 3)), np.zeros((count, 3)), radius, np.zeros(count, np.int32)
+    )
+    return solver
+
+
+def bed_particles(count: int, seed: int = 0):
+    """The dense bed: FCC sites 1.97 largest radii apart, radii 0.96-1.0 of the largest
+    (about a third of the neighbour pairs start in contact), in an open-topped box of
+    triangles twice as high as the column. Returns (positions, radii, triangles) [m]."""
+    rng = np.random.default_rng(seed)
+    pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
+    lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
+    radius = RADIUS * rng.uniform(0.96, 1.0, count)
+    return pos, radius, _box_triangles(lower, upper)
+
+
 def dense_bed(
     count: int,
     device: str,
@@ -62,51 +131,10 @@ def dense_bed(
     skin: float = 0.4,
     **options,
 ):
-    """A solver holding ``count`` spheres in a dense bed (FCC sites, radii 0.96-1.0 of the
-    largest, sites 1.97 largest radii apart: about a third of the neighbour pairs start in
-    contact) in a box of triangle meshes; the Verlet skin is ``skin`` largest radii.
-    ``options`` override SolverOptions fields."""
-    rng = np.random.default_rng(seed)
-    pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
-    lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
-    lime = Material("lime", 2600.0, 5e7, 0.25, 0.5, 0.5, 0.1)
-    steel = Material("steel", 7850.0, 2e11, 0.3, 0.5, 0.4, 0.1)
-    spec = ModelSpec(
-        materials=[lime, steel],
-        rolling_model=rolling,
-        walls=[WallBody("box", 1)],
-        triangles=_box_triangles(lower, upper),
-        triangle_wall=np.zeros(10, dtype=np.int32),
-        characteristic_velocity=2.0,
-    )
-    model = Model(spec, device)
-    radius = RADIUS * rng.uniform(0.96, 1.0, count)
-    report = time_step_limits(
-        model.pair_table,
-        "hertz",
-        {0: (radius.min(), radius.max())},
-        {1},
-        np.array([2600.0, 7850.0]),
-        np.array([0.25, 0.3]),
-        np.array([2e7, 7.7e10]),
-        2.0,
-        0.05,
-    )
-    settings = {
-        "dt": report.recommended,
-        "skin": skin * RADIUS,
-        "max_radius": radius.max(),
-        "neighbour_capacity": 16,
-        "wall_candidate_capacity": 8,
-        "domain_lower": (-1.0, -1.0, -1.0),
-        "domain_upper": (upper[0] + 1.0, upper[1] + 1.0, upper[2] + 1.0),
-    }
-    options = SolverOptions(**{**settings, **options})
-    solver = Solver(model, count, options)
-    solver.add_particles(
-        pos, np.zeros((count, 3)), np.zeros((count, 3)), radius, np.zeros(count, dtype=np.int32)
-    )
-    return solver
+    """A solver holding ``count`` spheres in the dense bed (``bed_particles``); the Verlet
+    skin is ``skin`` largest radii. ``options`` override SolverOptions fields."""
+    pos, radius, triangles = bed_particles(count, seed)
+    return granular_solver(pos, radius, triangles, device, rolling, skin, **options)
 
 
 def _synced(device) -> float:

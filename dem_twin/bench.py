@@ -250,7 +250,7 @@ def run(
     for _ in range(10):
         solver._rebuild()
     t4 = _synced(dev)
-    touching = solver.contacts.touching.numpy().sum()
+    contacts = solver.contact_counts().sum()
     traffic = step_traffic_bytes(solver)
     total = t1 - t0
     extra = {"kernel_ms_per_step": kernel_profile(solver, batch)} if profile else {}
@@ -273,7 +273,8 @@ def run(
         "particle_steps_per_s": count * timed / total,
         "step_traffic_bytes": traffic,
         "step_kernel_GB_per_s": traffic / ((t3 - t2) / timed) / 1e9,
-        "contacts_per_particle": float(touching) / count,
+        "contacts_per_particle": float(contacts) / count,
+        "half_lists": solver.half_lists,
         "device_array_bytes": _array_bytes(solver),
         "bytes_per_particle": _array_bytes(solver) / count,
         **extra,

@@ -33,7 +33,6 @@ import trimesh
 
 from .bench import LIME, RADIUS, STEEL, bed_particles, granular_solver
 from .calibration.fit import fit_heap
-from .core.types import TOUCH_CONTACT
 
 LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+)")
 
@@ -154,11 +153,7 @@ def run_dem_twin(position, radius, triangles, skin_radii, settle, steps) -> dict
     t0 = time.perf_counter()
     solver.step(steps)
     loop = time.perf_counter() - t0
-    c = solver.contacts
-    entries = np.minimum(c.neighbour_count.numpy(), c.neighbour.shape[0])
-    touching = c.touching.numpy().T  # [particle, entry]
-    live = np.arange(touching.shape[1])[None, :] < entries[:, None]
-    contacts = np.sum(((touching & TOUCH_CONTACT) != 0) & live, axis=1)
+    contacts = solver.contact_counts()
     order = np.argsort(solver.ids.numpy())
     return {
         "solver": solver,

@@ -69,6 +69,7 @@ def build_neighbour_lists(
     cell_end: wp.array(dtype=int),
     table_mask: int,
     skin: float,
+    half: int,
     # History before the build, indexed by old rows:
     row_of: wp.array(dtype=int),
     id_old: wp.array(dtype=int),
@@ -110,6 +111,8 @@ def build_neighbour_lists(
                     cj = cells[j]
                     if j == i or cj[0] != c[0] or cj[1] != c[1] or cj[2] != c[2]:
                         continue  # itself, or another cell with the same hash
+                    if half == 1 and id_new[j] < id_new[i]:
+                        continue  # half lists: the pair belongs to the lower id
                     cutoff = ri + radius[j] + skin
                     if wp.length_sq(x[j] - xi) < cutoff * cutoff:
                         if n < capacity:

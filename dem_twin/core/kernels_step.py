@@ -1,7 +1,9 @@
 """The fused step kernel: contact forces of one particle, then its integration.
 
 One thread per particle gathers the forces of all its contacts and writes only its own state
-and its own contact history (no atomics on forces: deterministic, as in Warp's DEM example).
+and its own contact history (no atomics on forces: deterministic, as in Warp's DEM example),
+or, with half lists (each pair listed once, by the particle of the lower id), a pair kernel
+computes each pair once and adds it to both particles, and the step kernel integrates.
 State is double-buffered (read ``*_in``, write ``*_out``) so the step is race-free.
 
 Wall contacts of a particle are resolved in four passes:
@@ -114,10 +116,17 @@ def make_step_kernel(
     has_walls: bool,
     capillary_model: int,
     sensing: bool = False,
+    half: bool = False,
 ):
-    """The step kernel specialised to a scene's contact, rolling and capillary models, to
+    """The step kernels specialised to a scene's contact, rolling and capillary models, to
     whether it has walls and to whether it records impacts (no bridge, wall or sensor work
-    where a scene has none)."""
+    where a scene has none), and to the list kind: (pair kernel, step kernel).
+
+    Full lists (``half`` False) hold each pair in both particles' lists: the step kernel
+    gathers every pair from each side, no atomics, and the pair kernel is None. Half lists
+    hold each pair once: the pair kernel computes it once and adds its force and torque to
+    both particles atomically (on the CPU threads run in order, so sums are still
+    deterministic), and the step kernel adds walls and integrates."""
     contact = make_contact(normal_model, rolling_model)
     capillary = make_capillary(capillary_model)
     wet = capillary_model != CAPILLARY_NONE
@@ -337,6 +346,208 @@ def make_step_kernel(
                 contacts.wall_slot_bridge[h, i] = 0
         return force, torque, max_ratio, bridges
 
+    @wp.func
+    def pair_contact(
+        params: StepParams,
+        pairs: PairParams,
+        particles: Particles,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        contacts: Contacts,
+        sensors: Sensors,
+        i: int,
+        s: int,
+        j: int,
+        x: wp.vec3,
+        v: wp.vec3,
+        w: wp.vec3,
+        r: float,
+        m: float,
+        inertia: float,
+        mat: int,
+        share_i: float,
+    ):
+        """Entry s of particle i's list, partner j: the force and torque on i, the torque on j
+        (half lists only), overlap over radius, and the entry's new state; the entry's history
+        is written back in place. A partner with a non-finite state gives nothing (it is
+        caught when it integrates) so that it cannot poison this particle."""
+        live = contacts.touching[s, i]
+        overlap = float(-1.0e30)
+        xj = wp.vec3(0.0)
+        if particles.flags[j] == PARTICLE_ACTIVE:
+            xj = x_in[j]
+            overlap = r + particles.radius[j] - wp.length(x - xj)
+        state = int(0)
+        f_pair = wp.vec3(0.0)
+        f_cap = float(0.0)
+        n = wp.vec3(0.0)
+        if overlap > -1.0e29:
+            n = wp.normalize(x - xj)
+        if wp.static(wet):
+            bridged = (live & TOUCH_BRIDGE) != 0 or overlap > 0.0
+            if bridged and overlap > -1.0e29:
+                volume = share_i + particles.liquid[j] / float(wp.max(bridges_in[j], 1))
+                if volume > 0.0 and -overlap <= rupture_distance(volume, params.contact_angle):
+                    f_cap = capillary(
+                        -overlap,
+                        volume,
+                        r,
+                        particles.radius[j],
+                        params.surface_tension,
+                        params.contact_angle,
+                    )
+                    f_pair = -n * f_cap
+                    state = TOUCH_BRIDGE
+        tq = wp.vec3(0.0)
+        tq_j = wp.vec3(0.0)
+        ratio = float(0.0)
+        st = wp.vec3(0.0)
+        sr = wp.vec3(0.0)
+        if overlap > 0.0:
+            rj = particles.radius[j]
+            mj = particles.mass[j]
+            lever_i = r - 0.5 * overlap
+            lever_j = rj - 0.5 * overlap
+            wj = w_in[j]
+            v_rel = v - v_in[j] - wp.cross(w * lever_i + wj * lever_j, n)
+            r_eff = r * rj / (r + rj)
+            m_eff = m * mj / (m + mj)
+            ia = inertia + m * lever_i * lever_i
+            ib = particles.inertia[j] + mj * lever_j * lever_j
+            i_roll = ia * ib / (ia + ib)
+            k = mat * pairs.material_count + particles.material[j]
+            if (live & TOUCH_CONTACT) != 0:
+                st = contacts.spring_t[s, i]
+                if wp.static(rolling_c):
+                    sr = contacts.spring_r[s, i]
+            f, tq, st, sr, f_normal = contact(
+                n,
+                overlap,
+                v_rel,
+                w - wj,
+                lever_i,
+                r_eff,
+                m_eff,
+                i_roll,
+                pairs.e_star[k],
+                pairs.g_star[k],
+                pairs.damping[k],
+                pairs.friction[k],
+                pairs.rolling_friction[k] + pairs.rolling_length[k] / r_eff,
+                params.v_char,
+                params.eta_r,
+                params.dt,
+                st,
+                sr,
+                f_cap,
+            )
+            f_pair += f
+            state = state | TOUCH_CONTACT
+            ratio = overlap / r
+            if wp.static(half):
+                # j's side: the tangential force acts at the same point with j's lever, the
+                # rolling torque is reversed.
+                f_t = f - n * f_normal
+                m_roll = tq - wp.cross(n * (-lever_i), f_t)
+                tq_j = wp.cross(n * (-lever_j), f_t) - m_roll
+                ratio = overlap / wp.min(r, rj)
+            if wp.static(sensing):
+                onset = (live & TOUCH_CONTACT) == 0
+                if wp.static(not half):
+                    onset = onset and i < j  # once per pair
+                if onset:
+                    p_c = x - n * lever_i
+                    record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
+        if not (wp.isfinite(f_pair) and wp.isfinite(tq) and wp.isfinite(tq_j)):
+            state = 0
+            f_pair = wp.vec3(0.0)
+            tq = wp.vec3(0.0)
+            tq_j = wp.vec3(0.0)
+            ratio = 0.0
+        if (state & TOUCH_CONTACT) != 0:
+            contacts.spring_t[s, i] = st
+            if wp.static(rolling_c):
+                contacts.spring_r[s, i] = sr
+        elif (live & TOUCH_CONTACT) != 0:
+            contacts.spring_t[s, i] = wp.vec3(0.0)
+            if wp.static(rolling_c):
+                contacts.spring_r[s, i] = wp.vec3(0.0)
+        if state != live:
+            contacts.touching[s, i] = state
+        return f_pair, tq, tq_j, ratio, state
+
+    @wp.kernel(enable_backward=False, module="unique")
+    def pairs_once(
+        params: StepParams,
+        pairs: PairParams,
+        particles: Particles,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        contacts: Contacts,
+        sensors: Sensors,
+        pair_force: wp.array(dtype=wp.vec3),
+        pair_torque: wp.array(dtype=wp.vec3),
+        pair_bridges: wp.array(dtype=int),
+    ):
+        """Half lists: each pair once, its force and torque added to both particles."""
+        i = wp.tid()
+        if particles.flags[i] != PARTICLE_ACTIVE:
+            return
+        x = x_in[i]
+        r = particles.radius[i]
+        share_i = float(0.0)
+        if wp.static(wet):
+            share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
+        force = wp.vec3(0.0)
+        torque = wp.vec3(0.0)
+        bridges = int(0)
+        max_ratio = float(0.0)
+        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
+        for s in range(count):
+            j = contacts.neighbour[s, i]
+            f_pair, tq, tq_j, ratio, state = pair_contact(
+                params,
+                pairs,
+                particles,
+                x_in,
+                v_in,
+                w_in,
+                bridges_in,
+                contacts,
+                sensors,
+                i,
+                s,
+                j,
+                x,
+                v_in[i],
+                w_in[i],
+                r,
+                particles.mass[i],
+                particles.inertia[i],
+                particles.material[i],
+                share_i,
+            )
+            if state != 0:
+                force += f_pair
+                torque += tq
+                wp.atomic_add(pair_force, j, -f_pair)
+                wp.atomic_add(pair_torque, j, tq_j)
+                max_ratio = wp.max(max_ratio, ratio)
+                if (state & TOUCH_BRIDGE) != 0:
+                    bridges += 1
+                    wp.atomic_add(pair_bridges, j, 1)
+        if count > 0:
+            wp.atomic_add(pair_force, i, force)
+            wp.atomic_add(pair_torque, i, torque)
+            if bridges > 0:
+                wp.atomic_add(pair_bridges, i, bridges)
+        if max_ratio > 0.0:
+            wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
+
     @wp.kernel(enable_backward=False, module="unique")
     def step(
         # Model:
@@ -358,6 +569,10 @@ def make_step_kernel(
         bridges_out: wp.array(dtype=int),
         # Sensors (accumulated):
         sensors: Sensors,
+        # Half lists: pair sums from ``pairs_once``, read and cleared here (else unused):
+        pair_force: wp.array(dtype=wp.vec3),
+        pair_torque: wp.array(dtype=wp.vec3),
+        pair_bridges: wp.array(dtype=int),
     ):
         i = wp.tid()
         if particles.flags[i] != PARTICLE_ACTIVE:
@@ -382,104 +597,45 @@ def make_step_kernel(
         if wp.static(wet):
             share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
 
-        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
-        for s in range(count):
-            j = contacts.neighbour[s, i]
-            live = contacts.touching[s, i]
-            overlap = float(-1.0e30)
-            xj = wp.vec3(0.0)
-            if particles.flags[j] == PARTICLE_ACTIVE:
-                xj = x_in[j]
-                overlap = r + particles.radius[j] - wp.length(x - xj)
-            state = int(0)
-            f_pair = wp.vec3(0.0)
-            f_cap = float(0.0)
-            n = wp.vec3(0.0)
-            if overlap > -1.0e29:
-                n = wp.normalize(x - xj)
-            if wp.static(wet):
-                bridged = (live & TOUCH_BRIDGE) != 0 or overlap > 0.0
-                if bridged and overlap > -1.0e29:
-                    volume = share_i + particles.liquid[j] / float(wp.max(bridges_in[j], 1))
-                    if volume > 0.0 and -overlap <= rupture_distance(volume, params.contact_angle):
-                        f_cap = capillary(
-                            -overlap,
-                            volume,
-                            r,
-                            particles.radius[j],
-                            params.surface_tension,
-                            params.contact_angle,
-                        )
-                        f_pair = -n * f_cap
-                        state = TOUCH_BRIDGE
-            tq = wp.vec3(0.0)
-            st = wp.vec3(0.0)
-            sr = wp.vec3(0.0)
-            if overlap > 0.0:
-                rj = particles.radius[j]
-                mj = particles.mass[j]
-                lever_i = r - 0.5 * overlap
-                lever_j = rj - 0.5 * overlap
-                wj = w_in[j]
-                v_rel = v - v_in[j] - wp.cross(w * lever_i + wj * lever_j, n)
-                r_eff = r * rj / (r + rj)
-                m_eff = m * mj / (m + mj)
-                ia = inertia + m * lever_i * lever_i
-                ib = particles.inertia[j] + mj * lever_j * lever_j
-                i_roll = ia * ib / (ia + ib)
-                k = mat * pairs.material_count + particles.material[j]
-                if (live & TOUCH_CONTACT) != 0:
-                    st = contacts.spring_t[s, i]
-                    if wp.static(rolling_c):
-                        sr = contacts.spring_r[s, i]
-                f, tq, st, sr, f_normal = contact(
-                    n,
-                    overlap,
-                    v_rel,
-                    w - wj,
-                    lever_i,
-                    r_eff,
-                    m_eff,
-                    i_roll,
-                    pairs.e_star[k],
-                    pairs.g_star[k],
-                    pairs.damping[k],
-                    pairs.friction[k],
-                    pairs.rolling_friction[k] + pairs.rolling_length[k] / r_eff,
-                    params.v_char,
-                    params.eta_r,
-                    dt,
-                    st,
-                    sr,
-                    f_cap,
+        if wp.static(half):
+            # The pair kernel summed this particle's pair forces (each pair once).
+            force += pair_force[i]
+            torque += pair_torque[i]
+            bridges = pair_bridges[i]
+            pair_force[i] = wp.vec3(0.0)
+            pair_torque[i] = wp.vec3(0.0)
+            pair_bridges[i] = 0
+        else:
+            count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
+            for s in range(count):
+                j = contacts.neighbour[s, i]
+                f_pair, tq, tq_j, ratio, state = pair_contact(
+                    params,
+                    pairs,
+                    particles,
+                    x_in,
+                    v_in,
+                    w_in,
+                    bridges_in,
+                    contacts,
+                    sensors,
+                    i,
+                    s,
+                    j,
+                    x,
+                    v,
+                    w,
+                    r,
+                    m,
+                    inertia,
+                    mat,
+                    share_i,
                 )
-                f_pair += f
-                state = state | TOUCH_CONTACT
-                if wp.static(sensing):
-                    if (live & TOUCH_CONTACT) == 0 and i < j:  # onset, once per pair
-                        p_c = x - n * lever_i
-                        record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
-            # A partner with a non-finite state must not poison this particle: skip it (the
-            # partner itself is caught when it integrates).
-            if wp.isfinite(f_pair) and wp.isfinite(tq):
                 force += f_pair
                 torque += tq
-                if overlap > 0.0:
-                    max_ratio = wp.max(max_ratio, overlap / r)
+                max_ratio = wp.max(max_ratio, ratio)
                 if (state & TOUCH_BRIDGE) != 0:
                     bridges += 1
-            else:
-                state = 0
-            if (state & TOUCH_CONTACT) != 0:
-                contacts.spring_t[s, i] = st
-                if wp.static(rolling_c):
-                    contacts.spring_r[s, i] = sr
-            elif (live & TOUCH_CONTACT) != 0:
-                contacts.spring_t[s, i] = wp.vec3(0.0)
-                if wp.static(rolling_c):
-                    contacts.spring_r[s, i] = wp.vec3(0.0)
-            if state != live:
-                contacts.touching[s, i] = state
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(
@@ -511,4 +667,4 @@ def make_step_kernel(
         if max_ratio > 0.0:
             wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
 
-    return step
+    return (pairs_once if half else None), step

@@ -27,6 +27,7 @@ from .types import (
     FLAG_REBUILDS,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_CONTACT_OVERFLOW,
+    TOUCH_CONTACT,
     Contacts,
     Particles,
     StepParams,
@@ -72,6 +73,10 @@ class SolverOptions:
     entry_major: bool = False
     """Store per-contact arrays entry-major instead of particle-major (see
     ``Solver._entries``); off until a GPU measurement shows it pays."""
+    half_lists: bool | None = None
+    """List each pair once (by the lower id) and compute it once, adding its force to both
+    particles atomically; None: on the CPU (where this halves the pair work and stays
+    deterministic), not on CUDA (where the step gathers each pair from both sides)."""
 
 
 class Solver:
@@ -94,12 +99,16 @@ class Solver:
         self._rebuilds_at_sort = 0
         self.sensors = make_sensors(options.grid, model.walls.triangle_count, self.device)
         """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
-        self._kernel = make_step_kernel(
+        half = options.half_lists
+        self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
+        """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
+        self._pair_kernel, self._kernel = make_step_kernel(
             model.normal_model,
             model.rolling_model,
             model.has_walls,
             model.capillary_model,
             options.grid is not None,
+            self.half_lists,
         )
         self._moving_mesh = self._has_moving_mesh()
         self._allocate_particles()
@@ -146,6 +155,10 @@ class Solver:
         self.w = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
         self.bridges = [self._zeros(n, int), self._zeros(n, int)]
         """Liquid bridges per particle at the last step (double-buffered)."""
+        k = n if self.half_lists else 1
+        self._pair_sums = (self._zeros(k, wp.vec3), self._zeros(k, wp.vec3), self._zeros(k, int))
+        """Half lists: force, torque and bridges of each particle's pairs, summed by the pair
+        kernel and cleared by the step kernel."""
         self.particles = Particles()
         self.particles.radius = self._zeros(n, float)
         self.particles.mass = self._zeros(n, float)
@@ -361,6 +374,7 @@ class Solver:
                 self._cell_end,
                 self._table_mask,
                 self.options.skin,
+                int(self.half_lists),
                 self._row_of,
                 self._id_before_sort,
                 self.ids,
@@ -445,6 +459,18 @@ class Solver:
         self._rebuilds_at_sort = self.rebuild_count
         self._graphs = {}  # arrays were replaced
 
+    def contact_counts(self) -> np.ndarray:
+        """Particle-particle contacts of each slot at the last step (both partners count the
+        contact, with half lists and with full ones), shape [capacity]."""
+        c = self.contacts
+        touching = (c.touching.numpy().T & TOUCH_CONTACT) != 0  # [particle, entry]
+        entries = np.minimum(c.neighbour_count.numpy(), touching.shape[1])
+        touching &= np.arange(touching.shape[1])[None, :] < entries[:, None]
+        counts = touching.sum(axis=1)
+        if self.half_lists:  # the partners of each owner's entries
+            counts = counts + np.bincount(c.neighbour.numpy().T[touching], minlength=self.capacity)
+        return counts
+
     @property
     def rebuild_count(self) -> int:
         """Neighbour rebuilds so far (read from the device)."""
@@ -466,6 +492,24 @@ class Solver:
 
     # ----------------------------------------------------------------------------- stepping
     def _launch_step(self) -> None:
+        if self._pair_kernel is not None:
+            wp.launch(
+                self._pair_kernel,
+                dim=self.capacity,
+                inputs=[
+                    self.params,
+                    self.model.pairs,
+                    self.particles,
+                    self.x[0],
+                    self.v[0],
+                    self.w[0],
+                    self.bridges[0],
+                    self.contacts,
+                    self.sensors,
+                    *self._pair_sums,
+                ],
+                device=self.device,
+            )
         wp.launch(
             self._kernel,
             dim=self.capacity,
@@ -484,6 +528,7 @@ class Solver:
                 self.w[1],
                 self.bridges[1],
                 self.sensors,
+                *self._pair_sums,
             ],
             device=self.device,
         )

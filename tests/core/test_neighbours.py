@@ -46,7 +46,10 @@ def _brute_force(twin):
     d = np.linalg.norm(x[:, None] - x[None], axis=2)
     cut = r[:, None] + r[None] + s.options.skin
     i, j = np.nonzero((d < cut) & ~np.eye(len(x), dtype=bool))
-    return {(int(ids[a]), int(ids[b])) for a, b in zip(i, j, strict=True)}
+    pairs = {(int(ids[a]), int(ids[b])) for a, b in zip(i, j, strict=True)}
+    if s.half_lists:  # each pair once, in the list of its lower id
+        pairs = {(a, b) for a, b in pairs if a < b}
+    return pairs
 
 
 def _scene(particles, sort_interval):
@@ -120,3 +123,24 @@ def test_graph_batches_equal_plain_steps():
         runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_half_lists_equal_full_lists():
+    """Each pair computed once and added to both particles (half lists, the CPU default)
+    gives the run that gathering each pair from both sides (the CUDA default) gives, up to
+    float32 rounding of the sums' order: a dense bed in a mesh box, sorted at every rebuild."""
+    runs, contacts = [], []
+    for half in (True, False):
+        solver = dense_bed(800, DEVICE, sort_interval=1, half_lists=half)
+        solver.step(300)
+        assert solver.half_lists == half and solver.rebuild_count > 2
+        order = np.argsort(solver.ids.numpy())
+        runs.append([a[0].numpy()[order].astype(float) for a in (solver.x, solver.v, solver.w)])
+        contacts.append(solver.contact_counts()[order])
+    moved = runs[0][0] - dense_bed(800, DEVICE).x[0].numpy()
+    assert np.abs(moved).max() > 1e-4  # the bed settles by more than the tolerance below
+    np.testing.assert_allclose(runs[0][0], runs[1][0], rtol=0, atol=1e-6)  # [m]
+    np.testing.assert_allclose(runs[0][1], runs[1][1], rtol=0, atol=1e-3)  # [m/s]
+    spin = np.abs(runs[1][2]).max()  # rattlers spin fast and diverge most
+    np.testing.assert_allclose(runs[0][2], runs[1][2], rtol=0, atol=0.01 * spin)  # [rad/s]
+    assert np.abs(contacts[0] - contacts[1]).sum() <= 0.01 * contacts[1].sum()

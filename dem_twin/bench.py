@@ -227,10 +227,14 @@ def run(
     profile: bool = False,
     skin: float = 0.4,
     layout: str = "particle",
+    lists: str = "auto",
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
-    solver = dense_bed(count, device, rolling, skin=skin, entry_major=layout == "entry")
+    half = {"auto": None, "half": True, "full": False}[lists]
+    solver = dense_bed(
+        count, device, rolling, skin=skin, entry_major=layout == "entry", half_lists=half
+    )
     dev = solver.device
     batch = 64  # one CUDA graph of 64 steps
     solver.step(batch, use_graph=graph)  # compile and capture
@@ -299,6 +303,13 @@ def main(argv=None) -> None:
         help="per-contact storage: particle-major (the solver's default) or entry-major",
     )
     parser.add_argument(
+        "--lists",
+        default="auto",
+        choices=["auto", "half", "full"],
+        help="pair lists: each pair once (half) or from both sides (full); auto: the "
+        "solver's default for the device (half on the CPU, full on CUDA)",
+    )
+    parser.add_argument(
         "--profile",
         action="store_true",
         help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
@@ -315,6 +326,7 @@ def main(argv=None) -> None:
             args.profile,
             args.skin,
             args.layout,
+            args.lists,
         )
         print(json.dumps(result), flush=True)
 

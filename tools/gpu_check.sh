@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # On a CUDA machine, from the repository root: the core tests on the GPU; the dense-bed
-# benchmark at 100k and 1M particles with each contact layout (the ratio is the layout's gain,
-# measured in one call on one card); the live loop's real-time factor on the 633 chute at the
+# benchmark at 100k and 1M particles with each contact layout and list kind (the ratios are
+# their gains, measured in one call on one card); the live loop's real-time factor on the 633 chute at the
 # scene's fidelity and at a coarser time step. Results go to $OUT (default ./gpu_out).
 set -x
 OUT=${OUT:-gpu_out}
@@ -13,6 +13,8 @@ for layout in particle entry; do
     timeout 150 python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1024 \
         --settle 512 --skin 0.6 --layout $layout --profile >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 done
+timeout 150 python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1024 \
+    --settle 512 --skin 0.6 --lists half >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 for factor in 0.05 0.15; do
     timeout 120 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
         --fill 3 --wall 15 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
@@ -24,6 +26,7 @@ out = pathlib.Path(sys.argv[1])
 for line in (out / "bench.jsonl").read_text().splitlines():
     d = json.loads(line)
     print(d["device"], d["particles"], "entry-major" if d["entry_major"] else "particle-major",
+          "half lists" if d["half_lists"] else "full lists",
           f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
           f"step kernel {d['step_kernel_GB_per_s']:.0f} GB/s (compulsory traffic)")
 for line in (out / "live.jsonl").read_text().splitlines():

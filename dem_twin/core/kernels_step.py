@@ -87,6 +87,15 @@ def wall_element(walls: Walls, code: int, x: wp.vec3):
 
 
 @wp.func
+def all_finite(a: wp.vec3, b: wp.vec3, c: wp.vec3):
+    """Whether every component of a, b and c is finite: their sum is NaN or infinite
+    otherwise, and ``s - s`` is then not zero. (Warp's ``isfinite`` is an out-of-line call on
+    the CPU, nine per contact; this is a few additions.)"""
+    s = a[0] + a[1] + a[2] + b[0] + b[1] + b[2] + c[0] + c[1] + c[2]
+    return s - s == 0.0
+
+
+@wp.func
 def best_match(slot: vec8i, match: vec8f, keep: vec8i, nc: int, c: int, kept_only: int):
     """Whether contact c matches its history slot best of all contacts (of the kept ones
     when ``kept_only``) matching that slot; ties go to the lower index."""
@@ -375,16 +384,22 @@ def make_step_kernel(
         caught when it integrates) so that it cannot poison this particle."""
         live = contacts.touching[s, i]
         overlap = float(-1.0e30)
-        xj = wp.vec3(0.0)
+        delta = wp.vec3(0.0)
+        dist = float(0.0)
         if particles.flags[j] == PARTICLE_ACTIVE:
-            xj = x_in[j]
-            overlap = r + particles.radius[j] - wp.length(x - xj)
+            delta = x - x_in[j]
+            dist = wp.length(delta)
+            overlap = r + particles.radius[j] - dist
         state = int(0)
         f_pair = wp.vec3(0.0)
         f_cap = float(0.0)
         n = wp.vec3(0.0)
-        if overlap > -1.0e29:
-            n = wp.normalize(x - xj)
+        # The normal only where it is used: bridges (wet scenes) and contacts.
+        if wp.static(wet):
+            if overlap > -1.0e29 and dist > 0.0:
+                n = delta / dist
+        elif overlap > 0.0 and dist > 0.0:
+            n = delta / dist
         if wp.static(wet):
             bridged = (live & TOUCH_BRIDGE) != 0 or overlap > 0.0
             if bridged and overlap > -1.0e29:
@@ -460,7 +475,7 @@ def make_step_kernel(
                 if onset:
                     p_c = x - n * lever_i
                     record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
-        if not (wp.isfinite(f_pair) and wp.isfinite(tq) and wp.isfinite(tq_j)):
+        if not all_finite(f_pair, tq, tq_j):
             state = 0
             f_pair = wp.vec3(0.0)
             tq = wp.vec3(0.0)
@@ -649,7 +664,7 @@ def make_step_kernel(
         v_new = v + force * (dt / m)
         w_new = w + torque * (dt / inertia)
         x_new = x + v_new * dt
-        finite = wp.isfinite(x_new) and wp.isfinite(v_new) and wp.isfinite(w_new)
+        finite = all_finite(x_new, v_new, w_new)
         if not finite:
             # Never propagate a non-finite state: keep the old one and report the particle.
             slot = wp.atomic_add(contacts.flags, FLAG_FAULT_COUNT, 1)

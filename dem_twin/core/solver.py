@@ -342,11 +342,17 @@ class Solver:
     def _rebuild(self) -> None:
         """Rebuild cell list, neighbour lists (carrying history) and wall candidates."""
         c, p = self.contacts, self._prev
-        wp.copy(p["neighbour"], c.neighbour)
         wp.copy(p["count"], c.neighbour_count)
-        wp.copy(p["touching"], c.touching)
-        wp.copy(p["spring_t"], c.spring_t)
-        wp.copy(p["spring_r"], c.spring_r)
+        for key, src in (
+            ("neighbour", c.neighbour),
+            ("touching", c.touching),
+            ("spring_t", c.spring_t),
+            ("spring_r", c.spring_r),
+        ):
+            dst = p[key]
+            if not src.is_contiguous:  # particle-major: copy the contiguous storage
+                dst, src = dst.transpose(), src.transpose()
+            wp.copy(dst, src)
         self._build_lists()
 
     def _build_lists(self) -> None:

@@ -154,8 +154,9 @@ def main(argv=None) -> int:
     p.set_defaults(func=_run)
     sub.add_parser(
         "bench",
-        help="throughput on a dense bed; 'bench live SCENE': the live loop's real-time factor "
-        "(dem-twin bench [live] -h)",
+        help="throughput on a dense bed; 'bench live SCENE': the live loop's real-time "
+        "factor; 'bench liggghts': against LIGGGHTS; 'bench speed-error SCENE...': speed "
+        "against error (dem-twin bench [live|liggghts|speed-error] -h)",
         add_help=False,
     )
     sub.add_parser(
@@ -190,6 +191,15 @@ def main(argv=None) -> int:
 
         bench_live.main(argv[2:])
         return 0
+    if argv[:2] == ["bench", "liggghts"]:
+        from . import bench_liggghts
+
+        bench_liggghts.main(argv[2:])
+        return 0
+    if argv[:2] == ["bench", "speed-error"]:
+        from . import speed_error
+
+        return speed_error.main(argv[2:])
     if argv[:1] == ["bench"]:
         from . import bench
 

@@ -241,6 +241,18 @@ def _read_with_bases(source: Path, chain: list[Path]) -> dict:
     return _merge(merged, data)
 
 
+def scene_dict(source: Path) -> dict:
+    """A scene file as a dict (its ``extends`` chain merged) whose mesh and belt files are
+    absolute paths, so that ``load_scene`` reads it from any folder."""
+    source = Path(source)
+    data = _read_with_bases(source, [])
+    for key in ("meshes", "belts"):
+        for entry in data.get(key) or []:
+            if isinstance(entry, dict) and isinstance(entry.get("file"), str):
+                entry["file"] = str((source.parent / entry["file"]).resolve())
+    return data
+
+
 def bundle(source: Path) -> dict[str, bytes]:
     """A scene file as self-contained files (for a recording): ``scene.yaml`` (its
     ``extends`` chain merged, mesh and belt files pointing to ``meshes/``) and each mesh."""

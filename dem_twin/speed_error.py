@@ -1,0 +1,441 @@
+"""``dem-twin bench speed-error``: throughput against error for the fidelity a scene runs at.
+
+For each scene, a reference run at high fidelity (the bulk material's Young's modulus times
+``--reference-stiffness``, time-step factor ``--reference-factor``) and runs that trade
+fidelity for speed, each one knob or two away from the scene as shipped:
+
+* time-step factor (a larger fraction of the Hertz collision time);
+* stiffness reduction (the bulk material's Young's modulus divided);
+* coarse graining: parcels ``c`` times larger (every feeder size), geometrically similar,
+  with the liquid's surface tension times ``c^2`` so that the granular Bond number
+  (bridge force over weight) is kept; density, moduli and friction unchanged;
+* neighbour skin (a speed knob only: neighbour lists stay exact);
+* the reference with another feeder seed: the noise floor, the error no fidelity can beat.
+
+Every run covers the same simulated time and is judged over the same steady span. Against
+the reference: relative L1 difference of the cumulative impact-energy map (``sum |E - E_ref|
+/ sum E_ref`` over the grid cells), shift of the peak-energy cell [m], the largest sound
+level difference over the microphones [dB], relative mass-flow difference, and (with
+``--repose``) the angle of repose of the bulk material under the same knobs (a plate heap).
+Throughput is simulated seconds per wall second, as a speed-up over the reference (all runs
+on one device in one call).
+
+Writes ``speed_error.md``, ``speed_error.png`` (speed-up against error, the Pareto front
+marked), ``speed_error.json`` and each run's files into ``--out``. The live preset is the
+fastest run within 10 % energy-map error, 1 dB and 5 % mass flow; the analysis preset the
+fastest within 5 %, 0.5 dB and 2 %.
+"""
+
+import argparse
+import copy
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+LIVE_LIMITS = {"energy_l1": 0.10, "sound_db": 1.0, "mass_flow": 0.05}
+ANALYSIS_LIMITS = {"energy_l1": 0.05, "sound_db": 0.5, "mass_flow": 0.02}
+
+
+@dataclass
+class Variant:
+    name: str
+    knobs: dict = field(default_factory=dict)
+    """factor: time-step factor; stiffness: multiplies the bulk Young's modulus; coarse:
+    multiplies parcel sizes; skin: multiplies the neighbour skin; seed: added to feeder
+    seeds."""
+
+    def describe(self) -> str:
+        labels = {
+            "factor": "time-step factor {}",
+            "stiffness": "E x {:g}",
+            "coarse": "parcels x {:g}",
+            "skin": "skin x {:g}",
+            "seed": "feed seed +{}",
+        }
+        return ", ".join(labels[k].format(v) for k, v in self.knobs.items()) or "as shipped"
+
+
+def default_variants(reference_stiffness: float, reference_factor: float) -> list[Variant]:
+    ref = {"stiffness": reference_stiffness, "factor": reference_factor}
+    return [
+        Variant("reference", ref),
+        Variant("noise floor", {**ref, "seed": 1}),
+        Variant("as shipped"),
+        Variant("dt x2", {"factor": 0.1}),
+        Variant("dt x4", {"factor": 0.2}),
+        Variant("E / 10", {"stiffness": 0.1}),
+        Variant("E / 10, dt x2", {"stiffness": 0.1, "factor": 0.1}),
+        Variant("coarse 1.5", {"coarse": 1.5}),
+        Variant("coarse 2", {"coarse": 2.0}),
+        Variant("coarse 1.5, dt x2", {"coarse": 1.5, "factor": 0.1}),
+        Variant("skin x2", {"skin": 2.0}),
+    ]
+
+
+SIZE_KEYS = ("diameter", "min", "max", "mean", "std")
+
+
+def apply_knobs(data: dict, knobs: dict, base) -> dict:
+    """The scene dict ``data`` with the variant's knobs applied; ``base`` is the loaded
+    scene (for the values the knobs scale: moduli, surface tension, skin)."""
+    data = copy.deepcopy(data)
+    solver = data.setdefault("solver", {})
+    if "factor" in knobs:
+        solver["time_step_factor"] = knobs["factor"]
+    feeders = data.get("feeders") or []
+    bulk = {base.materials[f.material].name for f in base.feeders}
+    if "stiffness" in knobs:
+        for m in base.materials:
+            if m.name in bulk:
+                data["materials"][m.name]["youngs_modulus"] = m.youngs_modulus * knobs["stiffness"]
+    if "coarse" in knobs:
+        c = knobs["coarse"]
+        for f in feeders:
+            size = f["size"]
+            for key in SIZE_KEYS:
+                if key in size:
+                    size[key] = size[key] * c
+            if "sizes" in size:
+                size["sizes"] = [s * c for s in size["sizes"]]
+        liquid = data.setdefault("liquid", {})
+        liquid["surface_tension"] = base.liquid.surface_tension * c * c
+    if "skin" in knobs:
+        solver["skin"] = knobs["skin"] * base_skin(base)
+    if "seed" in knobs:
+        for f in feeders:
+            f["seed"] = f.get("seed", 0) + knobs["seed"]
+    return data
+
+
+def base_skin(scene) -> float:
+    """The skin [m] a scene runs with (its own, or the solver's automatic one)."""
+    from .twin import Twin
+
+    return Twin(scene, device="cpu").solver.options.skin
+
+
+@dataclass
+class RunResult:
+    variant: Variant
+    out: Path
+    summary: dict
+    wall_s: float
+    steps: int
+    dt: float
+    particle_steps: float
+
+
+def run_variant(data, variant, base, device, duration, steady_after, report_every, out):
+    """One run: the scene with the variant's knobs, frames to a FileSink in ``out``."""
+    from .scene import load_scene
+    from .sinks.files import FileSink
+    from .twin import Twin
+
+    twin = Twin(load_scene(apply_knobs(data, variant.knobs, base)), device=device)
+    twin.step(1)  # compile before timing
+    sink = FileSink(out, steady_after)
+    sink.open(twin.sink_meta())
+    reports = max(int(round(duration / report_every)), 1)
+    total = int(round(duration / twin.dt))
+    particle_steps, done = 0.0, 1
+    start = time.perf_counter()
+    for k in range(reports):
+        count = total * (k + 1) // reports - done
+        if count > 0:
+            twin.step(count)
+            done += count
+        frame = twin.frame()
+        particle_steps += frame["diagnostics"]["particle_count"] * max(count, 0)
+        sink.write(frame)
+    wall = time.perf_counter() - start
+    summary = sink.close()
+    return RunResult(variant, out, summary, wall, done, twin.dt, particle_steps)
+
+
+def _energy(run: RunResult) -> np.ndarray:
+    return np.load(run.out / "grids.npz")["impact_energy"].astype(float)
+
+
+def compare(run: RunResult, ref: RunResult) -> dict:
+    """Errors of ``run`` against the reference, and its speed-up."""
+    e, e_ref = _energy(run), _energy(ref)
+    total = e_ref.sum()
+    s, s_ref = run.summary, ref.summary
+    shift = float(
+        np.linalg.norm(np.subtract(s["peak_cell_centre_m"], s_ref["peak_cell_centre_m"]))
+    )
+    levels = s.get("sound_levels_dB", {})
+    diffs = [
+        abs(levels[n] - v)
+        for n, v in s_ref.get("sound_levels_dB", {}).items()
+        if v is not None and levels.get(n) is not None
+    ]
+    flow = sum(s["outlet_t_per_h"].values())
+    flow_ref = sum(s_ref["outlet_t_per_h"].values())
+    return {
+        "energy_l1": float(np.abs(e - e_ref).sum() / total) if total > 0 else math.nan,
+        "peak_shift_m": shift,
+        "sound_db": max(diffs) if diffs else math.nan,
+        "mass_flow": abs(flow - flow_ref) / flow_ref if flow_ref > 0 else math.nan,
+        "speed_up": ref.wall_s / run.wall_s,
+        "real_time_factor": s["simulated_s"] / run.wall_s,
+        "total_impact_energy_J": s["total_impact_energy_J"],
+        "outlet_t_per_h": flow,
+    }
+
+
+def repose_angle(
+    data: dict, base, variant: Variant, device: str, particles: int, workdir: Path
+) -> float:
+    """Angle of repose [deg] of the scene's first fed material (sizes as its feeder gives
+    them) on a plate heap, under the variant's material and time-step knobs."""
+    from .calibration.heap import HeapSpec, build_heap
+
+    feeder = base.feeders[0]
+    m = base.materials[feeder.material]
+    knobs = variant.knobs
+    c = knobs.get("coarse", 1.0)
+    wall = next(
+        (base.materials[w.material] for w in base.walls if w.kind == "mesh"), base.materials[-1]
+    )
+    size = apply_knobs(data, knobs, base)["feeders"][0]["size"]
+    material = {
+        "density": m.density,
+        "youngs_modulus": m.youngs_modulus * knobs.get("stiffness", 1.0),
+        "poisson_ratio": m.poisson_ratio,
+        "restitution": m.restitution,
+        "friction": m.friction,
+        "rolling_friction": m.rolling_friction,
+        "moisture": m.moisture,
+    }
+    over = base.pair_overrides.get((m.name, wall.name)) or base.pair_overrides.get(
+        (wall.name, m.name)
+    )
+    spec = HeapSpec(
+        material=material,
+        wall={
+            "density": wall.density,
+            "youngs_modulus": wall.youngs_modulus,
+            "poisson_ratio": wall.poisson_ratio,
+            "restitution": wall.restitution,
+            "friction": wall.friction,
+        },
+        size=size,
+        particle_wall={"friction": over.friction} if over and over.friction is not None else {},
+        method="plate",
+        particles=particles,
+        solver={
+            "time_step_factor": knobs.get("factor", base.solver.time_step_factor),
+            "rolling_model": base.solver.rolling_model,
+        },
+        liquid={"surface_tension": base.liquid.surface_tension * c * c},
+    )
+    return build_heap(spec, workdir, device).fit.angle
+
+
+def pareto(points: list[tuple[float, float]]) -> list[int]:
+    """Indices of the points no other point beats in both speed-up (higher) and error
+    (lower), by increasing speed-up."""
+    front = [
+        k
+        for k, (s, e) in enumerate(points)
+        if not any(
+            (s2 >= s and e2 <= e) and (s2 > s or e2 < e)
+            for j, (s2, e2) in enumerate(points)
+            if j != k
+        )
+    ]
+    return sorted(front, key=lambda k: points[k][0])
+
+
+def preset(rows: list[dict], limits: dict) -> dict | None:
+    """The fastest run within ``limits`` (other than the reference and the noise floor)."""
+    ok = [
+        r
+        for r in rows
+        if r["name"] not in ("reference", "noise floor")
+        and all(r[k] <= v for k, v in limits.items() if not math.isnan(r[k]))
+    ]
+    return max(ok, key=lambda r: r["speed_up"]) if ok else None
+
+
+def plot(scene_rows: dict[str, list[dict]], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), dpi=110)
+    for name, rows in scene_rows.items():
+        rows = [r for r in rows if r["name"] != "reference"]
+        for ax, key, label in (
+            (axes[0], "energy_l1", "impact-energy map error (relative L1) [%]"),
+            (axes[1], "sound_db", "largest sound level difference [dB]"),
+        ):
+            pts = [(r["speed_up"], 100 * r[key] if key == "energy_l1" else r[key]) for r in rows]
+            line = ax.scatter(*zip(*pts, strict=True), label=name)
+            front = pareto(pts)
+            ax.plot(
+                [pts[k][0] for k in front],
+                [pts[k][1] for k in front],
+                "--",
+                color=line.get_fc()[0],
+            )
+            for r, (x, y) in zip(rows, pts, strict=True):
+                ax.annotate(
+                    r["name"], (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points"
+                )
+            ax.set_xscale("log")
+            ax.set_xlabel("speed-up over the reference run")
+            ax.set_ylabel(label)
+    axes[0].axhline(10, color="0.5", linewidth=0.8)
+    axes[1].axhline(1, color="0.5", linewidth=0.8)
+    axes[0].legend()
+    fig.suptitle("Speed against error (dashed: Pareto front)")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _fmt(v, spec):
+    return "" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
+
+
+def report(results: dict, meta: dict, out: Path) -> Path:
+    lines = [
+        "# Speed against error",
+        "",
+        f"Made with `{meta['command']}` on {meta['device']} ({meta['date']}). Each run "
+        f"simulates {meta['duration']} s; errors cover {meta['steady_after']}-"
+        f"{meta['duration']} s, against the reference run of the same scene.",
+        "",
+        "![speed against error](speed_error.png)",
+        "",
+    ]
+    for scene, block in results.items():
+        rows = block["rows"]
+        lines += [
+            f"## {scene}",
+            "",
+            "| run | knobs | dt [s] | wall [s] | speed-up | RTF | energy map L1 [%] | "
+            "peak shift [m] | sound [dB] | mass flow [%] | repose [deg] |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in rows:
+            lines.append(
+                f"| {r['name']} | {r['knobs']} | {r['dt_s']:.3g} | {r['wall_s']:.1f} | "
+                f"{r['speed_up']:.2f} | {r['real_time_factor']:.3f} | "
+                f"{_fmt(100 * r['energy_l1'], '.1f')} | {_fmt(r['peak_shift_m'], '.2f')} | "
+                f"{_fmt(r['sound_db'], '.2f')} | {_fmt(100 * r['mass_flow'], '.1f')} | "
+                f"{_fmt(r.get('repose_deg'), '.1f')} |"
+            )
+        for label, key in (("Live preset", "live"), ("Analysis preset", "analysis")):
+            p = block[key]
+            lines.append("")
+            lines.append(
+                f"**{label}:** {p['name']} ({p['knobs']}): {p['speed_up']:.1f}x the reference, "
+                f"energy map {100 * p['energy_l1']:.1f} %, sound {p['sound_db']:.2f} dB, "
+                f"real-time factor {p['real_time_factor']:.2f} on this device."
+                if p
+                else f"**{label}:** no run meets its limits."
+            )
+        lines.append("")
+    lines += [
+        "Limits: live preset energy map <= 10 %, sound <= 1 dB, mass flow <= 5 %; analysis "
+        "preset <= 5 %, 0.5 dB, 2 %. The noise floor is the reference with another feeder "
+        "seed: differences below it are not resolved by runs this long.",
+        "",
+    ]
+    path = out / "speed_error.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def run_scene(path: Path, args, out: Path) -> dict:
+    from .scene import load_scene
+    from .scene.scene import scene_dict
+
+    data = scene_dict(path)
+    base = load_scene(path)
+    variants = default_variants(args.reference_stiffness, args.reference_factor)
+    if args.only:
+        variants = [v for v in variants if v.name in ("reference", *args.only)]
+    runs = []
+    for k, v in enumerate(variants):
+        folder = out / base.name / f"{k:02d}_{v.name.replace(' ', '_').replace('/', '')}"
+        r = run_variant(
+            data, v, base, args.device, args.duration, args.steady_after, args.report_every, folder
+        )
+        print(f"{base.name}: {v.name} ({v.describe()}): {r.wall_s:.1f} s wall", flush=True)
+        runs.append(r)
+    ref = runs[0]
+    rows = []
+    for r in runs:
+        row = {
+            "name": r.variant.name,
+            "knobs": r.variant.describe(),
+            "dt_s": r.dt,
+            "wall_s": r.wall_s,
+            "particle_steps_per_s": r.particle_steps / r.wall_s,
+            **compare(r, ref),
+        }
+        if args.repose:
+            work = r.out / "heap"
+            row["repose_deg"] = repose_angle(data, base, r.variant, args.device, args.repose, work)
+        rows.append(row)
+    if args.repose:
+        for row in rows:
+            row["repose_diff_deg"] = abs(row["repose_deg"] - rows[0]["repose_deg"])
+    return {
+        "rows": rows,
+        "live": preset(rows, LIVE_LIMITS),
+        "analysis": preset(rows, ANALYSIS_LIMITS),
+    }
+
+
+def main(argv=None) -> int:
+    import datetime
+    import sys
+
+    parser = argparse.ArgumentParser(
+        prog="dem-twin bench speed-error", description=__doc__.split("\n")[0]
+    )
+    parser.add_argument("scenes", nargs="+", help="scene files")
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--duration", type=float, default=6.0, help="simulated s per run")
+    parser.add_argument("--steady-after", type=float, default=3.0, help="errors after this [s]")
+    parser.add_argument("--report-every", type=float, default=0.5, help="frame interval [s]")
+    parser.add_argument("--reference-stiffness", type=float, default=100.0)
+    parser.add_argument("--reference-factor", type=float, default=0.025)
+    parser.add_argument("--only", nargs="*", help="run only these variants (and the reference)")
+    parser.add_argument(
+        "--repose", type=int, default=0, help="heap particles for the repose angle (0: none)"
+    )
+    parser.add_argument("--out", default="speed_error", help="output folder")
+    args = parser.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for scene in args.scenes:
+        block = run_scene(Path(scene), args, out)
+        results[Path(scene).stem] = block
+    import warp as wp
+
+    dev = wp.get_device(args.device)
+    meta = {
+        "command": "dem-twin bench speed-error "
+        + " ".join(sys.argv[1:] if argv is None else argv),
+        "device": dev.name if dev.is_cuda else "cpu (1 thread)",
+        "date": datetime.date.today().isoformat(),
+        "duration": args.duration,
+        "steady_after": args.steady_after,
+    }
+    plot({k: v["rows"] for k, v in results.items()}, out / "speed_error.png")
+    report(results, meta, out)
+    (out / "speed_error.json").write_text(json.dumps({"meta": meta, **results}, indent=2))
+    print(f"wrote {out / 'speed_error.md'}")
+    return 0

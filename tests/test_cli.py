@@ -58,3 +58,20 @@ def test_bench_prints_json(capsys):
     result = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert result["particles"] == 500 and result["particle_steps_per_s"] > 0
     assert result["contacts_per_particle"] > 1.0  # a dense bed, not a gas
+
+
+def test_bench_live_paces_the_live_loop(capsys):
+    """``dem-twin bench live`` runs the node's loop against the wall clock, with scene keys
+    overridden (here the time step doubled)."""
+    scene = "tests/ros/wet_plate.yaml"
+    args = ["bench", "live", scene, "--wall", "0.5", "--fill", "0.02", "--window", "0.05"]
+    cli.main(args)
+    plain = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    cli.main(args + ["--set", "solver.time_step_factor=0.1"])
+    coarse = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert coarse["dt_s"] == pytest.approx(2 * plain["dt_s"])
+    assert coarse["overrides"] == {"solver": {"time_step_factor": 0.1}}
+    for r in (plain, coarse):
+        assert r["live_wall_s"] >= 0.5 and r["live_real_time_factor"] > 0
+        # Simulated time the loop advanced is what it could do, or what the clock allowed.
+        assert r["live_real_time_factor"] <= 1.05

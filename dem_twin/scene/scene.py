@@ -19,7 +19,7 @@ from ..core.feeders import FeederSpec
 from ..core.materials import Material, PairOverride
 from ..core.sensors import GridSpec
 from .meshes import UNITS, load_mesh, rectangle
-from .reader import SceneError, Section, each
+from .reader import SceneError, Section, _yaml11_float, each
 
 TONNES_PER_HOUR = 1000.0 / 3600.0
 """kg/s per t/h."""
@@ -609,7 +609,7 @@ def parse_overrides(items: list[str]) -> dict:
             if not isinstance(node, dict):
                 raise SceneError(f"--set {item!r}: {part} is set to a value already")
         try:
-            node[path[-1]] = yaml.safe_load(value)
+            node[path[-1]] = _yaml11_float(yaml.safe_load(value))
         except yaml.YAMLError as exc:
             raise SceneError(f"--set {item!r}: value is not valid YAML ({exc})") from None
     return out

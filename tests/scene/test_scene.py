@@ -145,3 +145,28 @@ def test_material_from_library_with_override():
     assert m.rolling_friction == pellets["rolling_friction"] and m.restitution == 0.2
     with pytest.raises(SceneError, match="library: expected a material"):
         dem_twin.load_scene(_with(materials={"rock": {"library": "cheese"}}))
+
+
+def test_overrides_merge_and_are_validated():
+    """``--set KEY.PATH=VALUE`` overrides merge like a variant and are checked like the file."""
+    from pathlib import Path
+
+    from dem_twin.scene.scene import parse_overrides
+
+    path = Path(__file__).parents[2] / "config" / "scenes" / "chute_633.yaml"
+    over = parse_overrides(["solver.time_step_factor=0.2", "materials.lime.youngs_modulus=5e6"])
+    assert over == {
+        "solver": {"time_step_factor": 0.2},
+        "materials": {"lime": {"youngs_modulus": 5e6}},
+    }
+    base, scene = dem_twin.load_scene(path), dem_twin.load_scene(path, over)
+    assert base.solver.time_step_factor == 0.05 and scene.solver.time_step_factor == 0.2
+    lime = next(m for m in scene.materials if m.name == "lime")
+    assert lime.youngs_modulus == 5e6  # on top of the library entry
+    assert len(scene.walls) == len(base.walls)  # meshes still found relative to the file
+    with pytest.raises(SceneError, match="time_step_factor"):
+        dem_twin.load_scene(path, parse_overrides(["solver.time_step_factor=2"]))
+    with pytest.raises(SceneError, match="skinn"):
+        dem_twin.load_scene(path, parse_overrides(["solver.skinn=0.01"]))
+    with pytest.raises(SceneError, match="KEY.PATH=VALUE"):
+        parse_overrides(["solver.time_step_factor"])

@@ -1,0 +1,105 @@
+"""The speed-against-error report: its error measures against hand calculations, the knobs
+it turns, and its runs (a repeated run has no error; a coarser one has)."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dem_twin
+from dem_twin import speed_error as se
+from dem_twin.scene.scene import scene_dict
+
+ROOT = Path(__file__).parents[1]
+
+
+def _fake_run(folder: Path, energy, peak, levels, flow, wall) -> se.RunResult:
+    folder.mkdir(parents=True)
+    np.savez(folder / "grids.npz", impact_energy=np.asarray(energy, float))
+    summary = {
+        "peak_cell_centre_m": peak,
+        "sound_levels_dB": levels,
+        "outlet_t_per_h": {"out": flow},
+        "simulated_s": 2.0,
+        "total_impact_energy_J": float(np.sum(energy)),
+    }
+    return se.RunResult(se.Variant("x"), folder, summary, wall, 100, 1e-4, 1e4)
+
+
+def test_errors_against_hand_calculations(tmp_path):
+    ref = _fake_run(tmp_path / "ref", [[4.0, 0.0], [6.0, 0.0]], [0, 0, 0], {"a": 90.0}, 500, 8)
+    run = _fake_run(tmp_path / "run", [[3.0, 1.0], [6.0, 2.0]], [0.3, 0.4, 0], {"a": 90.7}, 450, 2)
+    e = se.compare(run, ref)
+    assert e["energy_l1"] == pytest.approx((1 + 1 + 0 + 2) / 10)
+    assert e["peak_shift_m"] == pytest.approx(0.5)
+    assert e["sound_db"] == pytest.approx(0.7)
+    assert e["mass_flow"] == pytest.approx(0.1)
+    assert e["speed_up"] == 4.0 and e["real_time_factor"] == 1.0
+
+
+def test_pareto_front_and_presets():
+    points = [(1, 0.5), (2, 0.3), (3, 0.4), (4, 0.1), (0.5, 0.05)]
+    assert se.pareto(points) == [4, 3]
+    rows = [
+        {"name": "reference", "speed_up": 1, "energy_l1": 0, "sound_db": 0, "mass_flow": 0},
+        {"name": "a", "speed_up": 12, "energy_l1": 0.08, "sound_db": 0.9, "mass_flow": 0.01},
+        {"name": "b", "speed_up": 30, "energy_l1": 0.15, "sound_db": 0.4, "mass_flow": 0.01},
+        {"name": "c", "speed_up": 5, "energy_l1": 0.03, "sound_db": 0.2, "mass_flow": 0.01},
+    ]
+    assert se.preset(rows, se.LIVE_LIMITS)["name"] == "a"
+    assert se.preset(rows, se.ANALYSIS_LIMITS)["name"] == "c"
+
+
+def test_knobs_scale_the_scene():
+    path = ROOT / "config" / "scenes" / "chute_633.yaml"
+    base = dem_twin.load_scene(path)
+    knobs = {"coarse": 2.0, "stiffness": 0.1, "factor": 0.2, "seed": 1}
+    scene = dem_twin.load_scene(se.apply_knobs(scene_dict(path), knobs, base))
+    f0, f1 = base.feeders[0], scene.feeders[0]
+    assert f1.sizes.largest == pytest.approx(2 * f0.sizes.largest)
+    assert f1.sizes.smallest == pytest.approx(2 * f0.sizes.smallest)
+    assert scene.liquid.surface_tension == pytest.approx(4 * base.liquid.surface_tension)
+    assert scene.solver.time_step_factor == 0.2 and f1.seed == f0.seed + 1
+    for a, b in zip(base.materials, scene.materials, strict=True):
+        scale = 0.1 if a.name == "lime" else 1.0  # the fed material only
+        assert b.youngs_modulus == pytest.approx(scale * a.youngs_modulus), a.name
+    assert len(scene.walls) == len(base.walls)
+
+
+def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
+    """On the CPU a run repeats bit for bit, so its errors against itself are zero; the same
+    scene at twice the time-step factor is another realisation of the flow."""
+    path = ROOT / "tests" / "ros" / "wet_plate.yaml"
+    data, base = scene_dict(path), dem_twin.load_scene(path)
+    runs = [
+        se.run_variant(data, v, base, "cpu", 0.6, 0.2, 0.2, tmp_path / name)
+        for name, v in (
+            ("a", se.Variant("reference")),
+            ("b", se.Variant("reference")),
+            ("c", se.Variant("dt x2", {"factor": 0.1})),
+        )
+    ]
+    assert runs[0].summary["total_impact_energy_J"] > 0
+    same, coarse = se.compare(runs[1], runs[0]), se.compare(runs[2], runs[0])
+    assert same["energy_l1"] == 0.0 and same["mass_flow"] == 0.0
+    assert coarse["energy_l1"] > 0.0 and runs[2].dt == pytest.approx(2 * runs[0].dt)
+    rows = [
+        {
+            "name": r.variant.name,
+            "knobs": "",
+            "dt_s": r.dt,
+            "wall_s": r.wall_s,
+            **se.compare(r, runs[0]),
+        }
+        for r in runs
+    ]
+    block = {"rows": rows, "live": None, "analysis": None}
+    se.plot({"wet_plate": rows}, tmp_path / "speed_error.png")
+    md = se.report(
+        {"wet_plate": block},
+        {"command": "test", "device": "cpu", "date": "-", "duration": 0.6, "steady_after": 0.2},
+        tmp_path,
+    )
+    assert "| dt x2 |" in md.read_text() and (tmp_path / "speed_error.png").stat().st_size > 0
+    json.dumps(rows)  # the rows are JSON as written to speed_error.json

@@ -1,23 +1,25 @@
 #!/usr/bin/env bash
 # On a CUDA machine, from the repository root: the core tests on the GPU; the dense-bed
-# benchmark at 100k and 1M particles with each contact layout and list kind (the ratios are
-# their gains, measured in one call on one card); the live loop's real-time factor on the 633 chute at the
-# scene's fidelity and at a coarser time step. Results go to $OUT (default ./gpu_out).
+# benchmark at 100k and 1M particles, and at 1M with the other contact layout and list kind
+# (the ratios are their gains, measured in one call on one card); the live loop's real-time
+# factor on the 633 chute at the scene's fidelity and at a coarser time step.
+# Results go to $OUT (default ./gpu_out).
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
-(time DEM_TWIN_TEST_DEVICE=cuda timeout 300 python3 -m pytest tests/core -q -p no:cacheprovider \
+(time DEM_TWIN_TEST_DEVICE=cuda timeout 240 python3 -m pytest tests/core -q -p no:cacheprovider \
     -o addopts="--import-mode=importlib" 2>&1 | tail -15) 2>&1 | tee "$OUT/cuda_tests.txt"
-for layout in particle entry; do
-    timeout 150 python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1024 \
-        --settle 512 --skin 0.6 --layout $layout --profile >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
-done
-timeout 150 python3 -m dem_twin.bench --device cuda -n 100000 1000000 --steps 1024 \
-    --settle 512 --skin 0.6 --lists half >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
+bench() {
+    timeout 100 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 --skin 0.6 \
+        "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
+}
+bench -n 100000 1000000 --profile
+bench -n 1000000 --layout entry
+bench -n 1000000 --lists half
 for factor in 0.05 0.15; do
-    timeout 120 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
-        --fill 3 --wall 15 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
+    timeout 60 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
+        --fill 3 --wall 10 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
         2>> "$OUT/live.err"
 done
 python3 - "$OUT" <<'PY'

@@ -419,10 +419,6 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    results = {}
-    for scene in args.scenes:
-        block = run_scene(Path(scene), args, out)
-        results[Path(scene).stem] = block
     import warp as wp
 
     dev = wp.get_device(args.device)
@@ -434,8 +430,12 @@ def main(argv=None) -> int:
         "duration": args.duration,
         "steady_after": args.steady_after,
     }
-    plot({k: v["rows"] for k, v in results.items()}, out / "speed_error.png")
-    report(results, meta, out)
-    (out / "speed_error.json").write_text(json.dumps({"meta": meta, **results}, indent=2))
+    results = {}
+    for scene in args.scenes:
+        results[Path(scene).stem] = run_scene(Path(scene), args, out)
+        # The report so far after each scene: a run cut short still leaves one.
+        plot({k: v["rows"] for k, v in results.items()}, out / "speed_error.png")
+        report(results, meta, out)
+        (out / "speed_error.json").write_text(json.dumps({"meta": meta, **results}, indent=2))
     print(f"wrote {out / 'speed_error.md'}")
     return 0

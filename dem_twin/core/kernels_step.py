@@ -390,6 +390,9 @@ def make_step_kernel(
             delta = x - x_in[j]
             dist = wp.length(delta)
             overlap = r + particles.radius[j] - dist
+        if wp.static(not wet):
+            if overlap <= 0.0 and live == 0:
+                return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0  # apart, and was
         state = int(0)
         f_pair = wp.vec3(0.0)
         f_cap = float(0.0)
@@ -475,7 +478,7 @@ def make_step_kernel(
                 if onset:
                     p_c = x - n * lever_i
                     record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
-        if not all_finite(f_pair, tq, tq_j):
+        if state != 0 and not all_finite(f_pair, tq, tq_j):
             state = 0
             f_pair = wp.vec3(0.0)
             tq = wp.vec3(0.0)
@@ -513,7 +516,12 @@ def make_step_kernel(
         if particles.flags[i] != PARTICLE_ACTIVE:
             return
         x = x_in[i]
+        v = v_in[i]
+        w = w_in[i]
         r = particles.radius[i]
+        m = particles.mass[i]
+        inertia = particles.inertia[i]
+        mat = particles.material[i]
         share_i = float(0.0)
         if wp.static(wet):
             share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
@@ -538,12 +546,12 @@ def make_step_kernel(
                 s,
                 j,
                 x,
-                v_in[i],
-                w_in[i],
+                v,
+                w,
                 r,
-                particles.mass[i],
-                particles.inertia[i],
-                particles.material[i],
+                m,
+                inertia,
+                mat,
                 share_i,
             )
             if state != 0:

@@ -1,0 +1,175 @@
+"""Hard cases for numerical stability (RELIABILITY.md gives the figures): an elastic
+frictionless gas keeps its energy, an overlapping burst cannot gain energy, a 10:1
+polydisperse pile settles."""
+
+import numpy as np
+import pytest
+
+from .helpers import make
+
+L = 0.1
+"""Box edge [m]."""
+GAS = {"density": 2500.0, "youngs_modulus": 5e7, "poisson_ratio": 0.25}
+WALL = {"density": 7850.0, "youngs_modulus": 2e11, "poisson_ratio": 0.3}
+
+
+def _box(material="wall"):
+    faces = [
+        ([0, 0, 0], [0, 0, 1]),
+        ([0, 0, L], [0, 0, -1]),
+        ([0, 0, 0], [0, 1, 0]),
+        ([0, L, 0], [0, -1, 0]),
+        ([0, 0, 0], [1, 0, 0]),
+        ([L, 0, 0], [-1, 0, 0]),
+    ]
+    return [
+        {"name": f"side{k}", "point": p, "normal": n, "material": material}
+        for k, (p, n) in enumerate(faces)
+    ]
+
+
+def _e_star(a, b):
+    return 1.0 / (
+        (1 - a["poisson_ratio"] ** 2) / a["youngs_modulus"]
+        + (1 - b["poisson_ratio"] ** 2) / b["youngs_modulus"]
+    )
+
+
+def elastic_energy(p) -> float:
+    """Hertz elastic energy [J] stored in the overlaps of spheres (all of material GAS) with
+    each other and with the box: 8/15 E* sqrt(R*) delta^(5/2) per contact."""
+    x, r = p["position"].astype(float), p["radius"].astype(float)
+    d = np.linalg.norm(x[:, None] - x[None], axis=2)
+    overlap = np.triu(r[:, None] + r[None] - d, 1)
+    r_eff = r[:, None] * r[None] / (r[:, None] + r[None])
+    pairs = np.where(overlap > 0, np.sqrt(r_eff) * np.clip(overlap, 0, None) ** 2.5, 0).sum()
+    walls = 0.0
+    for k in range(3):
+        for gap in (x[:, k], L - x[:, k]):
+            delta = np.clip(r - gap, 0, None)
+            walls += np.sum(np.sqrt(r) * delta**2.5)
+    return 8 / 15 * (_e_star(GAS, GAS) * pairs + _e_star(GAS, WALL) * walls)
+
+
+def kinetic_energy(p) -> float:
+    m, r = p["mass"], p["radius"]
+    spin = 0.4 * m * r**2 * np.sum(p["angular_velocity"] ** 2, axis=1)
+    return float(0.5 * np.sum(m * np.sum(p["velocity"] ** 2, axis=1) + spin))
+
+
+def _gas(factor):
+    rng = np.random.default_rng(4)
+    g = (np.arange(5) + 0.5) * L / 5
+    pos = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
+    vel = rng.normal(0.0, 1.0, pos.shape)
+    elastic = {"restitution": 1.0, "friction": 0.0}
+    return {
+        "gravity": [0, 0, 0],
+        "materials": {"gas": {**GAS, **elastic}, "wall": {**WALL, **elastic}},
+        "planes": _box(),
+        "particles": [
+            {"position": a.tolist(), "velocity": b.tolist(), "radius": 0.005, "material": "gas"}
+            for a, b in zip(pos, vel, strict=True)
+        ],
+        "solver": {
+            "time_step_factor": factor,
+            "characteristic_velocity": 4.0,
+            "sort_interval": 0,
+        },
+    }
+
+
+def _energy_errors(factor, steps=100_000, every=1000):
+    twin = make(_gas(factor))
+    total = lambda: kinetic_energy(twin.particles()) + elastic_energy(twin.particles())  # noqa: E731
+    e0, errors = total(), []
+    for _ in range(steps // every):
+        twin.step(every)
+        errors.append(total() / e0 - 1.0)
+    return np.array(errors)
+
+
+def test_elastic_gas_keeps_its_energy():
+    """125 spheres with e = 1 and no friction in a box, 1e5 steps. The integrator
+    (symplectic Euler) conserves a shadow energy that differs from the true one by O(dt):
+    no drift, an error that stays within 1 % at the default step (0.05 of the collision
+    time) and shrinks with the step."""
+    errors = _energy_errors(0.05)
+    assert np.abs(errors).max() < 0.01
+    half = len(errors) // 2
+    assert abs(errors[half:].mean()) < 0.005  # no secular drift over the second half
+    assert np.abs(_energy_errors(0.025)).max() < np.abs(errors).max()
+
+
+def test_overlapping_burst_gains_no_energy():
+    """64 spheres inserted 15 % of a diameter into each other (a packed feeder burst): the
+    energy stored in the overlaps is all the motion can ever get, so no sphere moves faster
+    than that energy allows, and the total never exceeds it."""
+    d, count = 0.01, 4
+    g = 0.03 + np.arange(count) * 0.85 * d
+    pos = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
+    damped = {"restitution": 0.5, "friction": 0.5, "rolling_friction": 0.1}
+    twin = make(
+        {
+            "gravity": [0, 0, 0],
+            "materials": {"gas": {**GAS, **damped}, "wall": {**WALL, **damped}},
+            "planes": _box(),
+            "particles": [
+                {"position": x.tolist(), "radius": d / 2, "material": "gas"} for x in pos
+            ],
+            "solver": {"rolling_model": "constant_torque", "characteristic_velocity": 5.0},
+        }
+    )
+    p = twin.particles()
+    stored = elastic_energy(p)
+    v_max = np.sqrt(2.0 * stored / p["mass"].min())
+    fastest, most = 0.0, 0.0
+    for _ in range(200):
+        twin.step(20)
+        p = twin.particles()
+        assert len(p["id"]) == len(pos) and np.all(np.isfinite(p["velocity"]))
+        fastest = max(fastest, np.linalg.norm(p["velocity"], axis=1).max())
+        most = max(most, kinetic_energy(p) + elastic_energy(p))
+    assert 0.1 * v_max < fastest <= v_max  # the burst moves, within the bound
+    assert most <= stored * 1.01
+
+
+def test_ten_to_one_polydisperse_pile_settles():
+    """Spheres of 1 mm to 10 mm radius (10:1) poured into a box settle: kinetic energy
+    decays to rest, nothing is lost or non-finite, and the lists grow to the big spheres'
+    neighbour counts without dropping contacts."""
+    rng = np.random.default_rng(2)
+    big = [(x, 0.01) for x in rng.uniform(0.015, 0.085, (12, 3))]
+    small = [(x, rng.uniform(0.001, 0.002)) for x in rng.uniform(0.005, 0.095, (400, 3))]
+    parts, placed = [], []
+    for x, r in big + small:  # drop the overlapping draws
+        if all(np.linalg.norm(x - y) > r + s for y, s in placed):
+            placed.append((x, r))
+            parts.append({"position": x.tolist(), "radius": float(r), "material": "grain"})
+    grain = {**GAS, "restitution": 0.3, "friction": 0.5, "rolling_friction": 0.1}
+    twin = make(
+        {
+            "gravity": [0, 0, -9.81],
+            "materials": {"grain": grain, "wall": {**WALL, "restitution": 0.3, "friction": 0.5}},
+            "planes": _box(),
+            "particles": parts,
+            "solver": {"rolling_model": "constant_torque", "characteristic_velocity": 2.0},
+        }
+    )
+    energies = []
+    for _ in range(40):
+        twin.run(0.025)
+        p = twin.particles()
+        assert len(p["id"]) == len(parts)
+        assert all(np.all(np.isfinite(v)) for v in p.values())
+        energies.append(kinetic_energy(p))
+    assert max(energies) > 1e-3  # it fell
+    assert max(energies[-10:]) < 0.01 * max(energies)  # down a hundredfold and staying
+    assert twin.solver.flags()["faults"] == 0
+    assert np.all(twin.particles()["position"][:, 2] < L)  # inside the box, below the lid
+
+
+@pytest.fixture(autouse=True)
+def _numpy_errors():
+    with np.errstate(invalid="raise", divide="raise", over="raise"):
+        yield

@@ -29,7 +29,28 @@ DEFAULT_FEED_CAPACITY = 20000
 """Particle slots a scene with feeders gets when it names no capacity."""
 
 
-def _model_spec(scene: Scene) -> ModelSpec:
+def local_origin(scene: Scene) -> np.ndarray:
+    """A whole-metre point at the middle of the scene's geometry (walls, feeders, outlets,
+    particles, impact grid) [m]. The device works in coordinates relative to it, so float32
+    positions keep their resolution (about 1e-7 of the distance) in a plant laid out far
+    from the CAD origin; whole metres keep the shift exact."""
+    pts = [w.triangles.reshape(-1, 3) for w in scene.walls if w.triangles is not None]
+    pts += [np.array([w.centre]) for w in scene.walls if w.kind == "cylinder"]
+    pts += [np.array([w.point]) for w in scene.walls if w.kind == "plane"]
+    pts += [np.array([f.lower, f.upper]) for f in scene.feeders]
+    pts += [np.array([b[1], b[2]]) for b in scene.outlets]
+    if len(scene.particles["position"]):
+        pts.append(np.asarray(scene.particles["position"], float).reshape(-1, 3))
+    if scene.grid is not None:
+        pts.append(np.array([scene.grid.lower, scene.grid.upper]))
+    if not pts:
+        return np.zeros(3)
+    allp = np.concatenate(pts).astype(float)
+    return np.round(0.5 * (allp.min(axis=0) + allp.max(axis=0)))
+
+
+def _model_spec(scene: Scene, origin: np.ndarray) -> ModelSpec:
+    """The scene's model, in coordinates relative to ``origin`` [m]."""
     walls, tris, tri_wall, planes, cylinders = [], [], [], [], []
     for k, w in enumerate(scene.walls):
         walls.append(
@@ -38,18 +59,19 @@ def _model_spec(scene: Scene) -> ModelSpec:
                 w.material,
                 w.velocity,
                 w.angular_velocity,
-                w.origin,
+                tuple(np.asarray(w.origin, float) - origin),
                 w.belt_direction,
                 w.belt_speed,
             )
         )
         if w.triangles is not None:
-            tris.append(w.triangles)
+            tris.append(w.triangles - origin)
             tri_wall.append(np.full(len(w.triangles), k, dtype=np.int32))
         elif w.kind == "plane":
-            planes.append(Plane(w.point, w.normal, k))
+            planes.append(Plane(tuple(np.asarray(w.point, float) - origin), w.normal, k))
         elif w.kind == "cylinder":
-            cylinders.append(Cylinder(w.centre, w.axis, w.radius, w.length, k, w.inside))
+            centre = tuple(np.asarray(w.centre, float) - origin)
+            cylinders.append(Cylinder(centre, w.axis, w.radius, w.length, k, w.inside))
     cfg = scene.solver
     return ModelSpec(
         materials=scene.materials,
@@ -86,7 +108,9 @@ class Twin:
         for wall in self.scene.walls:
             for line in wall.repairs:
                 log.warning("mesh repaired: %s", line)
-        self.model = Model(_model_spec(self.scene), device)
+        self.origin = local_origin(self.scene)
+        """World position [m] of the device's coordinate origin (see ``local_origin``)."""
+        self.model = Model(_model_spec(self.scene, self.origin), device)
         self.feeders = [Feeder(spec) for spec in self.scene.feeders]
         radii = self._radius_ranges()
         r_min = min(lo for lo, _ in radii.values()) if radii else 0.01
@@ -108,10 +132,10 @@ class Twin:
             max_radius=r_max,
             neighbour_capacity=cfg.neighbour_capacity,
             sort_interval=cfg.sort_interval,
-            domain_lower=self.scene.domain[0],
-            domain_upper=self.scene.domain[1],
-            outlets=tuple((lo, hi) for _, lo, hi in self.scene.outlets),
-            grid=self.scene.grid,
+            domain_lower=self._local(self.scene.domain[0]),
+            domain_upper=self._local(self.scene.domain[1]),
+            outlets=tuple((self._local(lo), self._local(hi)) for _, lo, hi in self.scene.outlets),
+            grid=self._local_grid(self.scene.grid),
         )
         self.solver = Solver(self.model, capacity, options)
         self.insertion_shortfall = 0
@@ -122,7 +146,7 @@ class Twin:
         p = self.scene.particles
         if explicit:
             self.solver.add_particles(
-                p["position"],
+                np.asarray(p["position"], float) - self.origin,
                 p["velocity"],
                 p["angular_velocity"],
                 p["radius"],
@@ -135,6 +159,17 @@ class Twin:
                 self._follow(w)
 
     # ----------------------------------------------------------------------------- set-up
+    def _local(self, point) -> tuple:
+        """A world point [m] in device coordinates."""
+        return tuple((np.asarray(point, float) - self.origin).tolist())
+
+    def _local_grid(self, grid):
+        if grid is None:
+            return None
+        return dataclasses.replace(
+            grid, lower=self._local(grid.lower), upper=self._local(grid.upper)
+        )
+
     def _radius_ranges(self) -> dict[int, tuple[float, float]]:
         out: dict[int, tuple[float, float]] = {}
 
@@ -276,7 +311,7 @@ class Twin:
             return
         s = self.solver
         active = s.particles.flags.numpy() == 1
-        centres = s.x[0].numpy()[active]
+        centres = s.x[0].numpy()[active] + self.origin
         radii = s.particles.radius.numpy()[active]
         for f in due:
             velocity = None
@@ -297,7 +332,8 @@ class Twin:
                 pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
                 mats = np.full(len(pos), f.spec.material)
-                s.add_particles(pos, vel, np.zeros_like(vel), rad, mats, self._liquid(rad, mats))
+                liquid = self._liquid(rad, mats)
+                s.add_particles(pos - self.origin, vel, np.zeros_like(vel), rad, mats, liquid)
                 centres = np.concatenate([centres, pos])
                 radii = np.concatenate([radii, rad])
 
@@ -305,7 +341,9 @@ class Twin:
     def particles(self) -> dict[str, np.ndarray]:
         """Host copies of the active particles: position [m], velocity [m/s],
         angular_velocity [rad/s], radius [m], mass [kg], material (index), id."""
-        return self.solver.particle_arrays()
+        p = self.solver.particle_arrays()
+        p["position"] += self.origin
+        return p
 
     def sensor_window(self) -> dict:
         """The impact-energy grid and per-triangle channels accumulated since the last call
@@ -381,7 +419,7 @@ class Twin:
         return {
             "scene": self.scene.name,
             "grid": {"lower": g.lower, "cell_size": g.cell_size, "shape": g.shape} if g else None,
-            "triangles": np.asarray(spec.triangles, float),
+            "triangles": np.asarray(spec.triangles, float) + self.origin,
             "areas": triangle_areas(spec.triangles),
             "outlets": [name for name, _, _ in self.scene.outlets],
             "microphones": [m.name for m in self.scene.microphones],

@@ -173,3 +173,79 @@ def test_ten_to_one_polydisperse_pile_settles():
 def _numpy_errors():
     with np.errstate(invalid="raise", divide="raise", over="raise"):
         yield
+
+
+def _far_scene(tmp_path, offset):
+    """A stream fed onto a 25 deg plate (a mesh in mm), with impact grid and microphone, all
+    shifted by ``offset`` [m]."""
+    import trimesh
+
+    path = tmp_path / "plate.stl"
+    v = np.array([[-200, -150, 0], [200, -150, 0], [200, 150, 0], [-200, 150, 0]], float)
+    trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False).export(path)
+    o = np.asarray(offset, float)
+    at = lambda *p: (o + p).tolist()  # noqa: E731
+    grain = {**GAS, "restitution": 0.4, "friction": 0.5, "rolling_friction": 0.1}
+    return {
+        "gravity": [0, 0, -9.81],
+        "materials": {"grain": grain, "steel": {**WALL, "restitution": 0.4, "friction": 0.4}},
+        "meshes": [
+            {
+                "name": "plate",
+                "file": str(path),
+                "units": "mm",
+                "rotate_deg": [0, 25, 0],
+                "translate": at(0, 0, 0),
+                "material": "steel",
+            }
+        ],
+        "feeders": [
+            {
+                "name": "feed",
+                "material": "grain",
+                "mass_flow": 3.0,
+                "region": {"lower": at(-0.05, -0.05, 0.12), "upper": at(0.05, 0.05, 0.2)},
+                "size": {"distribution": "uniform", "min": 0.008, "max": 0.012},
+                "seed": 5,
+            }
+        ],
+        "outlets": [{"name": "out", "lower": at(-1, -1, -1), "upper": at(1, 1, -0.3)}],
+        "sensors": {
+            "impact_grid": {
+                "lower": at(-0.3, -0.2, -0.2),
+                "upper": at(0.3, 0.2, 0.2),
+                "cell_size": 0.05,
+            },
+            "microphones": [{"name": "mic", "position": at(0.5, 0, 0.3)}],
+        },
+        "solver": {"rolling_model": "constant_torque", "characteristic_velocity": 3.0},
+    }
+
+
+def test_scene_far_from_the_origin_runs_as_at_the_origin(tmp_path):
+    """The same chute laid out 1 km away from the CAD origin (a large plant) gives the run it
+    gives at the origin: the device computes relative to a local origin, so float32 positions
+    keep their 1e-7 m resolution instead of 6e-5 m at 1 km."""
+    offset = np.array([1000.0, -700.0, 300.0])
+    runs = []
+    for shift in (np.zeros(3), offset):
+        twin = make(_far_scene(tmp_path, shift))
+        twin.run(0.4)
+        p = twin.particles()
+        order = np.argsort(p["id"])
+        frame = twin.frame()
+        runs.append(
+            (
+                p["position"][order] - shift,
+                p["velocity"][order],
+                frame["sensors"]["cumulative"]["impact_energy"],
+                frame["sound_levels"]["mic"],
+            )
+        )
+    (x0, v0, e0, db0), (x1, v1, e1, db1) = runs
+    assert len(x0) > 50 and len(x0) == len(x1)
+    assert np.abs(v0).max() > 0.5 and e0.sum() > 0  # the stream struck the plate
+    np.testing.assert_allclose(x1, x0, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(v1, v0, rtol=0, atol=1e-4)
+    np.testing.assert_allclose(e1, e0, rtol=1e-4, atol=1e-9)
+    assert abs(db1 - db0) < 0.01

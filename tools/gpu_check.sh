@@ -8,18 +8,18 @@ set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
-(time DEM_TWIN_TEST_DEVICE=cuda timeout 240 python3 -m pytest tests/core -q -p no:cacheprovider \
+(time DEM_TWIN_TEST_DEVICE=cuda timeout 200 python3 -m pytest tests/core -q -p no:cacheprovider \
     -o addopts="--import-mode=importlib" 2>&1 | tail -15) 2>&1 | tee "$OUT/cuda_tests.txt"
 bench() {
-    timeout 100 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 --skin 0.6 \
+    timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 --skin 0.6 \
         "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
 bench -n 100000 1000000 --profile
 bench -n 1000000 --layout entry
 bench -n 1000000 --lists half
 for factor in 0.05 0.15; do
-    timeout 60 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
-        --fill 3 --wall 10 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
+    timeout 45 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
+        --fill 2 --wall 8 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
         2>> "$OUT/live.err"
 done
 python3 - "$OUT" <<'PY'

@@ -5,7 +5,7 @@ polydisperse pile settles."""
 import numpy as np
 import pytest
 
-from .helpers import make
+from .helpers import DEVICE, make
 
 L = 0.1
 """Box edge [m]."""
@@ -249,3 +249,32 @@ def test_scene_far_from_the_origin_runs_as_at_the_origin(tmp_path):
     np.testing.assert_allclose(v1, v0, rtol=0, atol=1e-4)
     np.testing.assert_allclose(e1, e0, rtol=1e-4, atol=1e-9)
     assert abs(db1 - db0) < 0.01
+
+
+def test_settled_heap_does_not_creep():
+    """A heap (600 spheres of 10 mm released as a column on a floor, constant-torque rolling
+    resistance) settled for 40,000 steps, then left for 1e5 more: its centre of mass moves
+    less than 0.1 % of a diameter and it stays at rest."""
+    from dem_twin.bench import granular_solver
+    from dem_twin.bench_liggghts import heap_particles
+
+    pos, radius, floor = heap_particles(600)
+    solver = granular_solver(pos, radius, floor, DEVICE)
+
+    def state():
+        p = solver.particle_arrays()
+        order = np.argsort(p["id"])
+        # Translational only: spin about a contact normal meets no resistance in this model
+        # (nor in LIGGGHTS' rolling_friction cdt), so a particle may twist in place at rest.
+        return p["position"][order], 0.5 * np.sum(p["mass"] * np.sum(p["velocity"] ** 2, 1))
+
+    solver.step(40_000)
+    x0, _ = state()
+    spread = np.ptp(x0[:, 0])
+    solver.step(100_000)
+    x1, ke = state()
+    assert len(x1) == 600 and spread > 8 * 2 * radius.max()  # a heap, not a column
+    drift = np.linalg.norm(x1.mean(axis=0) - x0.mean(axis=0))
+    assert drift < 1e-3 * 2 * radius.max()
+    weight = np.sum(solver.particle_arrays()["mass"]) * 9.81 * 2 * radius.max()
+    assert ke < 1e-6 * weight  # at rest: far below lifting the heap by one diameter

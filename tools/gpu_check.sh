@@ -3,7 +3,8 @@
 # benchmark at 100k and 1M particles, and at 1M with the other contact layout and list kind
 # (the ratios are their gains, measured in one call on one card); the live loop's real-time
 # factor on the 633 chute at the scene's fidelity and at a coarser time step.
-# Results go to $OUT (default ./gpu_out).
+# Results go to $OUT (default ./gpu_out). QUICK=1: without the layout run and the coarser
+# live run.
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
@@ -15,9 +16,10 @@ bench() {
         "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
 bench -n 100000 1000000 --profile
-bench -n 1000000 --layout entry
 bench -n 1000000 --lists half
-for factor in 0.05 0.15; do
+[ -n "$QUICK" ] || bench -n 1000000 --layout entry
+for factor in 0.05 ${QUICK:-0.15}; do
+    [ "$factor" = 1 ] && continue
     timeout 45 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
         --fill 2 --wall 8 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
         2>> "$OUT/live.err"

@@ -156,7 +156,8 @@ def main(argv=None) -> int:
         "bench",
         help="throughput on a dense bed; 'bench live SCENE': the live loop's real-time "
         "factor; 'bench liggghts': against LIGGGHTS; 'bench speed-error SCENE...': speed "
-        "against error (dem-twin bench [live|liggghts|speed-error] -h)",
+        "against error; 'bench soak SCENE': a long run with memory sampled "
+        "(dem-twin bench [live|liggghts|speed-error|soak] -h)",
         add_help=False,
     )
     sub.add_parser(
@@ -195,6 +196,11 @@ def main(argv=None) -> int:
         from . import bench_liggghts
 
         bench_liggghts.main(argv[2:])
+        return 0
+    if argv[:2] == ["bench", "soak"]:
+        from . import bench_soak
+
+        bench_soak.main(argv[2:])
         return 0
     if argv[:2] == ["bench", "speed-error"]:
         from . import speed_error

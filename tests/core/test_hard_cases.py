@@ -94,11 +94,15 @@ def test_elastic_gas_keeps_its_energy():
     (symplectic Euler) conserves a shadow energy that differs from the true one by O(dt):
     no drift, an error that stays within 1 % at the default step (0.05 of the collision
     time) and shrinks with the step."""
-    errors = _energy_errors(0.05)
-    assert np.abs(errors).max() < 0.01
+    errors, finer = _energy_errors(0.05), _energy_errors(0.025)
     half = len(errors) // 2
+    print(
+        f"RELIABILITY gas: max |dE|/E0 {np.abs(errors).max():.2e} (factor 0.05), "
+        f"{np.abs(finer).max():.2e} (0.025); second-half mean {errors[half:].mean():.2e}"
+    )
+    assert np.abs(errors).max() < 0.01
     assert abs(errors[half:].mean()) < 0.005  # no secular drift over the second half
-    assert np.abs(_energy_errors(0.025)).max() < np.abs(errors).max()
+    assert np.abs(finer).max() < np.abs(errors).max()
 
 
 def test_overlapping_burst_gains_no_energy():
@@ -130,6 +134,10 @@ def test_overlapping_burst_gains_no_energy():
         assert len(p["id"]) == len(pos) and np.all(np.isfinite(p["velocity"]))
         fastest = max(fastest, np.linalg.norm(p["velocity"], axis=1).max())
         most = max(most, kinetic_energy(p) + elastic_energy(p))
+    print(
+        f"RELIABILITY burst: fastest {fastest:.3f} m/s of the {v_max:.3f} m/s bound, "
+        f"energy at most {most / stored:.3f} of the stored {stored:.3e} J"
+    )
     assert 0.1 * v_max < fastest <= v_max  # the burst moves, within the bound
     assert most <= stored * 1.01
 
@@ -163,6 +171,11 @@ def test_ten_to_one_polydisperse_pile_settles():
         assert len(p["id"]) == len(parts)
         assert all(np.all(np.isfinite(v)) for v in p.values())
         energies.append(kinetic_energy(p))
+    print(
+        f"RELIABILITY pile: {len(parts)} spheres, kinetic energy {max(energies):.3e} J at most, "
+        f"{max(energies[-10:]):.2e} J over the last 0.25 s, neighbour lists of "
+        f"{twin.solver.contacts.neighbour.shape[0]} entries"
+    )
     assert max(energies) > 1e-3  # it fell
     assert max(energies[-10:]) < 0.01 * max(energies)  # down a hundredfold and staying
     assert twin.solver.flags()["faults"] == 0
@@ -243,6 +256,10 @@ def test_scene_far_from_the_origin_runs_as_at_the_origin(tmp_path):
             )
         )
     (x0, v0, e0, db0), (x1, v1, e1, db1) = runs
+    print(
+        f"RELIABILITY far: {len(x0)} particles, largest position difference "
+        f"{np.abs(x1 - x0).max():.2e} m, sound {abs(db1 - db0):.2e} dB"
+    )
     assert len(x0) > 50 and len(x0) == len(x1)
     assert np.abs(v0).max() > 0.5 and e0.sum() > 0  # the stream struck the plate
     np.testing.assert_allclose(x1, x0, rtol=0, atol=1e-6)
@@ -275,6 +292,7 @@ def test_settled_heap_does_not_creep():
     x1, ke = state()
     assert len(x1) == 600 and spread > 8 * 2 * radius.max()  # a heap, not a column
     drift = np.linalg.norm(x1.mean(axis=0) - x0.mean(axis=0))
+    print(f"RELIABILITY heap: centre-of-mass drift {drift:.2e} m over 1e5 steps, KE {ke:.2e} J")
     assert drift < 1e-3 * 2 * radius.max()
     weight = np.sum(solver.particle_arrays()["mass"]) * 9.81 * 2 * radius.max()
     assert ke < 1e-6 * weight  # at rest: far below lifting the heap by one diameter

@@ -63,6 +63,7 @@ class Probe:
     """A node in this process that records everything the twin publishes."""
 
     def __init__(self, domain: int):
+        self.domain = domain
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain)
         self.node = Node("probe", context=self.context)
@@ -356,3 +357,44 @@ def test_live_mode_reports_its_real_time_factor_honestly(tmp_path):
     points = np.frombuffer(cloud.data, np.dtype([(f.name, "<f4") for f in cloud.fields]))
     assert cloud.width == len(points) > 0
     assert np.all((points["radius"] >= 0.015) & (points["radius"] <= 0.035))  # the feed's sizes
+
+
+def test_input_fuzz_bursts_and_wrong_types_leave_the_node_running(twin):
+    """Every input topic fuzzed: a 1 kHz burst of 300 bad values (NaN, +-inf, negative,
+    huge) and a message of the wrong type on the same topic. The node stays up and keeps
+    publishing; it counts a rejection for each bad value it receives (best-effort sensor QoS
+    may drop part of a burst, never more than was sent) and keeps the last good value."""
+    from std_msgs.msg import String
+
+    process, probe = twin
+    good = {"belt_speed": 3.3, "moisture": 5.0, "feed_rate": 150.0}
+    bad = [math.nan, math.inf, -math.inf, -5.0, 3.0e38]
+
+    def value(name):
+        d = probe.got["diagnostics"]
+        return float(_input_status(d[-1], name)["value"]) if d else math.nan
+
+    for name, v in good.items():
+        probe.send_until(name, v, lambda n=name, v=v: value(n) == pytest.approx(v))
+    # Another participant (one may not hold two types on a topic) sends the wrong type.
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=probe.domain)
+    liar = Node("liar", context=context)
+    wrong = liar.create_publisher(String, "belt_speed", qos_profile_sensor_data)
+    for name in good:
+        before = probe.rejected(name)
+        for k in range(300):
+            probe.inputs[name].publish(Float32(data=bad[k % len(bad)]))
+            wrong.publish(String(data="3.0"))
+            time.sleep(0.001)
+            if k % 50 == 0:
+                probe.executor.spin_once(timeout_sec=0)
+        probe.spin_until(lambda n=name, b=before: probe.rejected(n) > b)
+        probe.spin_for(1.0)  # the rest of the burst, and fresh diagnostics
+        assert 0 < probe.rejected(name) - before <= 300
+        assert value(name) == pytest.approx(good[name])  # the last good value stays
+    liar.destroy_node()
+    rclpy.shutdown(context=context)
+    assert process.poll() is None
+    seen = len(probe.got["status"])
+    probe.spin_until(lambda: len(probe.got["status"]) > seen)  # still publishing

@@ -276,3 +276,32 @@ def test_new_edge_contact_does_not_inherit_another_plates_side(tmp_path):
         reported = twin.diagnostics()["max_overlap_ratio"]
         assert reported < 2.0 * true / r + 0.05, (twin.time, reported, true / r)
     assert np.linalg.norm(twin.particles()["velocity"][0]) < 0.5  # no energy from nowhere
+
+
+def test_inverted_and_non_manifold_meshes_need_no_repair(tmp_path):
+    """A floor whose two triangles face opposite ways, with a fin on their shared diagonal
+    (an edge of three faces: non-manifold), loads as it is: the wall model assumes no inside
+    or outside and takes the side from contact history. Spheres dropped on either triangle
+    come to rest where they rest on a plane, and one dropped on the fin's edge stays above."""
+    v = np.array([[-100, -100, 0], [100, -100, 0], [100, 100, 0], [-100, 100, 0], [0, 0, 60]])
+    faces = [[0, 1, 2], [0, 3, 2], [0, 2, 4]]  # the second face is wound the other way
+    path = tmp_path / "odd.stl"
+    trimesh.Trimesh(v.astype(float), faces, process=False).export(path)
+    mesh = {"meshes": [{"name": "odd", "file": str(path), "units": "mm", "material": "steel"}]}
+    plane = {
+        "planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]
+    }
+    r = 0.01
+    drops = [(0.05, -0.05), (-0.05, 0.05)]  # one on each triangle, away from the fin
+    parts = [{"position": [x, y, 0.05], "radius": r, "material": "lime"} for x, y in drops]
+    ends = []
+    for walls in (mesh, plane):
+        twin = make(_scene(parts, walls))
+        twin.run(0.5)
+        ends.append(np.sort(twin.particles()["position"][:, 2]))
+    np.testing.assert_allclose(ends[0], ends[1], rtol=1e-4)
+    assert np.all(ends[0] > 0.9 * r)
+    fin = [{"position": [0.0, 0.0, 0.09], "radius": r, "material": "lime"}]  # onto the apex
+    twin = make(_scene(fin, mesh))
+    twin.run(0.5)
+    assert twin.particles()["position"][0, 2] > 0.0  # did not fall through the fin or floor

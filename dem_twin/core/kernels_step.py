@@ -158,6 +158,16 @@ def make_step_kernel(
         liquid_share: float,
         sensors: Sensors,
     ):
+        n_slots = contacts.wall_slot_wall.shape[0]
+        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
+        if n_cand == 0:  # no wall near (most particles): free any slot still held, and done
+            for h in range(n_slots):
+                if contacts.wall_slot_wall[h, i] >= 0:
+                    contacts.wall_slot_wall[h, i] = -1
+                    contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
+                    contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
+                    contacts.wall_slot_bridge[h, i] = 0
+            return wp.vec3(0.0), wp.vec3(0.0), float(0.0), int(0)
         # Pass 1: gather elements within reach (the radius, plus the bridge reach when wet).
         dist = vec8f()
         px = vec8f()
@@ -175,7 +185,6 @@ def make_step_kernel(
         reach = r
         if wp.static(wet):
             reach = r + params.bridge_reach
-        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
         for q in range(n_cand):
             p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[q, i], x)
             if d < reach:
@@ -205,7 +214,6 @@ def make_step_kernel(
         # Pass 2: match history slots; keep the side of thin walls. A slot is one contact's
         # history: only the contact that continues it best may inherit its side, so a new
         # contact on another element of the same wall is never taken for a crossing.
-        n_slots = contacts.wall_slot_wall.shape[0]
         match = vec8f()
         for c in range(nc):
             n = wp.vec3(nx[c], ny[c], nz[c])

@@ -305,3 +305,44 @@ def test_inverted_and_non_manifold_meshes_need_no_repair(tmp_path):
     twin = make(_scene(fin, mesh))
     twin.run(0.5)
     assert twin.particles()["position"][0, 2] > 0.0  # did not fall through the fin or floor
+
+
+def test_roll_feeder_roll_at_10_rpm_delivers_its_surface_speed():
+    """The roll feeder's roll (1.2 m diameter, a solid roll outside which material moves) at
+    its 10 rpm maximum: a parcel set on its top is dragged along, stops slipping, and its
+    contact point then moves with the roll's surface (0.63 m/s) until it leaves the roll."""
+    radius, rpm, r = 0.6, 10.0, 0.0125
+    omega = 2 * np.pi * rpm / 60
+    walls = {
+        "cylinders": [
+            {
+                "name": "roll",
+                "centre": [0, 0, 0],
+                "axis": [0, 1, 0],
+                "radius": radius,
+                "length": 0.5,
+                "rpm": rpm,
+                "material": "steel",
+            }
+        ]
+    }
+    part = [{"position": [0, 0, (radius + r) * 0.99999], "radius": r, "material": "lime"}]
+    s = _scene(part, walls)
+    s["materials"]["lime"]["friction"] = 0.5
+    s["materials"]["steel"]["friction"] = 0.5
+    twin = make(s)
+    twin.run(0.15)  # the slip phase: friction brings the parcel up to speed
+    slips, speeds = [], []
+    for _ in range(20):
+        twin.step(200)
+        p = twin.particles()
+        x, v, w = p["position"][0], p["velocity"][0], p["angular_velocity"][0]
+        out = x / np.linalg.norm(x)  # from the axis (the y axis) to the parcel
+        if np.linalg.norm(x) > radius + r:  # left the roll
+            break
+        v_cp = v + np.cross(w, -r * out)
+        v_surface = np.cross([0, omega, 0], radius * out)
+        slips.append(np.linalg.norm(v_cp - v_surface))
+        speeds.append(np.linalg.norm(v_surface))
+    assert len(slips) >= 5 and np.mean(speeds) == pytest.approx(omega * radius, rel=1e-6)
+    assert np.mean(slips) < 0.02 * omega * radius

@@ -18,7 +18,7 @@ import warp as wp
 
 from .core.materials import Material
 from .core.model import Model, ModelSpec, WallBody
-from .core.solver import Solver, SolverOptions
+from .core.solver import GRAPH_STEPS, Solver, SolverOptions
 from .core.timestep import time_step_limits
 
 RADIUS = 0.005
@@ -236,7 +236,7 @@ def run(
         count, device, rolling, skin=skin, entry_major=layout == "entry", half_lists=half
     )
     dev = solver.device
-    batch = 64  # one CUDA graph of 64 steps
+    batch = GRAPH_STEPS  # one CUDA graph per batch
     solver.step(batch, use_graph=graph)  # compile and capture
     for _ in range(max(settle // batch, 0)):
         solver.step(batch, use_graph=graph)

@@ -17,7 +17,7 @@ from .core.capillary import liquid_volume
 from .core.feeders import Feeder
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
 from .core.sensors import read_and_reset
-from .core.solver import NonFiniteStateError, Solver, SolverOptions
+from .core.solver import GRAPH_STEPS, NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import TimeStepReport, check_time_step, time_step_limits
 from .core.wear import triangle_areas, wear_depth_rate
 from .scene import Scene, load_scene
@@ -153,7 +153,7 @@ class Twin:
                 p["material"],
                 self._liquid(p["radius"], p["material"]),
             )
-        self.graph_steps = 64 if self.model.device.is_cuda else 0
+        self.graph_steps = GRAPH_STEPS if self.model.device.is_cuda else 0
         for w in self.scene.walls:
             if w.follow_belt is not None:
                 self._follow(w)

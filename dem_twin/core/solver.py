@@ -35,6 +35,9 @@ from .types import (
 
 log = logging.getLogger(__name__)
 
+GRAPH_STEPS = 64
+"""Largest CUDA graph [steps]: longer batches replay it repeatedly."""
+
 
 class ContactOverflowError(RuntimeError):
     """A fixed-capacity contact buffer overflowed and could not be grown."""
@@ -614,25 +617,25 @@ class Solver:
         return self.step_count * self.options.dt
 
     def _step_graph(self, count: int) -> None:
-        """``count`` steps as CUDA graphs of power-of-two sizes (each captured once, so a batch
-        cut short by a feeder event reuses the graphs instead of capturing anew); an odd last
-        step runs plainly."""
+        """``count`` steps as CUDA graphs of power-of-two sizes up to ``GRAPH_STEPS`` (each
+        captured once, so a batch cut short by a feeder event reuses the graphs instead of
+        capturing anew); an odd last step runs plainly."""
         if self._graphs and self.x[0] is not self._graph_home:
             # An odd plain step left the state in the other buffer of each pair: the graphs
             # read the buffers they were captured with, so move the state back there.
             for buffers in (self.x, self.v, self.w, self.bridges):
                 wp.copy(buffers[1], buffers[0])
                 buffers[0], buffers[1] = buffers[1], buffers[0]
-        size = 1 << max(count.bit_length() - 1, 0)
-        while size >= 2:
-            if count & size:
-                graph = self._graphs.get(size) or self._capture(size)
-                if graph is None:  # capture unsupported: the rest runs plainly
-                    self._plain_steps(count & (2 * size - 1))
-                    return
-                wp.capture_launch(graph)
-            size >>= 1
-        if count % 2:
+        left = count
+        while left >= 2:
+            size = min(1 << (left.bit_length() - 1), GRAPH_STEPS)
+            graph = self._graphs.get(size) or self._capture(size)
+            if graph is None:  # capture unsupported: the rest runs plainly
+                self._plain_steps(left)
+                return
+            wp.capture_launch(graph)
+            left -= size
+        if left:
             self._plain_steps(1)
 
     def _plain_steps(self, count: int) -> None:

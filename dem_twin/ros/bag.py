@@ -78,8 +78,11 @@ class NodeBag:
                 self.recorder.channel(channel, FLOAT32, qos_profile(reliable=reliable))
             self.recorder.write(channel, FLOAT32, raw, received_ns, publish_ns)
 
-    def output(self, topic: str, msg, log_ns: int, stamp_ns: int) -> None:
-        """An output: log time = when published, publish time = its stamp."""
+    def output(self, topic: str, msg, log_ns: int, stamp_ns: int, latched: bool = False) -> None:
+        """An output: log time = when published, publish time = its stamp; ``latched``: its
+        publisher offers transient-local durability."""
+        if topic not in self.recorder.topics:
+            self.recorder.channel(topic, type_name(msg), qos_profile(latched=latched))
         self.recorder.write(topic, type_name(msg), serialize_message(msg), log_ns, stamp_ns)
 
     def checkpoint(self) -> None:

@@ -21,6 +21,7 @@ import numpy as np
 import rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
@@ -42,14 +43,21 @@ class Monitor(Node):
             "dem_twin_demo", parameter_overrides=[Parameter("use_sim_time", value=True)], **kwargs
         )
         self.grids, self.sounds, self.status, self.rtf = [], [], None, []
+        self.statuses: list[TwinStatus] = []
+        # Transient local, as the node offers: the windows published before this node was
+        # matched arrive too (the node runs as fast as it can from its start).
+        latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.create_subscription(
-            ImpactEnergyGrid, "/dem_twin/impact_energy", self.grids.append, 10
+            ImpactEnergyGrid, "/dem_twin/impact_energy", self.grids.append, latched
         )
-        self.create_subscription(SoundLevels, "/dem_twin/sound_levels", self.sounds.append, 10)
+        self.create_subscription(
+            SoundLevels, "/dem_twin/sound_levels", self.sounds.append, latched
+        )
         self.create_subscription(TwinStatus, "/dem_twin/status", self._on_status, 10)
 
     def _on_status(self, msg: TwinStatus) -> None:
         self.status = msg
+        self.statuses.append(msg)
         self.rtf.append(msg.real_time_factor)
         print(
             f"t {msg.sim_time:5.2f} s | {msg.particle_count:5d} particles "
@@ -90,8 +98,10 @@ def summarise(monitor: Monitor, wall: float) -> dict:
         name: round(10 * math.log10(np.mean(10 ** (np.array(v) / 10))), 1)
         for name, v in levels.items()
     }
-    s = monitor.status
     sim = seconds_of(grids[-1].header.stamp)
+    # The state at the end of the last window: the node runs on while the demo stops
+    # listening, so later statuses describe simulated time past the summary's.
+    s = next((m for m in reversed(monitor.statuses) if m.sim_time <= sim + 1e-6), monitor.status)
     return {
         "scene": s.scene if s else None,
         "simulated_s": round(sim, 3),

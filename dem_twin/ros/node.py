@@ -21,7 +21,7 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import ParameterException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
-from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
 from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
@@ -34,6 +34,9 @@ from ..live import TICK_PERIOD, LiveTwin
 from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import INPUTS, PARAMETERS, declare, validate
+
+LATCHED = {"grid", "cloud", "sound", "status"}
+"""Outputs published with transient-local durability (see ``TwinNode.__init__``)."""
 
 
 class TwinNode(LifecycleNode):
@@ -53,6 +56,9 @@ class TwinNode(LifecycleNode):
         self.errors = 0
         self.last_error = ""
         out = QoSProfile(depth=10)
+        # Window outputs and status are latched (transient local, the last 10 kept): a viewer
+        # or logger that joins late, or a moment after the node starts, still gets them.
+        latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         kinds = {
             "grid": ImpactEnergyGrid,
             "cloud": PointCloud2,
@@ -61,7 +67,9 @@ class TwinNode(LifecycleNode):
             "particles": PointCloud2,
         }
         self._pub = {
-            key: self.create_lifecycle_publisher(kind, f"~/{messages.TOPICS[key]}", out)
+            key: self.create_lifecycle_publisher(
+                kind, f"~/{messages.TOPICS[key]}", latched if key in LATCHED else out
+            )
             for key, kind in kinds.items()
         }
         self._pub["diagnostics"] = self.create_lifecycle_publisher(
@@ -78,7 +86,8 @@ class TwinNode(LifecycleNode):
         publisher.publish(msg)
         if self.bag is not None:
             now = self.get_clock().now().nanoseconds
-            self.bag.output(publisher.topic_name, msg, now, int(round(seconds * 1e9)))
+            stamp = int(round(seconds * 1e9))
+            self.bag.output(publisher.topic_name, msg, now, stamp, key in LATCHED)
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         reason = validate({p.name: p.value for p in params})

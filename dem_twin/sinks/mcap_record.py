@@ -96,15 +96,16 @@ def schema_text(type_name: str) -> str:
     return "\n".join(p.rstrip("\n") for p in parts) + "\n"
 
 
-def qos_profile(reliable: bool = True, depth: int = 10) -> list[dict]:
-    """rosbag2 (Jazzy) offered QoS: a list of profiles with string values."""
+def qos_profile(reliable: bool = True, depth: int = 10, latched: bool = False) -> list[dict]:
+    """rosbag2 (Jazzy) offered QoS: a list of profiles with string values (``latched``:
+    transient-local durability)."""
     never = {"sec": 9223372036, "nsec": 854775807}
     return [
         {
             "history": "keep_last",
             "depth": depth,
             "reliability": "reliable" if reliable else "best_effort",
-            "durability": "volatile",
+            "durability": "transient_local" if latched else "volatile",
             "deadline": never,
             "lifespan": never,
             "liveliness": "automatic",

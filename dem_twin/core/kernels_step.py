@@ -504,6 +504,56 @@ def make_step_kernel(
             contacts.touching[s, i] = state
         return f_pair, tq, tq_j, ratio, state
 
+    @wp.func
+    def pair_sum(
+        params: StepParams,
+        pairs: PairParams,
+        particles: Particles,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        contacts: Contacts,
+        sensors: Sensors,
+        pair_force: wp.array(dtype=wp.vec3),
+        pair_torque: wp.array(dtype=wp.vec3),
+        pair_bridges: wp.array(dtype=int),
+        i: int,
+        x: wp.vec3,
+        v: wp.vec3,
+        w: wp.vec3,
+        r: float,
+        m: float,
+        inertia: float,
+        mat: int,
+        share_i: float,
+    ):
+        """Particle i's list: the sum of its pair forces and torques, its bridges and its
+        largest overlap ratio. With half lists, each partner's share is added to it here."""
+        force = wp.vec3(0.0)
+        torque = wp.vec3(0.0)
+        bridges = int(0)
+        max_ratio = float(0.0)
+        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
+        for s in range(count):
+            j = contacts.neighbour[s, i]
+            f_pair, tq, tq_j, ratio, state = pair_contact(
+                params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+                i, s, j, x, v, w, r, m, inertia, mat, share_i,
+            )  # fmt: skip
+            if state != 0:
+                force += f_pair
+                torque += tq
+                max_ratio = wp.max(max_ratio, ratio)
+                if (state & TOUCH_BRIDGE) != 0:
+                    bridges += 1
+                if wp.static(half):
+                    wp.atomic_add(pair_force, j, -f_pair)
+                    wp.atomic_add(pair_torque, j, tq_j)
+                    if (state & TOUCH_BRIDGE) != 0:
+                        wp.atomic_add(pair_bridges, j, 1)
+        return force, torque, bridges, max_ratio
+
     @wp.kernel(enable_backward=False, module="unique")
     def pairs_once(
         params: StepParams,
@@ -533,44 +583,11 @@ def make_step_kernel(
         share_i = float(0.0)
         if wp.static(wet):
             share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
-        force = wp.vec3(0.0)
-        torque = wp.vec3(0.0)
-        bridges = int(0)
-        max_ratio = float(0.0)
-        count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
-        for s in range(count):
-            j = contacts.neighbour[s, i]
-            f_pair, tq, tq_j, ratio, state = pair_contact(
-                params,
-                pairs,
-                particles,
-                x_in,
-                v_in,
-                w_in,
-                bridges_in,
-                contacts,
-                sensors,
-                i,
-                s,
-                j,
-                x,
-                v,
-                w,
-                r,
-                m,
-                inertia,
-                mat,
-                share_i,
-            )
-            if state != 0:
-                force += f_pair
-                torque += tq
-                wp.atomic_add(pair_force, j, -f_pair)
-                wp.atomic_add(pair_torque, j, tq_j)
-                max_ratio = wp.max(max_ratio, ratio)
-                if (state & TOUCH_BRIDGE) != 0:
-                    bridges += 1
-                    wp.atomic_add(pair_bridges, j, 1)
+        force, torque, bridges, max_ratio = pair_sum(
+            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+            pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat, share_i,
+        )  # fmt: skip
+        count = contacts.neighbour_count[i]
         if count > 0:
             wp.atomic_add(pair_force, i, force)
             wp.atomic_add(pair_torque, i, torque)
@@ -637,36 +654,12 @@ def make_step_kernel(
             pair_torque[i] = wp.vec3(0.0)
             pair_bridges[i] = 0
         else:
-            count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
-            for s in range(count):
-                j = contacts.neighbour[s, i]
-                f_pair, tq, tq_j, ratio, state = pair_contact(
-                    params,
-                    pairs,
-                    particles,
-                    x_in,
-                    v_in,
-                    w_in,
-                    bridges_in,
-                    contacts,
-                    sensors,
-                    i,
-                    s,
-                    j,
-                    x,
-                    v,
-                    w,
-                    r,
-                    m,
-                    inertia,
-                    mat,
-                    share_i,
-                )
-                force += f_pair
-                torque += tq
-                max_ratio = wp.max(max_ratio, ratio)
-                if (state & TOUCH_BRIDGE) != 0:
-                    bridges += 1
+            f, tq, bridges, max_ratio = pair_sum(
+                params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+                pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat, share_i,
+            )  # fmt: skip
+            force += f
+            torque += tq
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(

@@ -364,6 +364,31 @@ def make_step_kernel(
         return force, torque, max_ratio, bridges
 
     @wp.func
+    def own_state(
+        particles: Particles,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        i: int,
+    ):
+        """Particle i's position, velocity, spin, radius, mass, inertia, material and its
+        share of liquid per bridge (0 when dry)."""
+        share = float(0.0)
+        if wp.static(wet):
+            share = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
+        return (
+            x_in[i],
+            v_in[i],
+            w_in[i],
+            particles.radius[i],
+            particles.mass[i],
+            particles.inertia[i],
+            particles.material[i],
+            share,
+        )
+
+    @wp.func
     def pair_contact(
         params: StepParams,
         pairs: PairParams,
@@ -573,22 +598,14 @@ def make_step_kernel(
         i = wp.tid()
         if particles.flags[i] != PARTICLE_ACTIVE:
             return
-        x = x_in[i]
-        v = v_in[i]
-        w = w_in[i]
-        r = particles.radius[i]
-        m = particles.mass[i]
-        inertia = particles.inertia[i]
-        mat = particles.material[i]
-        share_i = float(0.0)
-        if wp.static(wet):
-            share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
+        x, v, w, r, m, inertia, mat, share_i = own_state(
+            particles, x_in, v_in, w_in, bridges_in, i
+        )
         force, torque, bridges, max_ratio = pair_sum(
             params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
             pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat, share_i,
         )  # fmt: skip
-        count = contacts.neighbour_count[i]
-        if count > 0:
+        if contacts.neighbour_count[i] > 0:
             wp.atomic_add(pair_force, i, force)
             wp.atomic_add(pair_torque, i, torque)
             if bridges > 0:
@@ -629,21 +646,14 @@ def make_step_kernel(
             w_out[i] = w_in[i]
             bridges_out[i] = 0
             return
-        x = x_in[i]
-        v = v_in[i]
-        w = w_in[i]
-        r = particles.radius[i]
-        m = particles.mass[i]
-        inertia = particles.inertia[i]
-        mat = particles.material[i]
+        x, v, w, r, m, inertia, mat, share_i = own_state(
+            particles, x_in, v_in, w_in, bridges_in, i
+        )
         dt = params.dt
         force = params.gravity * m
         torque = wp.vec3(0.0)
         max_ratio = float(0.0)
         bridges = int(0)
-        share_i = float(0.0)
-        if wp.static(wet):
-            share_i = particles.liquid[i] / float(wp.max(bridges_in[i], 1))
 
         if wp.static(half):
             # The pair kernel summed this particle's pair forces (each pair once).

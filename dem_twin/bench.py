@@ -181,23 +181,15 @@ def step_traffic_bytes(solver: Solver) -> float:
     touching = (c.touching.numpy() != 0).sum()
     candidates = np.minimum(c.wall_candidate_count.numpy(), c.wall_candidate.shape[0])[active]
     rolling_c = c.spring_r.shape != (1, 1)
-    spring = 12 * (2 if rolling_c else 1)
-    slots = c.wall_slot_wall.shape[0] * 4  # each slot's wall body is read (its history only
-    # where a wall touches: not counted)
-    per_particle = (
-        36
-        + 4  # x, v, w and bridge count in
-        + 20  # radius, mass, inertia, material, flags
-        + 12
-        + 4
-        + 4  # position at build, neighbour and wall candidate counts
-        + 36
-        + 4  # state out
-        + slots
-    )
+    spring = 12 * (2 if rolling_c else 1)  # tangential (and rolling) history per entry
+    state_in = 36 + 4 + 20  # x, v, w, bridge count; radius, mass, inertia, material, flags
+    lists = 12 + 4 + 4  # position at build, neighbour and wall candidate counts
+    state_out = 36 + 4
+    slots = 4 * c.wall_slot_wall.shape[0]  # each slot's wall body (its history only where a
+    # wall touches: not counted)
     per_entry = 4 + 4 + spring  # neighbour index, touching bits, history read
     return float(
-        active.sum() * per_particle
+        active.sum() * (state_in + lists + state_out + slots)
         + entries * per_entry
         + touching * spring  # history written
         + candidates.sum() * 4

@@ -153,13 +153,14 @@ def run_dem_twin(position, radius, triangles, skin_radii, settle, steps) -> dict
     t0 = time.perf_counter()
     solver.step(steps)
     loop = time.perf_counter() - t0
-    contacts = solver.contact_counts()
-    order = np.argsort(solver.ids.numpy())
+    p = solver.particle_arrays()  # the particles still in the domain
+    contacts = solver.contact_counts()[solver.particles.flags.numpy() == 1]
+    order = np.argsort(p["id"])
     return {
         "solver": solver,
         "loop_s": loop,
-        "position": solver.x[0].numpy()[order].astype(float),
-        "radius": solver.particles.radius.numpy()[order].astype(float),
+        "position": p["position"][order],
+        "radius": p["radius"][order],
         "contacts": contacts[order].astype(float),
     }
 

@@ -21,7 +21,7 @@ from .core.solver import GRAPH_STEPS, NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import TimeStepReport, check_time_step, time_step_limits
 from .core.wear import triangle_areas, wear_depth_rate
 from .scene import Scene, load_scene
-from .scene.scene import TONNES_PER_HOUR
+from .scene.scene import TONNES_PER_HOUR, bounded_points
 
 log = logging.getLogger(__name__)
 
@@ -34,13 +34,8 @@ def local_origin(scene: Scene) -> np.ndarray:
     particles, impact grid) [m]. The device works in coordinates relative to it, so float32
     positions keep their resolution (about 1e-7 of the distance) in a plant laid out far
     from the CAD origin; whole metres keep the shift exact."""
-    pts = [w.triangles.reshape(-1, 3) for w in scene.walls if w.triangles is not None]
-    pts += [np.array([w.centre]) for w in scene.walls if w.kind == "cylinder"]
+    pts = bounded_points(scene)
     pts += [np.array([w.point]) for w in scene.walls if w.kind == "plane"]
-    pts += [np.array([f.lower, f.upper]) for f in scene.feeders]
-    pts += [np.array([b[1], b[2]]) for b in scene.outlets]
-    if len(scene.particles["position"]):
-        pts.append(np.asarray(scene.particles["position"], float).reshape(-1, 3))
     if scene.grid is not None:
         pts.append(np.array([scene.grid.lower, scene.grid.upper]))
     if not pts:
@@ -486,9 +481,9 @@ class Twin:
         )
 
     def diagnostics(self) -> dict:
-        """Solver health: particles (count, capacity, mass [kg]), mass fed so far [kg], kinetic
-        energy [J], momentum
-        [kg m/s], max overlap / radius since the last call, counts."""
+        """Solver health: particles (count, capacity, mass [kg]), mass fed so far [kg],
+        kinetic energy [J], momentum [kg m/s], max overlap / radius since the last call,
+        counts."""
         p = self.particles()
         m = p["mass"]
         inertia = 0.4 * m * p["radius"] ** 2

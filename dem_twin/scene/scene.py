@@ -573,8 +573,9 @@ def _particles(root: Section, names: list[str]) -> dict[str, np.ndarray]:
     }
 
 
-def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
-    """Bounding box of walls, feeders and particles, grown by 10 % and at least 0.5 m."""
+def bounded_points(scene: Scene) -> list[np.ndarray]:
+    """Points [m] bounding what a scene places in space: mesh vertices, cylinder extents,
+    feeder regions, outlet boxes and explicit particles (planes are unbounded)."""
     pts = [w.triangles.reshape(-1, 3) for w in scene.walls if w.triangles is not None]
     pts += [
         np.array([w.centre]) + np.array([[-1], [1]]) * (w.radius + 0.5 * w.length)
@@ -584,7 +585,13 @@ def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
     pts += [np.array([f.lower, f.upper]) for f in scene.feeders]
     pts += [np.array([b[1], b[2]]) for b in scene.outlets]
     if len(scene.particles["position"]):
-        pts.append(scene.particles["position"])
+        pts.append(np.asarray(scene.particles["position"], float).reshape(-1, 3))
+    return pts
+
+
+def _default_domain(scene: Scene) -> tuple[tuple, tuple]:
+    """Bounding box of walls, feeders and particles, grown by 10 % and at least 0.5 m."""
+    pts = bounded_points(scene)
     if not pts or any(w.kind == "plane" for w in scene.walls):
         # Planes are unbounded: without an explicit domain, keep a wide one.
         return ((-1e3,) * 3, (1e3,) * 3)

@@ -49,7 +49,6 @@ def _run_scene(
         f"scene {twin.scene.name} ({path}) on {device}: dt {twin.dt:.3e} s "
         f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
     )
-    total = int(round(duration / twin.dt))
     reports = max(int(round(duration / report_every)), 1)
     sink = None
     if out is not None:
@@ -68,9 +67,7 @@ def _run_scene(
         view = RerunSink(rrd)
         view.open(twin.sink_meta())
     start = time.perf_counter()
-    for k in range(reports):
-        begin = twin.time
-        twin.step(total * (k + 1) // reports - total * k // reports)
+    for begin in twin.run_in_parts(duration, reports):
         if sink is not None or recording is not None or view is not None:
             frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
             if sink is not None:

@@ -139,21 +139,17 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
     twin.step(1)  # compile before timing
     sink = FileSink(out, steady_after)
     sink.open(twin.sink_meta())
-    reports = max(int(round(duration / report_every)), 1)
-    total = int(round(duration / twin.dt))
-    particle_steps, done = 0.0, 1
+    particle_steps, steps0 = 0.0, twin.solver.step_count
     start = time.perf_counter()
-    for k in range(reports):
-        count = total * (k + 1) // reports - done
-        if count > 0:
-            twin.step(count)
-            done += count
+    for _ in twin.run_in_parts(duration, round(duration / report_every)):
         frame = twin.frame()
-        particle_steps += frame["diagnostics"]["particle_count"] * max(count, 0)
+        # Particles in flight at the end of each part, times its steps (an estimate).
+        steps, steps0 = twin.solver.step_count - steps0, twin.solver.step_count
+        particle_steps += frame["diagnostics"]["particle_count"] * steps
         sink.write(frame)
     wall = time.perf_counter() - start
     summary = sink.close()
-    return RunResult(variant, out, summary, wall, done, twin.dt, particle_steps)
+    return RunResult(variant, out, summary, wall, twin.solver.step_count, twin.dt, particle_steps)
 
 
 def _energy(run: RunResult) -> np.ndarray:

@@ -281,6 +281,17 @@ class Twin:
             raise ValueError(f"duration must be a finite number of seconds >= 0, got {duration}")
         self.step(int(round(duration / self.dt)))
 
+    def run_in_parts(self, duration: float, parts: int):
+        """Advance ``duration`` simulated seconds (whole steps) in ``parts`` near-equal parts,
+        yielding the simulated time [s] each began at (a run reporting as it goes)."""
+        if not (math.isfinite(duration) and duration >= 0):
+            raise ValueError(f"duration must be a finite number of seconds >= 0, got {duration}")
+        total, parts = int(round(duration / self.dt)), max(int(parts), 1)
+        for k in range(parts):
+            begin = self.time
+            self.step(total * (k + 1) // parts - total * k // parts)
+            yield begin
+
     def step(self, count: int = 1) -> None:
         """Advance ``count`` steps, inserting feeder material on the way."""
         remaining = int(count)

@@ -159,41 +159,49 @@ def test_30_m_per_s_impacts_on_thin_wall_do_not_escape(tmp_path, youngs_modulus)
     assert min(ends) > 0.0, f"{sum(e <= 0 for e in ends)} of {len(ends)} escaped"
 
 
+def _on_a_cylinder(part, axis, radius, rpm, inside, length):
+    """A twin of one sphere ``part`` and a cylinder about ``axis`` through the origin turning
+    at ``rpm`` (``inside``: a drum; else a solid roll), friction 0.5."""
+    cylinder = {
+        "name": "cylinder",
+        "centre": [0, 0, 0],
+        "axis": axis,
+        "radius": radius,
+        "length": length,
+        "inside": inside,
+        "rpm": rpm,
+        "material": "steel",
+    }
+    s = _scene([part], {"cylinders": [cylinder]})
+    s["materials"]["lime"]["friction"] = 0.5
+    s["materials"]["steel"]["friction"] = 0.5
+    return make(s)
+
+
+def _contact_slip(twin, axis, radius, rpm, inside):
+    """(speed [m/s] of the sphere's contact point relative to the surface under it, its
+    distance [m] from the axis, the surface's speed [m/s] there)."""
+    p = twin.particles()
+    x, v, w, r = p["position"][0], p["velocity"][0], p["angular_velocity"][0], p["radius"][0]
+    a = np.asarray(axis, float)
+    radial = x - a * (x @ a)
+    out = radial / np.linalg.norm(radial)  # from the axis to the sphere
+    v_cp = v + np.cross(w, (r if inside else -r) * out)
+    v_surface = np.cross(2 * np.pi * rpm / 60 * a, radius * out)
+    return np.linalg.norm(v_cp - v_surface), np.linalg.norm(radial), np.linalg.norm(v_surface)
+
+
 def test_drum_surface_speed_delivered():
     """A sphere at the bottom of a rotating drum ends rolling without slip on its surface."""
     r, radius, surface_speed = 0.01, 0.2, 1.0
     rpm = surface_speed / radius * 60 / (2 * np.pi)
-    walls = {
-        "cylinders": [
-            {
-                "name": "drum",
-                "centre": [0, 0, 0],
-                "axis": [1, 0, 0],
-                "radius": radius,
-                "length": 0.2,
-                "inside": True,
-                "rpm": rpm,
-                "material": "steel",
-            }
-        ]
-    }
-    part = [{"position": [0, 0, -(radius - r) * 0.9999], "radius": r, "material": "lime"}]
-    s = _scene(part, walls)
-    s["materials"]["lime"]["friction"] = 0.5
-    s["materials"]["steel"]["friction"] = 0.5
-    twin = make(s)
+    part = {"position": [0, 0, -(radius - r) * 0.9999], "radius": r, "material": "lime"}
+    twin = _on_a_cylinder(part, [1, 0, 0], radius, rpm, True, 0.2)
     twin.run(0.6)
     slips = []
     for _ in range(20):
         twin.step(10)
-        p = twin.particles()
-        x, v, w = p["position"][0], p["velocity"][0], p["angular_velocity"][0]
-        out = x / np.linalg.norm(x)  # from the axis (x = 0 line) to the sphere, y-z plane
-        out[0] = 0.0
-        out /= np.linalg.norm(out)
-        v_cp = v + np.cross(w, r * out)
-        v_surface = np.cross([2 * np.pi * rpm / 60, 0, 0], radius * out)
-        slips.append(np.linalg.norm(v_cp - v_surface))
+        slips.append(_contact_slip(twin, [1, 0, 0], radius, rpm, True)[0])
     assert np.mean(slips) < 0.02 * surface_speed
 
 
@@ -312,37 +320,17 @@ def test_roll_feeder_roll_at_10_rpm_delivers_its_surface_speed():
     its 10 rpm maximum: a parcel set on its top is dragged along, stops slipping, and its
     contact point then moves with the roll's surface (0.63 m/s) until it leaves the roll."""
     radius, rpm, r = 0.6, 10.0, 0.0125
-    omega = 2 * np.pi * rpm / 60
-    walls = {
-        "cylinders": [
-            {
-                "name": "roll",
-                "centre": [0, 0, 0],
-                "axis": [0, 1, 0],
-                "radius": radius,
-                "length": 0.5,
-                "rpm": rpm,
-                "material": "steel",
-            }
-        ]
-    }
-    part = [{"position": [0, 0, (radius + r) * 0.99999], "radius": r, "material": "lime"}]
-    s = _scene(part, walls)
-    s["materials"]["lime"]["friction"] = 0.5
-    s["materials"]["steel"]["friction"] = 0.5
-    twin = make(s)
+    surface_speed = 2 * np.pi * rpm / 60 * radius
+    part = {"position": [0, 0, (radius + r) * 0.99999], "radius": r, "material": "lime"}
+    twin = _on_a_cylinder(part, [0, 1, 0], radius, rpm, False, 0.5)
     twin.run(0.15)  # the slip phase: friction brings the parcel up to speed
     slips, speeds = [], []
     for _ in range(20):
         twin.step(200)
-        p = twin.particles()
-        x, v, w = p["position"][0], p["velocity"][0], p["angular_velocity"][0]
-        out = x / np.linalg.norm(x)  # from the axis (the y axis) to the parcel
-        if np.linalg.norm(x) > radius + r:  # left the roll
+        slip, distance, speed = _contact_slip(twin, [0, 1, 0], radius, rpm, False)
+        if distance > radius + r:  # left the roll
             break
-        v_cp = v + np.cross(w, -r * out)
-        v_surface = np.cross([0, omega, 0], radius * out)
-        slips.append(np.linalg.norm(v_cp - v_surface))
-        speeds.append(np.linalg.norm(v_surface))
-    assert len(slips) >= 5 and np.mean(speeds) == pytest.approx(omega * radius, rel=1e-6)
-    assert np.mean(slips) < 0.02 * omega * radius
+        slips.append(slip)
+        speeds.append(speed)
+    assert len(slips) >= 5 and np.mean(speeds) == pytest.approx(surface_speed, rel=1e-6)
+    assert np.mean(slips) < 0.02 * surface_speed

@@ -199,7 +199,10 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
             if monitor.grids and finish == math.inf:
                 last = monitor.grids[-1]
                 end = seconds_of(last.header.stamp)
-                if end + 0.5 * last.window_duration > duration:  # the window ending there
+                played = player.done or (
+                    player._start is not None and player._now() - player._start >= duration
+                )  # the player's clock can lag the node's: let it play the whole span
+                if end + 0.5 * last.window_duration > duration and played:
                     wall = time.monotonic() - start
                     finish = time.monotonic() + 1.0  # its sound levels may still be in flight
         if wall is None:

@@ -4,7 +4,6 @@ import argparse
 import json
 import logging
 import sys
-import time
 
 
 def _demo(args) -> int:
@@ -38,6 +37,7 @@ def _run_scene(
     rrd=None,
 ) -> int:
     from . import SceneError, Twin
+    from .offline import run_offline
 
     try:
         twin = Twin(path, device=device)
@@ -49,68 +49,19 @@ def _run_scene(
         f"scene {twin.scene.name} ({path}) on {device}: dt {twin.dt:.3e} s "
         f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
     )
-    reports = max(int(round(duration / report_every)), 1)
-    sink = None
-    if out is not None:
-        from .sinks.files import FileSink
-
-        sink = FileSink(out, steady_after)
-        sink.open(twin.sink_meta())
-    recording = view = None
-    if record is not None:
-        from .ros.bag import OfflineRecording
-
-        recording = OfflineRecording(record, path, twin, duration / reports, device)
-    if rrd is not None:
-        from .sinks.rerun_view import RerunSink
-
-        view = RerunSink(rrd)
-        view.open(twin.sink_meta())
-    start = time.perf_counter()
-    for begin in twin.run_in_parts(duration, reports):
-        if sink is not None or recording is not None or view is not None:
-            frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
-            if sink is not None:
-                sink.write(frame)
-            if recording is not None:
-                recording.write(frame, begin, twin.time)
-            if view is not None:
-                view.write({**frame, "particles": twin.particles()})
-            d = frame["diagnostics"]
-        else:
-            d = twin.diagnostics()
-        wall = time.perf_counter() - start
-        outflow = sum(d["outlet_mass"].values())
-        print(
-            f"t {twin.time:6.2f} s | {d['particle_count']:6d} particles | "
-            f"KE {d['kinetic_energy']:8.2f} J | out {outflow:8.2f} kg | "
-            f"max overlap {d['max_overlap_ratio']:.3f} r | wall {wall:6.1f} s",
-            flush=True,
-        )
-    wall = time.perf_counter() - start
-    d = twin.diagnostics()
-    summary = {
-        "scene": twin.scene.name,
-        "device": device,
-        "simulated_s": twin.time,
-        "wall_s": wall,
-        "real_time_factor": twin.time / wall,
-        "steps": twin.solver.step_count,
-        "dt_s": twin.dt,
-        "particles": d["particle_count"],
-        "inserted_kg": d["inserted_mass"],
-        "outlet_kg": d["outlet_mass"],
-        "lost_kg": d["lost_mass"],
-        "rebuilds": d["rebuilds"],
-    }
-    if sink is not None:
-        summary["outputs"] = sink.close()["files"]
-        summary["output_dir"] = str(out)
-    if recording is not None:
-        summary["recording"] = str(recording.close())
-    if view is not None:
-        view.close()
-        summary["rrd"] = str(rrd)
+    summary = run_offline(
+        twin,
+        path,
+        duration,
+        device,
+        report_every,
+        out,
+        steady_after,
+        record,
+        rrd,
+        progress=lambda line: print(line, flush=True),
+    )
+    summary.pop("run", None)
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -171,6 +122,12 @@ def main(argv=None) -> int:
     sub.add_parser(
         "play", help="publish a bag's messages to ROS (dem-twin play -h)", add_help=False
     )
+    sub.add_parser(
+        "sweep",
+        help="a design study: every combination of a spec's variants as a Ray task "
+        "(dem-twin sweep -h)",
+        add_help=False,
+    )
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["node"]:
         from .ros.node import main as node_main
@@ -208,6 +165,10 @@ def main(argv=None) -> int:
 
         bench.main(argv[1:])
         return 0
+    if argv[:1] == ["sweep"]:
+        from .sweep import main as sweep_main
+
+        return sweep_main(argv[1:])
     if argv[:1] == ["compare"]:
         from .sinks.compare import compare_main
 

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
+from .bench import kernel_profile
+from .core.solver import GRAPH_STEPS
 from .live import TICK_PERIOD, LiveTwin
 from .scene.scene import load_scene, parse_overrides
 from .twin import Twin, shipped_scene
@@ -28,9 +30,18 @@ def _synced(twin: Twin) -> float:
     return time.perf_counter()
 
 
-def run(scene, device: str, wall: float, fill: float, window: float, overrides: dict) -> dict:
+def run(
+    scene,
+    device: str,
+    wall: float,
+    fill: float,
+    window: float,
+    overrides: dict,
+    profile: bool = False,
+) -> dict:
     """Fill ``scene`` for ``fill`` simulated seconds, time the fast loop for one simulated
-    window, then pace the live loop for ``wall`` wall-clock seconds."""
+    window, then pace the live loop for ``wall`` wall-clock seconds. ``profile``: add each
+    kernel's device time per step (over plain steps after the fast loop)."""
     twin = Twin(load_scene(scene, overrides), device=device)
     twin.step(1)  # compile
     t0 = _synced(twin)
@@ -41,6 +52,9 @@ def run(scene, device: str, wall: float, fill: float, window: float, overrides: 
     twin.run(fast_span)
     t2 = _synced(twin)
     fast_rtf = (twin.time - sim0) / (t2 - t1)
+    fast_steps = round((twin.time - sim0) / twin.dt)
+    rebuilds = twin.solver.rebuild_count
+    extra = {"kernel_ms_per_step": kernel_profile(twin.solver, GRAPH_STEPS)} if profile else {}
 
     live = LiveTwin(twin, realtime=True, window=window)
     live.start()
@@ -64,6 +78,8 @@ def run(scene, device: str, wall: float, fill: float, window: float, overrides: 
         "fill_wall_s": t1 - t0,
         "fast_real_time_factor": fast_rtf,
         "fast_particle_steps_per_s": active * fast_span / twin.dt / (t2 - t1),
+        "fast_ms_per_step": 1e3 * (t2 - t1) / fast_steps,
+        "rebuilds_per_step": rebuilds / max(twin.solver.step_count, 1),
         "live_wall_s": elapsed,
         "live_real_time_factor": (twin.time - sim_start) / elapsed,
         "live_lag_dropped_s": live.lag_dropped,
@@ -71,6 +87,7 @@ def run(scene, device: str, wall: float, fill: float, window: float, overrides: 
         "window_s": window,
         "tick_s": TICK_PERIOD,
         "cuda_graph": bool(dev.is_cuda and twin.graph_steps),
+        **extra,
     }
 
 
@@ -90,9 +107,20 @@ def main(argv=None) -> None:
         metavar="KEY.PATH=VALUE",
         help="override a scene key (YAML value), e.g. solver.time_step_factor=0.2",
     )
+    parser.add_argument(
+        "--profile", action="store_true", help="add each kernel's device time per step"
+    )
     args = parser.parse_args(argv)
     scene = Path(args.scene) if Path(args.scene).is_file() else shipped_scene(args.scene)
-    result = run(scene, args.device, args.wall, args.fill, args.window, parse_overrides(args.set))
+    result = run(
+        scene,
+        args.device,
+        args.wall,
+        args.fill,
+        args.window,
+        parse_overrides(args.set),
+        args.profile,
+    )
     print(json.dumps(result), flush=True)
 
 

@@ -1,0 +1,105 @@
+"""The report of a sweep (``dem-twin sweep``): ``sweep.md`` with its table and one plot per
+key figure, each figure against the last numeric variant axis, one line per combination of
+the other axes."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+FIGURES = (
+    ("peak_cell_energy_J", "peak cell impact energy [J]"),
+    ("total_impact_energy_J", "total impact energy [J]"),
+    ("wear_hot_spot_mm_per_year", "wear hot spot [mm/year]"),
+)
+
+
+def _cell(value) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def plotted_figures(records: list[dict]) -> list[tuple[str, str]]:
+    """The figures to plot: the fixed ones, then each microphone's level and outlet's flow."""
+    keys = list(dict.fromkeys(k for r in records for k in r.get("figures", {})))
+    extra = [(k, k.replace("_dB", " [dB]")) for k in keys if k.endswith("_dB")]
+    extra += [(k, k.replace("_t_per_h", " [t/h]")) for k in keys if k.endswith("_t_per_h")]
+    return [*FIGURES, *extra]
+
+
+def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
+    """``key`` of the finished cases against the last numeric axis; False if nothing to plot."""
+    ok = [r for r in records if r["status"] == "ok" and r["figures"].get(key) is not None]
+    if not ok:
+        return False
+    axes = list(ok[0]["labels"])
+    numeric = [a for a in axes if isinstance(ok[0]["labels"][a], int | float)]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    if numeric:
+        x_axis = numeric[-1]
+        others = [a for a in axes if a != x_axis]
+        groups: dict[tuple, list] = {}
+        for r in ok:
+            groups.setdefault(tuple(r["labels"][a] for a in others), []).append(r)
+        for group, rows in groups.items():
+            rows.sort(key=lambda r: r["labels"][x_axis])
+            name = ", ".join(f"{a} {v}" for a, v in zip(others, group, strict=True))
+            ax.plot(
+                [r["labels"][x_axis] for r in rows],
+                [r["figures"][key] for r in rows],
+                "o-",
+                label=name or key,
+            )
+        ax.set_xlabel(x_axis.replace("_", " "))
+    else:  # named axes only: one bar per case
+        ax.bar(range(len(ok)), [r["figures"][key] for r in ok])
+        ax.set_xticks(range(len(ok)), [r["case"] for r in ok], rotation=30, ha="right")
+    ax.set_ylabel(label)
+    ax.grid(alpha=0.3)
+    if numeric and len(ax.get_lines()) > 1:
+        ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def write_report(spec, records: list[dict], out: Path) -> Path:
+    """``sweep.md`` (table, plots, failures) and the plots' PNGs in ``out``."""
+    from ..sweep import columns
+
+    header = [c for c in columns(records) if c not in ("error",)]
+    ok = sum(r["status"] == "ok" for r in records)
+    wall = sum(r.get("wall_s") or 0.0 for r in records)
+    devices = sorted({str(r.get("device")) for r in records if r.get("device")})
+    lines = [
+        f"# Sweep {spec.name}",
+        "",
+        f"{ok}/{len(records)} cases finished; {spec.duration:g} s simulated each, figures "
+        f"after {spec.steady_after:g} s; {wall:.0f} s of case wall time in all on "
+        f"{', '.join(devices) or '-'}. Table: table.csv.",
+        "",
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+    ]
+    for r in records:
+        values = {"case": r["case"], **r["labels"], **r.get("figures", {}), **r}
+        lines.append("| " + " | ".join(_cell(values.get(c)) for c in header) + " |")
+    lines.append("")
+    for key, label in plotted_figures(records):
+        png = out / f"{key}.png"
+        if plot(records, key, label, png):
+            lines += [f"![{label}]({png.name})", ""]
+    failed = [r for r in records if r["status"] != "ok"]
+    if failed:
+        lines += ["Failed cases:", ""]
+        lines += [f"- {r['case']}: {r.get('error')}" for r in failed]
+        lines.append("")
+    report = out / "sweep.md"
+    report.write_text("\n".join(lines))
+    return report

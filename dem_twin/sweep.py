@@ -1,0 +1,376 @@
+"""``dem-twin sweep SPEC.yaml``: a design study, every combination of its variants run
+offline as a Ray task.
+
+A spec names a base scene, the variants and the simulated duration::
+
+    name: chute_633_designs
+    scene: ../scenes/chute_633.yaml      # the base scene (paths are relative to the spec)
+    duration: 6.0                        # simulated seconds per case
+    steady_after: 3.0                    # figures cover only the time after this [s]
+    report_every: 0.5                    # one frame (and recording window) per this [s]
+    device: auto                         # auto: a GPU per task where Ray has GPUs, else CPU
+    record: true                         # each case records its MCAP (replayable)
+    belt: belt_633                       # the belt belt_speed sets (default: the feed belt)
+    variants:                            # every combination runs, in this order
+      design:                            # alternative scenes (meshes): label: scene file
+        baseline: ../scenes/chute_633.yaml
+        option1: ../scenes/chute_633_option1.yaml
+      material:                          # the bulk material: label: material definition
+        lime: {library: lime}
+      moisture: [0.0, 4.0]               # wt % of the bulk material
+      belt_speed: [2.2, 2.6, 3.0]        # m/s
+      feed_rate: [400.0, 500.0]          # t/h of every feeder (or of ``feeder:``)
+
+Each case writes ``cases/<case>/``: ``scene.yaml`` (the scene it ran, self-contained: rerun
+it with ``dem-twin run``), the run's files (``dem-twin run --out``: grids, wear, flows, maps,
+summary.json), ``recording.mcap`` and ``case.json`` (its labels, figures and status), last, so
+that a case with a ``case.json`` whose status is ``ok`` is finished and a re-run skips it. A
+case that fails (bad input, a crash) is reported with its error and the others go on; a
+re-run tries it again. The sweep then writes ``table.csv`` (one row per case: peak and total
+impact energy, wear hot spot, sound levels, mass flow, wall time) and ``sweep.md`` with
+comparison plots.
+
+It runs on a local Ray instance (``--workers`` CPUs, default all) unless ``--address`` joins
+an existing cluster, whose nodes must have dem_twin installed and see the spec's files at
+the same paths (a shared file system) and write to the output folder.
+"""
+
+import argparse
+import copy
+import itertools
+import json
+import math
+import sys
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+AXES = ("design", "material", "moisture", "belt_speed", "feed_rate")
+"""Variant axes, in the order a case's name lists them."""
+NAMED_AXES = ("design", "material")
+"""Axes whose values are labelled (label: scene file or material definition)."""
+
+
+class SweepError(ValueError):
+    """A spec that cannot run: the file, the key and what was expected."""
+
+
+@dataclass
+class Case:
+    name: str
+    labels: dict  # axis -> label (named axes) or value (numeric axes)
+    scene: dict  # the scene to run, self-contained (absolute mesh paths)
+
+
+@dataclass
+class Spec:
+    name: str
+    duration: float
+    steady_after: float
+    report_every: float
+    device: str
+    record: bool
+    cases: list[Case]
+
+
+def _number(value, key: str, source: Path, low: float = 0.0) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise SweepError(f"{source}: {key}: expected a finite number, got {value!r}")
+    if value < low:
+        raise SweepError(f"{source}: {key}: expected >= {low}, got {value!r}")
+    return float(value)
+
+
+def _label(value) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def load_spec(path) -> Spec:
+    """Read and check a sweep spec; its cases are the product of the variants."""
+    from .scene.scene import scene_dict
+
+    source = Path(path)
+    try:
+        data = yaml.safe_load(source.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise SweepError(f"{source}: cannot read the spec ({exc})") from None
+    if not isinstance(data, dict):
+        raise SweepError(f"{source}: expected a mapping of keys")
+    known = {"name", "scene", "duration", "steady_after", "report_every", "device", "record"}
+    unknown = set(data) - known - {"variants", "belt", "feeder"}
+    if unknown:
+        raise SweepError(f"{source}: unknown keys {sorted(unknown)}")
+    duration = _number(data.get("duration"), "duration", source)
+    if duration <= 0:
+        raise SweepError(f"{source}: duration: expected > 0 simulated seconds")
+    steady_after = _number(data.get("steady_after", 0.0), "steady_after", source)
+    report_every = _number(data.get("report_every", 0.5), "report_every", source)
+    if not 0 < report_every <= duration:
+        raise SweepError(f"{source}: report_every: expected > 0 and <= duration {duration}")
+    if steady_after >= duration:
+        raise SweepError(f"{source}: steady_after: expected < duration {duration}")
+    device = data.get("device", "auto")
+    if device not in ("auto", "cpu", "cuda"):
+        raise SweepError(f"{source}: device: expected auto, cpu or cuda, got {device!r}")
+    variants = data.get("variants") or {}
+    if not isinstance(variants, dict) or set(variants) - set(AXES):
+        raise SweepError(f"{source}: variants: expected a mapping with keys among {AXES}")
+
+    def scene_file(value, key):
+        file = (source.parent / str(value)).resolve()
+        if not file.is_file():
+            raise SweepError(f"{source}: {key}: no scene file {file}")
+        return file
+
+    axes: dict[str, list] = {}
+    for axis in AXES:
+        if axis not in variants:
+            continue
+        values = variants[axis]
+        if axis in NAMED_AXES:
+            if not isinstance(values, dict) or not values:
+                raise SweepError(f"{source}: variants.{axis}: expected label: value pairs")
+            if axis == "design":
+                values = {str(k): scene_file(v, f"variants.design.{k}") for k, v in values.items()}
+            elif not all(isinstance(v, dict) for v in values.values()):
+                raise SweepError(f"{source}: variants.material: expected material mappings")
+            axes[axis] = [(str(k), v) for k, v in values.items()]
+        else:
+            if not isinstance(values, list) or not values:
+                raise SweepError(f"{source}: variants.{axis}: expected a list of numbers")
+            low = -math.inf if axis == "belt_speed" else 0.0
+            axes[axis] = [(v, _number(v, f"variants.{axis}", source, low)) for v in values]
+    if "design" not in axes:
+        if "scene" not in data:
+            raise SweepError(f"{source}: expected scene (or variants.design)")
+        axes = {"design": [("base", scene_file(data["scene"], "scene"))], **axes}
+    cases = []
+    for combo in itertools.product(*axes.values()):
+        labels, scene = {}, None
+        for axis, (label, value) in zip(axes, combo, strict=True):
+            labels[axis] = label
+            if axis == "design":
+                scene = scene_dict(value)
+            else:
+                _apply(scene, axis, value, data, source)
+        name = "_".join(f"{axis}-{_label(labels[axis])}" for axis in axes)
+        cases.append(Case(name.replace("/", "-"), labels, scene))
+    return Spec(
+        name=str(data.get("name", source.stem)),
+        duration=duration,
+        steady_after=steady_after,
+        report_every=report_every,
+        device=device,
+        record=bool(data.get("record", True)),
+        cases=cases,
+    )
+
+
+def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
+    """Set one variant's value in a scene dict (its ``extends`` chain already merged)."""
+    feeders = scene.get("feeders") or []
+    bulk = {f.get("material") for f in feeders if isinstance(f, dict)}
+    if axis == "material":
+        materials = scene.setdefault("materials", {})
+        for name in bulk:
+            materials[name] = copy.deepcopy(value)
+    elif axis == "moisture":
+        for name in bulk:
+            scene["materials"][name] = {**(scene["materials"].get(name) or {}), "moisture": value}
+    elif axis == "feed_rate":
+        wanted = spec.get("feeder")
+        for f in feeders:
+            if wanted in (None, f.get("name")):
+                f["mass_flow"] = value
+    elif axis == "belt_speed":
+        belts = scene.get("belts") or []
+        wanted = spec.get("belt") or next(
+            (f.get("on_belt") for f in feeders if f.get("on_belt")), None
+        )
+        hits = [b for b in belts if wanted in (None, b.get("name"))]
+        if not hits:
+            raise SweepError(f"{source}: belt_speed: the scene has no belt {wanted!r}")
+        for b in hits:
+            b["speed"] = value
+
+
+# --------------------------------------------------------------------------------- a case
+def run_case(case: Case, folder: str, spec: Spec, device: str) -> dict:
+    """Run one case into ``folder`` (on a Ray worker); returns its record (never raises)."""
+    from . import Twin
+    from .offline import run_offline
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    record = {"case": case.name, "labels": case.labels, "device": device, "status": "failed"}
+    start = time.perf_counter()
+    try:
+        scene_path = out / "scene.yaml"
+        scene_path.write_text(yaml.safe_dump(case.scene, sort_keys=False))
+        twin = Twin(scene_path, device=device)
+        summary = run_offline(
+            twin,
+            scene_path,
+            spec.duration,
+            device,
+            spec.report_every,
+            out,
+            spec.steady_after,
+            str(out / "recording.mcap") if spec.record else None,
+            progress=None,
+        )
+        record.update(status="ok", figures=figures(summary["run"]), run=_strip(summary))
+    except Exception as exc:  # a failing case is reported, and the sweep goes on
+        record.update(error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
+    record["wall_s"] = time.perf_counter() - start
+    (out / "case.json").write_text(json.dumps(record, indent=2))
+    return record
+
+
+def _strip(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k not in ("run", "outputs")}
+
+
+def figures(run: dict) -> dict:
+    """The key figures of a run's file-sink summary (the table's columns)."""
+    out = {
+        "total_impact_energy_J": run.get("total_impact_energy_J"),
+        "peak_cell_energy_J": run.get("peak_cell_energy_J"),
+        "wear_hot_spot_mm_per_year": run.get("wear_hot_spot_mm_per_year"),
+    }
+    for name, level in (run.get("sound_levels_dB") or {}).items():
+        out[f"{name}_dB"] = level
+    for name, flow in (run.get("outlet_t_per_h") or {}).items():
+        out[f"{name}_t_per_h"] = flow
+    return out
+
+
+# --------------------------------------------------------------------------------- the sweep
+def finished(folder: Path) -> dict | None:
+    """A finished case's record (its case.json with status ok), else None."""
+    try:
+        record = json.loads((folder / "case.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return record if record.get("status") == "ok" else None
+
+
+def sweep(
+    spec: Spec, out: Path, address: str | None = None, workers: int | None = None, log=print
+) -> list[dict]:
+    """Run every unfinished case of ``spec`` on Ray; returns every case's record."""
+    import ray
+
+    out = Path(out).resolve()
+    records, todo = {}, []
+    for case in spec.cases:
+        done = finished(out / "cases" / case.name)
+        if done is not None:
+            records[case.name] = done
+        else:
+            todo.append(case)
+    log(f"sweep {spec.name}: {len(spec.cases)} cases, {len(records)} finished before")
+    if todo:
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+        try:
+            gpus = ray.cluster_resources().get("GPU", 0) if spec.device != "cpu" else 0
+            if spec.device == "cuda" and not gpus:
+                raise SweepError("device cuda: the Ray cluster has no GPU")
+            task = ray.remote(num_cpus=1, num_gpus=1 if gpus else 0, max_retries=0)(_task)
+            log(f"on Ray: {ray.cluster_resources().get('CPU', 0):g} CPUs, {gpus:g} GPUs")
+            pending = {
+                task.remote(case, str(out / "cases" / case.name), spec): case for case in todo
+            }
+            while pending:
+                (ref,), _ = ray.wait(list(pending), num_returns=1)
+                case = pending.pop(ref)
+                try:
+                    record = ray.get(ref)
+                except ray.exceptions.RayError as exc:  # the worker died (a crash, memory)
+                    record = {"case": case.name, "labels": case.labels, "status": "failed"}
+                    record["error"] = f"{type(exc).__name__}: {str(exc).splitlines()[0]}"
+                records[case.name] = record
+                log(_progress(record, len(records), len(spec.cases)))
+        finally:
+            ray.shutdown()
+    ordered = [records[c.name] for c in spec.cases]
+    write_table(ordered, out / "table.csv")
+    from .sinks.sweep_report import write_report
+
+    write_report(spec, ordered, out)
+    return ordered
+
+
+def _task(case: Case, folder: str, spec: Spec) -> dict:
+    import ray
+
+    device = spec.device
+    if device == "auto":
+        device = "cuda" if ray.get_gpu_ids() else "cpu"
+    return run_case(case, folder, spec, device)
+
+
+def _progress(record: dict, done: int, total: int) -> str:
+    head = f"[{done}/{total}] {record['case']}"
+    if record["status"] != "ok":
+        return f"{head}: FAILED: {record.get('error')}"
+    f = record["figures"]
+    return (
+        f"{head}: {record['wall_s']:.0f} s on {record['device']}, impact energy "
+        f"{f['total_impact_energy_J']:.3g} J, peak cell {f['peak_cell_energy_J']:.3g} J"
+    )
+
+
+def columns(records: list[dict]) -> list[str]:
+    axes = list(dict.fromkeys(a for r in records for a in r["labels"]))
+    keys = list(dict.fromkeys(k for r in records for k in r.get("figures", {})))
+    return ["case", *axes, "status", *keys, "wall_s", "device", "error"]
+
+
+def write_table(records: list[dict], path: Path) -> None:
+    import csv
+
+    header = columns(records)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, header)
+        writer.writeheader()
+        for r in records:
+            row = {"case": r["case"], **r["labels"], **r.get("figures", {})}
+            row.update(status=r["status"], wall_s=r.get("wall_s"), device=r.get("device"))
+            row["error"] = r.get("error", "")
+            writer.writerow(row)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="dem-twin sweep", description=__doc__.split("\n")[0])
+    parser.add_argument("spec", help="sweep spec (YAML)")
+    parser.add_argument("--out", default=None, help="output folder (default sweeps/<name>)")
+    parser.add_argument("--address", default=None, help="join this Ray cluster (ray://...)")
+    parser.add_argument("--workers", type=int, default=None, help="local Ray CPUs")
+    args = parser.parse_args(argv)
+    try:
+        spec = load_spec(args.spec)
+        out = Path(args.out) if args.out else Path("sweeps") / spec.name
+        start = time.monotonic()
+        records = sweep(spec, out, args.address, args.workers, log=lambda s: print(s, flush=True))
+    except SweepError as exc:
+        print(f"dem-twin sweep: {exc}", file=sys.stderr)
+        return 2
+    failed = [r["case"] for r in records if r["status"] != "ok"]
+    print(
+        f"sweep {spec.name}: {len(records) - len(failed)}/{len(records)} cases ok in "
+        f"{time.monotonic() - start:.0f} s; table {out / 'table.csv'}, report {out / 'sweep.md'}"
+    )
+    if failed:
+        print(f"failed: {', '.join(failed)}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

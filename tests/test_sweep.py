@@ -1,0 +1,134 @@
+"""``dem-twin sweep``: design studies as Ray tasks on a local Ray instance with 2 CPU workers,
+on the wet plate (fines fed onto a 35 deg plate; dry they roll off into the outlet, wet the
+bridges hold them)."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from dem_twin import Twin
+from dem_twin.sweep import SweepError, load_spec, main, sweep
+
+PLATE = Path(__file__).parent / "ros" / "wet_plate.yaml"
+DURATION = 0.8  # s: dry fines reach the outlet after about 0.5 s
+
+
+def write_spec(folder: Path, variants: dict, **keys) -> Path:
+    spec = {
+        "name": "plate",
+        "scene": str(PLATE),
+        "duration": DURATION,
+        "steady_after": 0.2,
+        "report_every": 0.2,
+        "device": "cpu",
+        "variants": variants,
+        **keys,
+    }
+    path = folder / "spec.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    return path
+
+
+def rows(table: Path) -> list[dict]:
+    with open(table, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_four_cases_on_two_workers(tmp_path):
+    """Moisture x feed rate: each case runs the scene with its values (its feeder inserts
+    its own mass flow; dry material leaves downhill, wet is held), the table holds every case,
+    and a case's scene.yaml rerun alone by ``dem-twin run`` gives the same figures."""
+    spec = load_spec(write_spec(tmp_path, {"moisture": [0.0, 5.0], "feed_rate": [2.0, 4.0]}))
+    assert [c.name for c in spec.cases] == [
+        "design-base_moisture-0_feed_rate-2",
+        "design-base_moisture-0_feed_rate-4",
+        "design-base_moisture-5_feed_rate-2",
+        "design-base_moisture-5_feed_rate-4",
+    ]
+    out = tmp_path / "out"
+    lines = []
+    records = sweep(spec, out, workers=2, log=lines.append)
+    assert [r["status"] for r in records] == ["ok"] * 4, [r.get("error") for r in records]
+    assert "on Ray: 2 CPUs, 0 GPUs" in lines and sum("/4]" in s for s in lines) == 4
+    by = {(r["labels"]["moisture"], r["labels"]["feed_rate"]): r for r in records}
+    for (moisture, rate), r in by.items():
+        twin = Twin(out / "cases" / r["case"] / "scene.yaml")
+        assert twin.scene.materials[0].moisture == moisture
+        # A feeder pays each event's mass in advance, one period at a time.
+        kg_s = rate / 3.6
+        event = twin.feeders[0].period * kg_s
+        assert kg_s * DURATION <= r["run"]["inserted_kg"] <= kg_s * DURATION + event + 0.01
+    for rate in (2.0, 4.0):
+        dry, wet = by[0.0, rate]["figures"], by[5.0, rate]["figures"]
+        assert (
+            dry["downhill_t_per_h"] > 0 and dry["downhill_t_per_h"] > 3 * wet["downhill_t_per_h"]
+        )
+    table = rows(out / "table.csv")
+    assert [t["case"] for t in table] == [r["case"] for r in records]
+    assert {"moisture", "feed_rate", "peak_cell_energy_J", "downhill_t_per_h"} <= set(table[0])
+    report = (out / "sweep.md").read_text()
+    assert "4/4 cases finished" in report and "(peak_cell_energy_J.png)" in report
+    assert (out / "peak_cell_energy_J.png").stat().st_size > 1000
+    case = out / "cases" / records[1]["case"]
+    assert (case / "recording.mcap").stat().st_size > 0
+    again = tmp_path / "again"
+    cli = [sys.executable, "-m", "dem_twin.cli", "run", str(case / "scene.yaml")]
+    cli += ["--duration", str(DURATION), "--report-every", "0.2", "--steady-after", "0.2"]
+    subprocess.run([*cli, "--out", str(again)], check=True, capture_output=True)
+    alone = json.loads((again / "summary.json").read_text())
+    assert alone["total_impact_energy_J"] == records[1]["figures"]["total_impact_energy_J"]
+    assert alone["outlet_t_per_h"]["downhill"] == records[1]["figures"]["downhill_t_per_h"]
+
+
+def test_a_failing_case_does_not_stop_the_others_and_a_rerun_resumes(tmp_path, capsys):
+    """Moisture 20 wt % exceeds the scene's liquid.max_moisture: that case fails with the
+    scene's error, the other finishes; a re-run skips the finished case and tries the failed
+    one again; a finished case whose record is removed runs again."""
+    path = write_spec(
+        tmp_path, {"moisture": [0.0, 20.0]}, duration=0.2, steady_after=0.1, report_every=0.1
+    )
+    out = tmp_path / "out"
+    assert main([str(path), "--out", str(out), "--workers", "2"]) == 1
+    printed = capsys.readouterr()
+    assert "1/2 cases ok" in printed.out and "design-base_moisture-20" in printed.err
+    table = {t["case"]: t for t in rows(out / "table.csv")}
+    assert table["design-base_moisture-0"]["status"] == "ok"
+    failed = table["design-base_moisture-20"]
+    assert failed["status"] == "failed" and "max_moisture" in failed["error"]
+    assert "Failed cases:" in (out / "sweep.md").read_text()
+    ok_record = out / "cases" / "design-base_moisture-0" / "case.json"
+    stamp = ok_record.stat().st_mtime_ns
+
+    assert main([str(path), "--out", str(out), "--workers", "2"]) == 1
+    printed = capsys.readouterr().out
+    assert "2 cases, 1 finished before" in printed and "[2/2] design-base_moisture-20" in printed
+    assert ok_record.stat().st_mtime_ns == stamp  # not run again
+
+    ok_record.unlink()
+    assert main([str(path), "--out", str(out), "--workers", "2"]) == 1
+    printed = capsys.readouterr().out
+    assert "2 cases, 0 finished before" in printed
+    assert json.loads(ok_record.read_text())["status"] == "ok"
+
+
+@pytest.mark.parametrize(
+    "keys, message",
+    [
+        ({"duration": -1.0}, "duration"),
+        ({"variants": {"speed": [1.0]}}, "variants"),
+        ({"variants": {"belt_speed": [1.0]}}, "no belt"),
+        ({"variants": {"design": {"x": "missing.yaml"}}}, "no scene file"),
+        ({"variants": {"moisture": [float("nan")]}}, "finite"),
+    ],
+)
+def test_bad_specs_are_clear_errors(tmp_path, keys, message):
+    path = write_spec(tmp_path, {"moisture": [0.0]})
+    spec = {**yaml.safe_load(path.read_text()), **keys}
+    path.write_text(yaml.safe_dump(spec))
+    with pytest.raises(SweepError, match=message):
+        load_spec(path)

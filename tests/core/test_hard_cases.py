@@ -268,31 +268,50 @@ def test_scene_far_from_the_origin_runs_as_at_the_origin(tmp_path):
     assert abs(db1 - db0) < 0.01
 
 
-def test_settled_heap_does_not_creep():
-    """A heap (600 spheres of 10 mm released as a column on a floor, constant-torque rolling
-    resistance) settled for 40,000 steps, then left for 1e5 more: its centre of mass moves
-    less than 0.1 % of a diameter and it stays at rest."""
+@pytest.mark.parametrize(
+    "rolling, bound",
+    [
+        # Elastic-plastic spring-dashpot: the spring holds a torque below M_max, so the heap
+        # is in static equilibrium and nothing moves beyond float32 rounding.
+        ("epsd", 1e-4),
+        # Constant torque acts only once a particle rolls (Ai et al. 2011): under a torque
+        # below M_max a particle turns one step, is stopped the next, and so on, so a heap's
+        # flanks creep at a rate proportional to dt. Bounded here; see RELIABILITY.md.
+        ("constant_torque", 5e-3),
+    ],
+)
+def test_settled_heap_does_not_creep(rolling, bound):
+    """A heap (600 spheres of 10 mm released as a column on a floor) settled for 60,000
+    steps (by 40,000 a last sphere may still be finding its place), then left for 1e5 more: it stays at rest, its centre of mass drops and its
+    footprint (rms distance from its axis) widens by less than ``bound`` of a diameter."""
     from dem_twin.bench import granular_solver
     from dem_twin.bench_liggghts import heap_particles
 
     pos, radius, floor = heap_particles(600)
-    solver = granular_solver(pos, radius, floor, DEVICE)
+    solver = granular_solver(pos, radius, floor, DEVICE, rolling=rolling)
 
     def state():
         p = solver.particle_arrays()
-        order = np.argsort(p["id"])
-        # Translational only: spin about a contact normal meets no resistance in this model
+        x = p["position"][np.argsort(p["id"])]
+        centre = x.mean(axis=0)
+        footprint = np.sqrt(np.mean(np.sum((x[:, :2] - centre[:2]) ** 2, axis=1)))
+        # Translational only: spin about a contact normal meets no resistance in these models
         # (nor in LIGGGHTS' rolling_friction cdt), so a particle may twist in place at rest.
-        return p["position"][order], 0.5 * np.sum(p["mass"] * np.sum(p["velocity"] ** 2, 1))
+        ke = 0.5 * np.sum(p["mass"] * np.sum(p["velocity"] ** 2, 1))
+        return x, centre, footprint, ke
 
-    solver.step(40_000)
-    x0, _ = state()
-    spread = np.ptp(x0[:, 0])
+    solver.step(60_000)
+    x0, centre0, footprint0, _ = state()
     solver.step(100_000)
-    x1, ke = state()
-    assert len(x1) == 600 and spread > 8 * 2 * radius.max()  # a heap, not a column
-    drift = np.linalg.norm(x1.mean(axis=0) - x0.mean(axis=0))
-    print(f"RELIABILITY heap: centre-of-mass drift {drift:.2e} m over 1e5 steps, KE {ke:.2e} J")
-    assert drift < 1e-3 * 2 * radius.max()
-    weight = np.sum(solver.particle_arrays()["mass"]) * 9.81 * 2 * radius.max()
+    x1, centre1, footprint1, ke = state()
+    diameter = 2 * radius.max()
+    assert len(x1) == 600 and np.ptp(x0[:, 0]) > 8 * diameter  # a heap, not a column
+    drift = np.linalg.norm(centre1 - centre0)
+    widening = footprint1 - footprint0
+    print(
+        f"RELIABILITY heap {rolling}: centre-of-mass drift {drift:.2e} m, footprint widened "
+        f"{widening:.2e} m over 1e5 steps, KE {ke:.2e} J"
+    )
+    assert drift < bound * diameter and abs(widening) < bound * diameter
+    weight = np.sum(solver.particle_arrays()["mass"]) * 9.81 * diameter
     assert ke < 1e-6 * weight  # at rest: far below lifting the heap by one diameter

@@ -128,19 +128,28 @@ def test_graph_batches_equal_plain_steps():
 def test_half_lists_equal_full_lists():
     """Each pair computed once and added to both particles (half lists, the CPU default)
     gives the run that gathering each pair from both sides (the CUDA default) gives, up to
-    float32 rounding of the sums' order: a dense bed in a mesh box, sorted at every rebuild."""
-    runs, contacts = [], []
-    for half in (True, False):
+    float32 rounding of the sums' order: a dense bed in a mesh box, sorted at every rebuild.
+    On CUDA half lists add with atomics in no fixed order, so two half-list runs differ too
+    (that rounding, grown by the bed's chaos): there the list kinds must agree within ten
+    times as closely as two half-list runs agree with each other."""
+
+    def run(half):
         solver = dense_bed(800, DEVICE, sort_interval=1, half_lists=half)
         solver.step(300)
         assert solver.half_lists == half and solver.rebuild_count > 2
         order = np.argsort(solver.ids.numpy())
-        runs.append([a[0].numpy()[order].astype(float) for a in (solver.x, solver.v, solver.w)])
-        contacts.append(solver.contact_counts()[order])
-    moved = runs[0][0] - dense_bed(800, DEVICE).x[0].numpy()
-    assert np.abs(moved).max() > 1e-4  # the bed settles by more than the tolerance below
-    np.testing.assert_allclose(runs[0][0], runs[1][0], rtol=0, atol=1e-6)  # [m]
-    np.testing.assert_allclose(runs[0][1], runs[1][1], rtol=0, atol=1e-3)  # [m/s]
-    spin = np.abs(runs[1][2]).max()  # rattlers spin fast and diverge most
-    np.testing.assert_allclose(runs[0][2], runs[1][2], rtol=0, atol=0.01 * spin)  # [rad/s]
-    assert np.abs(contacts[0] - contacts[1]).sum() <= 0.01 * contacts[1].sum()
+        state = [a[0].numpy()[order].astype(float) for a in (solver.x, solver.v, solver.w)]
+        return state, solver.contact_counts()[order]
+
+    (half, half_contacts), (full, full_contacts) = run(True), run(False)
+    floor = [0.0, 0.0, 0.0]
+    if DEVICE.startswith("cuda"):
+        again, _ = run(True)
+        floor = [np.abs(a - b).max() for a, b in zip(half, again, strict=True)]
+    moved = half[0] - dense_bed(800, DEVICE).x[0].numpy()
+    spin = np.abs(full[2]).max()  # rattlers spin fast and diverge most
+    atol = [1e-6, 1e-3, 0.01 * spin]  # [m], [m/s], [rad/s]
+    assert np.abs(moved).max() > 10 * max(atol[0], 10 * floor[0])  # the bed settles far more
+    for a, b, tol, noise in zip(half, full, atol, floor, strict=True):
+        np.testing.assert_allclose(a, b, rtol=0, atol=max(tol, 10 * noise))
+    assert np.abs(half_contacts - full_contacts).sum() <= 0.01 * full_contacts.sum()

@@ -282,8 +282,9 @@ def test_scene_far_from_the_origin_runs_as_at_the_origin(tmp_path):
 )
 def test_settled_heap_does_not_creep(rolling, bound):
     """A heap (600 spheres of 10 mm released as a column on a floor) settled for 60,000
-    steps (by 40,000 a last sphere may still be finding its place), then left for 1e5 more: it stays at rest, its centre of mass drops and its
-    footprint (rms distance from its axis) widens by less than ``bound`` of a diameter."""
+    steps (by 40,000 a last sphere may still be finding its place), then left for 1e5 more:
+    it stays at rest, its centre of mass drops and its footprint (rms distance from its
+    axis) widens by less than ``bound`` of a diameter."""
     from dem_twin.bench import granular_solver
     from dem_twin.bench_liggghts import heap_particles
 

@@ -24,7 +24,8 @@ A spec names a base scene, the variants and the simulated duration::
 Each case writes ``cases/<case>/``: ``scene.yaml`` (the scene it ran, self-contained: rerun
 it with ``dem-twin run``), the run's files (``dem-twin run --out``: grids, wear, flows, maps,
 summary.json), ``recording.mcap`` and ``case.json`` (its labels, figures and status), last, so
-that a case with a ``case.json`` whose status is ``ok`` is finished and a re-run skips it. A
+that a case with a ``case.json`` whose status is ``ok`` is finished and a re-run skips it
+(unless the spec now gives it another scene or duration: the record holds a fingerprint). A
 case that fails (bad input, a crash) is reported with its error and the others go on; a
 re-run tries it again. The sweep then writes ``table.csv`` (one row per case: peak and total
 impact energy, wear hot spot, sound levels, mass flow, wall time) and ``sweep.md`` with
@@ -37,6 +38,7 @@ the same paths (a shared file system) and write to the output folder.
 
 import argparse
 import copy
+import hashlib
 import itertools
 import json
 import math
@@ -63,6 +65,7 @@ class Case:
     name: str
     labels: dict  # axis -> label (named axes) or value (numeric axes)
     scene: dict  # the scene to run, self-contained (absolute mesh paths)
+    key: str = ""  # fingerprint of what the case runs: scene and run settings
 
 
 @dataclass
@@ -158,7 +161,7 @@ def load_spec(path) -> Spec:
                 _apply(scene, axis, value, data, source)
         name = "_".join(f"{axis}-{_label(labels[axis])}" for axis in axes)
         cases.append(Case(name.replace("/", "-"), labels, scene))
-    return Spec(
+    spec = Spec(
         name=str(data.get("name", source.stem)),
         duration=duration,
         steady_after=steady_after,
@@ -167,6 +170,11 @@ def load_spec(path) -> Spec:
         record=bool(data.get("record", True)),
         cases=cases,
     )
+    for case in cases:
+        settings = [case.scene, duration, steady_after, report_every, spec.record]
+        text = json.dumps(settings, sort_keys=True, default=str)
+        case.key = hashlib.sha256(text.encode()).hexdigest()[:16]
+    return spec
 
 
 def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
@@ -205,7 +213,8 @@ def run_case(case: Case, folder: str, spec: Spec, device: str) -> dict:
 
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    record = {"case": case.name, "labels": case.labels, "device": device, "status": "failed"}
+    record = {"case": case.name, "labels": case.labels, "key": case.key, "device": device}
+    record["status"] = "failed"
     start = time.perf_counter()
     try:
         scene_path = out / "scene.yaml"
@@ -249,13 +258,14 @@ def figures(run: dict) -> dict:
 
 
 # --------------------------------------------------------------------------------- the sweep
-def finished(folder: Path) -> dict | None:
-    """A finished case's record (its case.json with status ok), else None."""
+def finished(case: Case, folder: Path) -> dict | None:
+    """A finished case's record (its case.json with status ok, run with the scene and
+    settings the spec gives it now), else None."""
     try:
         record = json.loads((folder / "case.json").read_text())
     except (OSError, ValueError):
         return None
-    return record if record.get("status") == "ok" else None
+    return record if record.get("status") == "ok" and record.get("key") == case.key else None
 
 
 def sweep(
@@ -267,7 +277,7 @@ def sweep(
     out = Path(out).resolve()
     records, todo = {}, []
     for case in spec.cases:
-        done = finished(out / "cases" / case.name)
+        done = finished(case, out / "cases" / case.name)
         if done is not None:
             records[case.name] = done
         else:

@@ -88,7 +88,8 @@ def test_four_cases_on_two_workers(tmp_path):
 def test_a_failing_case_does_not_stop_the_others_and_a_rerun_resumes(tmp_path, capsys):
     """Moisture 20 wt % exceeds the scene's liquid.max_moisture: that case fails with the
     scene's error, the other finishes; a re-run skips the finished case and tries the failed
-    one again; a finished case whose record is removed runs again."""
+    one again; a finished case runs again when its record is removed or the spec changes
+    what it runs."""
     path = write_spec(
         tmp_path, {"moisture": [0.0, 20.0]}, duration=0.2, steady_after=0.1, report_every=0.1
     )
@@ -111,9 +112,13 @@ def test_a_failing_case_does_not_stop_the_others_and_a_rerun_resumes(tmp_path, c
 
     ok_record.unlink()
     assert main([str(path), "--out", str(out), "--workers", "2"]) == 1
-    printed = capsys.readouterr().out
-    assert "2 cases, 0 finished before" in printed
+    assert "2 cases, 0 finished before" in capsys.readouterr().out
     assert json.loads(ok_record.read_text())["status"] == "ok"
+
+    path.write_text(path.read_text().replace("duration: 0.2", "duration: 0.3"))
+    assert main([str(path), "--out", str(out), "--workers", "2"]) == 1
+    assert "2 cases, 0 finished before" in capsys.readouterr().out
+    assert json.loads(ok_record.read_text())["run"]["simulated_s"] == pytest.approx(0.3, abs=1e-3)
 
 
 @pytest.mark.parametrize(
@@ -132,3 +137,30 @@ def test_bad_specs_are_clear_errors(tmp_path, keys, message):
     path.write_text(yaml.safe_dump(spec))
     with pytest.raises(SweepError, match=message):
         load_spec(path)
+
+
+def test_joins_an_existing_cluster(tmp_path):
+    """``--address`` runs the cases on a Ray cluster started elsewhere (here a process that
+    holds a 2-CPU cluster open) instead of starting a local instance."""
+    head = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, ray; ctx = ray.init(num_cpus=2, include_dashboard=False); "
+            "print(ctx.address_info['gcs_address'], flush=True); sys.stdin.read()",
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        address = head.stdout.readline().strip()
+        assert address, "the cluster did not start"
+        spec = load_spec(write_spec(tmp_path, {"moisture": [0.0]}, duration=0.2, steady_after=0.1))
+        lines = []
+        records = sweep(spec, tmp_path / "out", address=address, log=lines.append)
+        assert records[0]["status"] == "ok", records[0].get("error")
+        assert "on Ray: 2 CPUs, 0 GPUs" in lines
+    finally:
+        head.communicate("", timeout=60)  # end of stdin: the holder exits, the cluster stops

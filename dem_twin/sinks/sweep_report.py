@@ -9,6 +9,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+UNITS = {"moisture": "wt %", "belt_speed": "m/s", "feed_rate": "t/h"}
+STYLES = ("-", "--", ":", "-.")
+
 FIGURES = (
     ("peak_cell_energy_J", "peak cell impact energy [J]"),
     ("total_impact_energy_J", "total impact energy [J]"),
@@ -32,6 +35,11 @@ def plotted_figures(records: list[dict]) -> list[tuple[str, str]]:
     return [*FIGURES, *extra]
 
 
+def _value(axis: str, value) -> str:
+    unit = UNITS.get(axis)
+    return f"{axis.replace('_', ' ')} {value}" + (f" {unit}" if unit else "")
+
+
 def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
     """``key`` of the finished cases against the last numeric axis; False if nothing to plot."""
     ok = [r for r in records if r["status"] == "ok" and r["figures"].get(key) is not None]
@@ -39,30 +47,36 @@ def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
         return False
     axes = list(ok[0]["labels"])
     numeric = [a for a in axes if isinstance(ok[0]["labels"][a], int | float)]
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    fig, ax = plt.subplots(figsize=(8.0, 4.0))
     if numeric:
         x_axis = numeric[-1]
         others = [a for a in axes if a != x_axis]
         groups: dict[tuple, list] = {}
         for r in ok:
             groups.setdefault(tuple(r["labels"][a] for a in others), []).append(r)
+        # Colour by the first other axis (the design), line style by the rest.
+        firsts = list(dict.fromkeys(g[0] for g in groups)) if others else []
+        rests = list(dict.fromkeys(g[1:] for g in groups))
         for group, rows in groups.items():
             rows.sort(key=lambda r: r["labels"][x_axis])
-            name = ", ".join(f"{a} {v}" for a, v in zip(others, group, strict=True))
+            name = ", ".join(_value(a, v) for a, v in zip(others, group, strict=True))
             ax.plot(
                 [r["labels"][x_axis] for r in rows],
                 [r["figures"][key] for r in rows],
-                "o-",
+                marker="o",
+                color=f"C{firsts.index(group[0]) % 10}" if others else "C0",
+                linestyle=STYLES[rests.index(group[1:]) % len(STYLES)],
                 label=name or key,
             )
-        ax.set_xlabel(x_axis.replace("_", " "))
+        unit = UNITS.get(x_axis)
+        ax.set_xlabel(x_axis.replace("_", " ") + (f" [{unit}]" if unit else ""))
     else:  # named axes only: one bar per case
         ax.bar(range(len(ok)), [r["figures"][key] for r in ok])
         ax.set_xticks(range(len(ok)), [r["case"] for r in ok], rotation=30, ha="right")
     ax.set_ylabel(label)
     ax.grid(alpha=0.3)
     if numeric and len(ax.get_lines()) > 1:
-        ax.legend(fontsize=7, ncol=2)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -269,9 +269,17 @@ def finished(case: Case, folder: Path) -> dict | None:
 
 
 def sweep(
-    spec: Spec, out: Path, address: str | None = None, workers: int | None = None, log=print
+    spec: Spec,
+    out: Path,
+    address: str | None = None,
+    workers: int | None = None,
+    log=print,
+    gpus: int | None = None,
 ) -> list[dict]:
-    """Run every unfinished case of ``spec`` on Ray; returns every case's record."""
+    """Run every unfinished case of ``spec`` on Ray; returns every case's record.
+
+    ``address``: join that cluster; else a local instance with ``workers`` CPUs and ``gpus``
+    GPUs (default: all this machine has)."""
     import ray
 
     out = Path(out).resolve()
@@ -287,7 +295,7 @@ def sweep(
         if address:
             ray.init(address=address, log_to_driver=False)
         else:
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+            ray.init(num_cpus=workers, num_gpus=gpus, include_dashboard=False, log_to_driver=False)
         try:
             gpus = ray.cluster_resources().get("GPU", 0) if spec.device != "cpu" else 0
             if spec.device == "cuda" and not gpus:
@@ -363,12 +371,15 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default=None, help="output folder (default sweeps/<name>)")
     parser.add_argument("--address", default=None, help="join this Ray cluster (ray://...)")
     parser.add_argument("--workers", type=int, default=None, help="local Ray CPUs")
+    parser.add_argument("--gpus", type=int, default=None, help="local Ray GPUs (default: all)")
     args = parser.parse_args(argv)
     try:
         spec = load_spec(args.spec)
         out = Path(args.out) if args.out else Path("sweeps") / spec.name
         start = time.monotonic()
-        records = sweep(spec, out, args.address, args.workers, log=lambda s: print(s, flush=True))
+        records = sweep(
+            spec, out, args.address, args.workers, lambda s: print(s, flush=True), args.gpus
+        )
     except SweepError as exc:
         print(f"dem-twin sweep: {exc}", file=sys.stderr)
         return 2

@@ -164,3 +164,20 @@ def test_joins_an_existing_cluster(tmp_path):
         assert "on Ray: 2 CPUs, 0 GPUs" in lines
     finally:
         head.communicate("", timeout=60)  # end of stdin: the holder exits, the cluster stops
+
+
+def test_each_case_gets_a_gpu_where_the_cluster_has_them(tmp_path):
+    """With GPUs in the cluster (here one the local instance is told it has) a case asks for
+    one and runs on CUDA: on this machine, without CUDA, that fails with Warp's error, and the
+    sweep reports it instead of stopping."""
+    import warp as wp
+
+    spec = load_spec(write_spec(tmp_path, {"moisture": [0.0, 5.0]}, device="auto"))
+    lines = []
+    records = sweep(spec, tmp_path / "out", workers=2, gpus=1, log=lines.append)
+    assert "on Ray: 2 CPUs, 1 GPUs" in lines
+    assert [r["device"] for r in records] == ["cuda", "cuda"]
+    if wp.get_cuda_device_count() == 0:
+        assert all(r["status"] == "failed" and "CUDA" in r["error"] for r in records)
+    else:
+        assert all(r["status"] == "ok" for r in records)

@@ -250,6 +250,8 @@ def figures(run: dict) -> dict:
         "peak_cell_energy_J": run.get("peak_cell_energy_J"),
         "wear_hot_spot_mm_per_year": run.get("wear_hot_spot_mm_per_year"),
     }
+    for name, wall in (run.get("walls") or {}).items():
+        out[f"{name}_impact_energy_J"] = wall.get("impact_energy_J")
     for name, level in (run.get("sound_levels_dB") or {}).items():
         out[f"{name}_dB"] = level
     for name, flow in (run.get("outlet_t_per_h") or {}).items():
@@ -260,12 +262,16 @@ def figures(run: dict) -> dict:
 # --------------------------------------------------------------------------------- the sweep
 def finished(case: Case, folder: Path) -> dict | None:
     """A finished case's record (its case.json with status ok, run with the scene and
-    settings the spec gives it now), else None."""
+    settings the spec gives it now), else None. Its figures are read again from the run's
+    summary.json, so a table gains the columns a newer dem_twin reports without a re-run."""
     try:
         record = json.loads((folder / "case.json").read_text())
+        if record.get("status") != "ok" or record.get("key") != case.key:
+            return None
+        record["figures"] = figures(json.loads((folder / "summary.json").read_text()))
     except (OSError, ValueError):
         return None
-    return record if record.get("status") == "ok" and record.get("key") == case.key else None
+    return record
 
 
 def sweep(

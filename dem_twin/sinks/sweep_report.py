@@ -28,9 +28,16 @@ def _cell(value) -> str:
 
 
 def plotted_figures(records: list[dict]) -> list[tuple[str, str]]:
-    """The figures to plot: the fixed ones, then each microphone's level and outlet's flow."""
+    """The figures to plot: the fixed ones, then each wall's impact energy, microphone's level
+    and outlet's flow."""
     keys = list(dict.fromkeys(k for r in records for k in r.get("figures", {})))
-    extra = [(k, k.replace("_dB", " [dB]")) for k in keys if k.endswith("_dB")]
+    fixed = {k for k, _ in FIGURES}
+    extra = [
+        (k, f"impact energy on {k.removesuffix('_impact_energy_J')} [J]")
+        for k in keys
+        if k.endswith("_impact_energy_J") and k not in fixed
+    ]
+    extra += [(k, k.replace("_dB", " [dB]")) for k in keys if k.endswith("_dB")]
     extra += [(k, k.replace("_t_per_h", " [t/h]")) for k in keys if k.endswith("_t_per_h")]
     return [*FIGURES, *extra]
 

@@ -2,7 +2,8 @@
 # On a CUDA machine, from the repository root: the core tests on the GPU; the dense-bed
 # benchmark at 100k and 1M particles, and at 1M with the other contact layout and list kind
 # (the ratios are their gains, measured in one call on one card); the live loop's real-time
-# factor on the 633 chute at the scene's fidelity and at a coarser time step.
+# factor on the 633 chute at the scene's fidelity and at a coarser time step, with each
+# kernel's device time per step.
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the layout run and the coarser
 # live run.
 set -x
@@ -21,20 +22,22 @@ bench -n 1000000 --lists half
 for factor in 0.05 ${QUICK:-0.15}; do
     [ "$factor" = 1 ] && continue
     timeout 45 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
-        --fill 2 --wall 8 --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
+        --fill 2 --wall 8 --profile --set solver.time_step_factor=$factor >> "$OUT/live.jsonl" \
         2>> "$OUT/live.err"
 done
 python3 - "$OUT" <<'PY'
 import json, pathlib, sys
 out = pathlib.Path(sys.argv[1])
-for line in (out / "bench.jsonl").read_text().splitlines():
-    d = json.loads(line)
+def results(name):  # the JSON lines (Warp's start-up banner goes to stdout too)
+    path = out / name
+    lines = path.read_text().splitlines() if path.exists() else []
+    return [json.loads(line) for line in lines if line.startswith("{")]
+for d in results("bench.jsonl"):
     print(d["device"], d["particles"], "entry-major" if d["entry_major"] else "particle-major",
           "half lists" if d["half_lists"] else "full lists",
           f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
           f"step kernel {d['step_kernel_GB_per_s']:.0f} GB/s (compulsory traffic)")
-for line in (out / "live.jsonl").read_text().splitlines():
-    d = json.loads(line)
+for d in results("live.jsonl"):
     print(d["scene"], d["overrides"], f"dt {d['dt_s']:.3g}", d["particles_active"], "particles",
           f"fast RTF {d['fast_real_time_factor']:.2f}", f"live RTF {d['live_real_time_factor']:.2f}")
 PY

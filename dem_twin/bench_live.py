@@ -108,7 +108,7 @@ def main(argv=None) -> None:
         help="override a scene key (YAML value), e.g. solver.time_step_factor=0.2",
     )
     parser.add_argument(
-        "--profile", action="store_true", help="add each kernel's device time per step"
+        "--profile", action="store_true", help="add each kernel's device time per step (CUDA only)"
     )
     args = parser.parse_args(argv)
     scene = Path(args.scene) if Path(args.scene).is_file() else shipped_scene(args.scene)

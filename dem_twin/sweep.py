@@ -28,12 +28,12 @@ that a case with a ``case.json`` whose status is ``ok`` is finished and a re-run
 (unless the spec now gives it another scene or duration: the record holds a fingerprint). A
 case that fails (bad input, a crash) is reported with its error and the others go on; a
 re-run tries it again. The sweep then writes ``table.csv`` (one row per case: peak and total
-impact energy, wear hot spot, sound levels, mass flow, wall time) and ``sweep.md`` with
-comparison plots.
+impact energy, each wall's impact energy, wear hot spot, sound levels, mass flow, wall time)
+and ``sweep.md`` with comparison plots.
 
-It runs on a local Ray instance (``--workers`` CPUs, default all) unless ``--address`` joins
-an existing cluster, whose nodes must have dem_twin installed and see the spec's files at
-the same paths (a shared file system) and write to the output folder.
+It runs on a local Ray instance (``--workers`` CPUs and ``--gpus`` GPUs, default all) unless
+``--address`` joins an existing cluster, whose nodes must have dem_twin installed and see the
+spec's files at the same paths (a shared file system) and write to the output folder.
 """
 
 import argparse

@@ -43,7 +43,10 @@ def test_demo_runs_the_node_from_the_bag(tmp_path):
     for name in ("summary.json", "grids.npz", "energy_map.png", "node.log", "demo_summary.json"):
         assert (tmp_path / name).is_file(), name
     record = json.loads((tmp_path / "summary.json").read_text())
-    assert record["scene"] == "demo_transfer" and record["frames"] == 2
+    # The node runs on (as fast as it can) until the demo has every input of the span and
+    # stops it: its record holds the demo's two windows, and any it finished meanwhile.
+    assert record["scene"] == "demo_transfer" and record["frames"] >= 2
+    assert record["simulated_s"] >= summary["simulated_s"] - 1e-3
 
 
 def test_bad_scene_is_a_clear_error(tmp_path, capsys):

@@ -179,8 +179,14 @@ def load_spec(path) -> Spec:
 
 def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
     """Set one variant's value in a scene dict (its ``extends`` chain already merged)."""
-    feeders = scene.get("feeders") or []
-    bulk = {f.get("material") for f in feeders if isinstance(f, dict)}
+    feeders = [f for f in scene.get("feeders") or [] if isinstance(f, dict)]
+    bulk = {f.get("material") for f in feeders}
+    if axis in ("material", "moisture") and not bulk:
+        raise SweepError(f"{source}: {axis}: the scene has no feeder, so no bulk material")
+    if axis == "feed_rate":
+        wanted = spec.get("feeder")
+        if not any(wanted in (None, f.get("name")) for f in feeders):
+            raise SweepError(f"{source}: feed_rate: the scene has no feeder {wanted!r}")
     if axis == "material":
         materials = scene.setdefault("materials", {})
         for name in bulk:

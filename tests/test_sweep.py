@@ -129,6 +129,7 @@ def test_a_failing_case_does_not_stop_the_others_and_a_rerun_resumes(tmp_path, c
         ({"variants": {"belt_speed": [1.0]}}, "no belt"),
         ({"variants": {"design": {"x": "missing.yaml"}}}, "no scene file"),
         ({"variants": {"moisture": [float("nan")]}}, "finite"),
+        ({"variants": {"feed_rate": [1.0]}, "feeder": "other"}, "no feeder 'other'"),
     ],
 )
 def test_bad_specs_are_clear_errors(tmp_path, keys, message):

@@ -68,9 +68,18 @@ class Monitor(Node):
         )
 
 
-def summarise(monitor: Monitor, wall: float) -> dict:
-    """Where the impact energy went (the hottest cells), levels and speed, from the messages."""
-    grids = monitor.grids
+def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict:
+    """Where the impact energy went (the hottest cells), levels and speed, from the messages
+    of the windows that end within ``duration`` simulated seconds (the node runs on, as fast
+    as it can, while the demo waits for the bag's last inputs to be played)."""
+
+    def within(messages):  # a window ends at a whole step, within half a window of its mark
+        kept = [
+            m for m in messages if seconds_of(m.header.stamp) < duration + 0.5 * m.window_duration
+        ]
+        return kept or messages[:1]
+
+    grids = within(monitor.grids)
     if not grids:
         return {"error": "no impact-energy grid received"}
     energy = np.sum([np.frombuffer(g.energy, np.float32) for g in grids], axis=0)
@@ -91,7 +100,7 @@ def summarise(monitor: Monitor, wall: float) -> dict:
             }
         )
     levels = {}
-    for msg in monitor.sounds:
+    for msg in within(monitor.sounds):
         for level in msg.levels:
             levels.setdefault(level.name, []).append(level.sound_pressure_level)
     leq = {
@@ -219,7 +228,7 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
             if n is not None:
                 n.destroy_node()
         rclpy.try_shutdown()
-    summary = summarise(monitor, wall)
+    summary = summarise(monitor, wall, duration)
     summary["device"] = device
     summary["inputs_played"] = player.published
     summary["node_exit_code"] = node_process.returncode

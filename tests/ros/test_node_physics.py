@@ -113,7 +113,13 @@ def test_wet_fines_hold_up_on_a_plate_that_dry_fines_leave(tmp_path):
     scene = HERE / "wet_plate.yaml"
     process, probe = _run(tmp_path, f"scene:={scene}", "window:=0.1")
     try:
-        probe.spin_until(lambda: probe.got["status"] and probe.got["status"][-1].sim_time >= 0.9)
+        probe.spin_until(
+            lambda: (
+                probe.got["status"]
+                and probe.got["status"][-1].sim_time >= 0.9
+                and probe.got["diagnostics"]
+            )  # published on its own timer: may come later
+        )
         dry = probe.got["diagnostics"][-1]
         probe.send_until(
             "moisture", 10.0, lambda: probe.got["status"][-1].moisture == pytest.approx(10.0)

@@ -330,9 +330,9 @@ def sweep(
         finally:
             ray.shutdown()
     ordered = [records[c.name] for c in spec.cases]
-    write_table(ordered, out / "table.csv")
-    from .sinks.sweep_report import write_report
+    from .sinks.sweep_report import write_report, write_table
 
+    write_table(ordered, out / "table.csv")
     write_report(spec, ordered, out)
     return ordered
 
@@ -355,26 +355,6 @@ def _progress(record: dict, done: int, total: int) -> str:
         f"{head}: {record['wall_s']:.0f} s on {record['device']}, impact energy "
         f"{f['total_impact_energy_J']:.3g} J, peak cell {f['peak_cell_energy_J']:.3g} J"
     )
-
-
-def columns(records: list[dict]) -> list[str]:
-    axes = list(dict.fromkeys(a for r in records for a in r["labels"]))
-    keys = list(dict.fromkeys(k for r in records for k in r.get("figures", {})))
-    return ["case", *axes, "status", *keys, "wall_s", "device", "error"]
-
-
-def write_table(records: list[dict], path: Path) -> None:
-    import csv
-
-    header = columns(records)
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, header)
-        writer.writeheader()
-        for r in records:
-            row = {"case": r["case"], **r["labels"], **r.get("figures", {})}
-            row.update(status=r["status"], wall_s=r.get("wall_s"), device=r.get("device"))
-            row["error"] = r.get("error", "")
-            writer.writerow(row)
 
 
 def main(argv=None) -> int:

@@ -1,13 +1,11 @@
-"""The report of a sweep (``dem-twin sweep``): ``sweep.md`` with its table and one plot per
-key figure, each figure against the last numeric variant axis, one line per combination of
-the other axes."""
+"""The outputs of a sweep (``dem-twin sweep``): ``table.csv``, one row per case, and
+``sweep.md`` with that table and one plot per key figure, each figure against the last
+numeric variant axis, one line per combination of the other axes."""
 
+import csv
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from .plots import plt  # off-screen backend
 
 UNITS = {"moisture": "wt %", "belt_speed": "m/s", "feed_rate": "t/h"}
 STYLES = ("-", "--", ":", "-.")
@@ -17,6 +15,24 @@ FIGURES = (
     ("total_impact_energy_J", "total impact energy [J]"),
     ("wear_hot_spot_mm_per_year", "wear hot spot [mm/year]"),
 )
+
+
+def columns(records: list[dict]) -> list[str]:
+    axes = list(dict.fromkeys(a for r in records for a in r["labels"]))
+    keys = list(dict.fromkeys(k for r in records for k in r.get("figures", {})))
+    return ["case", *axes, "status", *keys, "wall_s", "device", "error"]
+
+
+def write_table(records: list[dict], path: Path) -> None:
+    header = columns(records)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, header)
+        writer.writeheader()
+        for r in records:
+            row = {"case": r["case"], **r["labels"], **r.get("figures", {})}
+            row.update(status=r["status"], wall_s=r.get("wall_s"), device=r.get("device"))
+            row["error"] = r.get("error", "")
+            writer.writerow(row)
 
 
 def _cell(value) -> str:
@@ -92,8 +108,6 @@ def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
 
 def write_report(spec, records: list[dict], out: Path) -> Path:
     """``sweep.md`` (table, plots, failures) and the plots' PNGs in ``out``."""
-    from ..sweep import columns
-
     header = [c for c in columns(records) if c not in ("error",)]
     ok = sum(r["status"] == "ok" for r in records)
     wall = sum(r.get("wall_s") or 0.0 for r in records)

@@ -220,12 +220,19 @@ def run(
     skin: float = 0.4,
     layout: str = "particle",
     lists: str = "auto",
+    split: str = "auto",
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
     half = {"auto": None, "half": True, "full": False}[lists]
     solver = dense_bed(
-        count, device, rolling, skin=skin, entry_major=layout == "entry", half_lists=half
+        count,
+        device,
+        rolling,
+        skin=skin,
+        entry_major=layout == "entry",
+        half_lists=half,
+        split_step={"auto": None, "on": True, "off": False}[split],
     )
     dev = solver.device
     batch = GRAPH_STEPS  # one CUDA graph per batch
@@ -238,7 +245,7 @@ def run(
         solver.step(batch, use_graph=graph)
     t1 = _synced(dev)
     timed = max(steps // batch, 1) * batch
-    # Phases, timed alone: the fused step kernel, and one neighbour rebuild.
+    # Phases, timed alone: the step's kernels, and one neighbour rebuild.
     t2 = _synced(dev)
     for _ in range(timed):
         solver._launch_step()
@@ -271,6 +278,7 @@ def run(
         "step_kernel_GB_per_s": traffic / ((t3 - t2) / timed) / 1e9,
         "contacts_per_particle": float(contacts) / count,
         "half_lists": solver.half_lists,
+        "split_step": solver.split_step,
         "device_array_bytes": _array_bytes(solver),
         "bytes_per_particle": _array_bytes(solver) / count,
         **extra,
@@ -302,6 +310,13 @@ def main(argv=None) -> None:
         "solver's default for the device (half on the CPU, full on CUDA)",
     )
     parser.add_argument(
+        "--split",
+        default="auto",
+        choices=["auto", "on", "off"],
+        help="a thread per list entry and wall candidate before the per-particle step (full "
+        "lists only); auto: the solver's default (on CUDA up to SPLIT_STEP_CAPACITY slots)",
+    )
+    parser.add_argument(
         "--profile",
         action="store_true",
         help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
@@ -319,6 +334,7 @@ def main(argv=None) -> None:
             args.skin,
             args.layout,
             args.lists,
+            args.split,
         )
         print(json.dumps(result), flush=True)
 

@@ -87,6 +87,7 @@ def run(
         "window_s": window,
         "tick_s": TICK_PERIOD,
         "cuda_graph": bool(dev.is_cuda and twin.graph_steps),
+        "split_step": twin.solver.split_step,
         **extra,
     }
 

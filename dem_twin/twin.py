@@ -131,6 +131,7 @@ class Twin:
             domain_upper=self._local(self.scene.domain[1]),
             outlets=tuple((self._local(lo), self._local(hi)) for _, lo, hi in self.scene.outlets),
             grid=self._local_grid(self.scene.grid),
+            split_step=cfg.split_step,
         )
         self.solver = Solver(self.model, capacity, options)
         self.insertion_shortfall = 0

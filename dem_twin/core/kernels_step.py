@@ -22,6 +22,7 @@ that a bridge formed at contact can stretch; a bridge persists in its history sl
 """
 
 from functools import cache
+from typing import NamedTuple
 
 import warp as wp
 
@@ -39,6 +40,7 @@ from .types import (
     TOUCH_BRIDGE,
     TOUCH_CONTACT,
     Contacts,
+    EntryScratch,
     PairParams,
     Particles,
     StepParams,
@@ -87,6 +89,20 @@ def wall_element(walls: Walls, code: int, x: wp.vec3):
 
 
 @wp.func
+def candidate_element(walls: Walls, code: int, x: wp.vec3):
+    """``wall_element`` as a contact sees it: closest point, normal, distance, wall body and
+    oriented flag, with a face of an open shell taking its own normal (towards x; which side
+    the particle is on is decided from history)."""
+    p, n, d, feature, wb, ori = wall_element(walls, code, x)
+    if feature == FEATURE_FACE and ori == 0:
+        fn = walls.tri_normal[code]
+        if wp.dot(fn, n) < 0.0:
+            fn = -fn
+        n = fn
+    return p, n, d, wb, ori
+
+
+@wp.func
 def all_finite(a: wp.vec3, b: wp.vec3, c: wp.vec3):
     """Whether every component of a, b and c is finite: their sum is NaN or infinite
     otherwise, and ``s - s`` is then not zero. (Warp's ``isfinite`` is an out-of-line call on
@@ -119,6 +135,20 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
 
 
 @cache
+class StepKernels(NamedTuple):
+    """The kernels of one step, in launch order (None where a scene's step has no such
+    kernel)."""
+
+    pairs_once: object
+    """Half lists: each pair once, one thread per particle (dim: capacity)."""
+    pair_entries: object
+    """Split step: one thread per pair entry (dim: entries per particle, capacity)."""
+    wall_entries: object
+    """Split step with walls: one thread per wall candidate (dim: candidates, capacity)."""
+    step: object
+    """Walls, sums and integration, one thread per particle (dim: capacity)."""
+
+
 def make_step_kernel(
     normal_model: int,
     rolling_model: int,
@@ -126,20 +156,44 @@ def make_step_kernel(
     capillary_model: int,
     sensing: bool = False,
     half: bool = False,
-):
+    split: bool = False,
+) -> StepKernels:
     """The step kernels specialised to a scene's contact, rolling and capillary models, to
     whether it has walls and to whether it records impacts (no bridge, wall or sensor work
-    where a scene has none), and to the list kind: (pair kernel, step kernel).
+    where a scene has none), and to the list kind and the split.
 
     Full lists (``half`` False) hold each pair in both particles' lists: the step kernel
-    gathers every pair from each side, no atomics, and the pair kernel is None. Half lists
-    hold each pair once: the pair kernel computes it once and adds its force and torque to
-    both particles atomically (on the CPU threads run in order, so sums are still
-    deterministic), and the step kernel adds walls and integrates."""
+    gathers every pair from each side, no atomics. Half lists hold each pair once: the pair
+    kernel computes it once and adds its force and torque to both particles atomically (on
+    the CPU threads run in order, so sums are still deterministic), and the step kernel adds
+    walls and integrates.
+
+    ``split`` (full lists only) moves each pair entry and each wall candidate's closest point
+    to a thread of its own (``pair_entries``, ``wall_entries``); the step kernel then sums
+    the entries in list order, so results are the same bit for bit as the fused step. At a
+    few thousand particles a fused thread walks dozens of entries one after another while
+    the GPU idles; split, the longest thread does one entry."""
+    if split and half:
+        raise ValueError("the split step needs full lists")
     contact = make_contact(normal_model, rolling_model)
     capillary = make_capillary(capillary_model)
     wet = capillary_model != CAPILLARY_NONE
     rolling_c = rolling_model == 2
+
+    @wp.func
+    def candidate(
+        walls: Walls, contacts: Contacts, scratch: EntryScratch, q: int, i: int, x: wp.vec3
+    ):
+        """Wall candidate q of particle i: as ``candidate_element`` (computed by the
+        ``wall_entries`` kernel when the step is split) and its element code."""
+        code = contacts.wall_candidate[q, i]
+        if wp.static(split):
+            b = scratch.body[q, i]
+            p = scratch.point[q, i]
+            n = scratch.normal[q, i]
+            return p, n, scratch.distance[q, i], b >> 1, b & 1, code
+        p, n, d, wb, ori = candidate_element(walls, code, x)
+        return p, n, d, wb, ori, code
 
     @wp.func
     def wall_contacts(
@@ -157,6 +211,7 @@ def make_step_kernel(
         mat: int,
         liquid_share: float,
         sensors: Sensors,
+        scratch: EntryScratch,
     ):
         n_slots = contacts.wall_slot_wall.shape[0]
         n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
@@ -186,7 +241,7 @@ def make_step_kernel(
         if wp.static(wet):
             reach = r + params.bridge_reach
         for q in range(n_cand):
-            p, n, d, feature, wb, ori = wall_element(walls, contacts.wall_candidate[q, i], x)
+            p, n, d, wb, ori, code = candidate(walls, contacts, scratch, q, i, x)
             if d < reach:
                 if nc < MAX_WALL_CONTACTS:
                     dist[nc] = d
@@ -198,15 +253,7 @@ def make_step_kernel(
                     nz[nc] = n[2]
                     body[nc] = wb
                     oriented[nc] = ori
-                    element[nc] = contacts.wall_candidate[q, i]
-                    if feature == FEATURE_FACE and ori == 0:
-                        # Face of an open shell: use its normal, side decided in pass 2.
-                        fn = walls.tri_normal[contacts.wall_candidate[q, i]]
-                        if wp.dot(fn, n) < 0.0:
-                            fn = -fn
-                        nx[nc] = fn[0]
-                        ny[nc] = fn[1]
-                        nz[nc] = fn[2]
+                    element[nc] = code
                     nc += 1
                 else:
                     wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
@@ -614,6 +661,57 @@ def make_step_kernel(
             wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
 
     @wp.kernel(enable_backward=False, module="unique")
+    def pair_entries(
+        params: StepParams,
+        pairs: PairParams,
+        particles: Particles,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        contacts: Contacts,
+        sensors: Sensors,
+        scratch: EntryScratch,
+    ):
+        """Split step: entry s of particle i's list, its force and torque on i kept for the
+        step kernel to sum (the entry's history is updated here)."""
+        s, i = wp.tid()
+        if particles.flags[i] != PARTICLE_ACTIVE:
+            return
+        if s >= wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0]):
+            return
+        x, v, w, r, m, inertia, mat, share_i = own_state(
+            particles, x_in, v_in, w_in, bridges_in, i
+        )
+        f_pair, tq, tq_j, ratio, state = pair_contact(
+            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+            i, s, contacts.neighbour[s, i], x, v, w, r, m, inertia, mat, share_i,
+        )  # fmt: skip
+        scratch.force[s, i] = f_pair
+        scratch.torque[s, i] = tq
+        scratch.ratio[s, i] = ratio
+
+    @wp.kernel(enable_backward=False, module="unique")
+    def wall_entries(
+        particles: Particles,
+        walls: Walls,
+        x_in: wp.array(dtype=wp.vec3),
+        contacts: Contacts,
+        scratch: EntryScratch,
+    ):
+        """Split step: closest point of wall candidate q of particle i."""
+        q, i = wp.tid()
+        if particles.flags[i] != PARTICLE_ACTIVE:
+            return
+        if q >= wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0]):
+            return
+        p, n, d, wb, ori = candidate_element(walls, contacts.wall_candidate[q, i], x_in[i])
+        scratch.point[q, i] = p
+        scratch.normal[q, i] = n
+        scratch.distance[q, i] = d
+        scratch.body[q, i] = wb * 2 + ori
+
+    @wp.kernel(enable_backward=False, module="unique")
     def step(
         # Model:
         params: StepParams,
@@ -638,6 +736,8 @@ def make_step_kernel(
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
         pair_bridges: wp.array(dtype=int),
+        # Split step: entries from ``pair_entries`` and ``wall_entries`` (else unused):
+        scratch: EntryScratch,
     ):
         i = wp.tid()
         if particles.flags[i] != PARTICLE_ACTIVE:
@@ -663,6 +763,21 @@ def make_step_kernel(
             pair_force[i] = wp.vec3(0.0)
             pair_torque[i] = wp.vec3(0.0)
             pair_bridges[i] = 0
+        elif wp.static(split):
+            # The entries' forces, summed in list order as pair_sum does (same bits).
+            f = wp.vec3(0.0)
+            tq = wp.vec3(0.0)
+            count = wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0])
+            for s in range(count):
+                state = contacts.touching[s, i]
+                if state != 0:
+                    f += scratch.force[s, i]
+                    tq += scratch.torque[s, i]
+                    max_ratio = wp.max(max_ratio, scratch.ratio[s, i])
+                    if (state & TOUCH_BRIDGE) != 0:
+                        bridges += 1
+            force += f
+            torque += tq
         else:
             f, tq, bridges, max_ratio = pair_sum(
                 params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
@@ -673,8 +788,9 @@ def make_step_kernel(
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(
-                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i, sensors
-            )
+                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i, sensors,
+                scratch,
+            )  # fmt: skip
             force += f
             torque += tq
             max_ratio = wp.max(max_ratio, ratio)
@@ -701,4 +817,9 @@ def make_step_kernel(
         if max_ratio > 0.0:
             wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
 
-    return (pairs_once if half else None), step
+    return StepKernels(
+        pairs_once if half else None,
+        pair_entries if split else None,
+        wall_entries if split and has_walls else None,
+        step,
+    )

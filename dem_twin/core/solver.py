@@ -29,6 +29,7 @@ from .types import (
     FLAG_WALL_CONTACT_OVERFLOW,
     TOUCH_CONTACT,
     Contacts,
+    EntryScratch,
     Particles,
     StepParams,
 )
@@ -37,6 +38,9 @@ log = logging.getLogger(__name__)
 
 GRAPH_STEPS = 64
 """Largest CUDA graph [steps]: longer batches replay it repeatedly."""
+
+SPLIT_STEP_CAPACITY = 32768
+"""Up to this many particle slots, CUDA splits the step by default (``SolverOptions``)."""
 
 
 class ContactOverflowError(RuntimeError):
@@ -80,6 +84,10 @@ class SolverOptions:
     """List each pair once (by the lower id) and compute it once, adding its force to both
     particles atomically; None: on the CPU (where this halves the pair work and stays
     deterministic), not on CUDA (where the step gathers each pair from both sides)."""
+    split_step: bool | None = None
+    """Give each pair entry and wall candidate a thread of its own, before the step kernel
+    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``).
+    None: on CUDA with full lists at up to ``SPLIT_STEP_CAPACITY`` particle slots."""
 
 
 class Solver:
@@ -105,13 +113,21 @@ class Solver:
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
         """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
-        self._pair_kernel, self._kernel = make_step_kernel(
+        split = options.split_step
+        if split is None:
+            split = self.device.is_cuda and capacity <= SPLIT_STEP_CAPACITY and not half
+        if split and self.half_lists:
+            raise ValueError("the split step needs full lists (half_lists=False)")
+        self.split_step = bool(split)
+        """Pair entries and wall candidates in threads of their own (see ``SolverOptions``)."""
+        self._kernels = make_step_kernel(
             model.normal_model,
             model.rolling_model,
             model.has_walls,
             model.capillary_model,
             options.grid is not None,
             self.half_lists,
+            self.split_step,
         )
         self._moving_mesh = self._has_moving_mesh()
         self._allocate_particles()
@@ -193,6 +209,13 @@ class Solver:
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
         c.max_overlap_ratio = self._zeros(1, float)
         self.contacts = c
+        e = EntryScratch()
+        mm, qq = (m, q) if self.split_step else (1, 1)
+        e.force, e.torque = self._entries(mm, wp.vec3), self._entries(mm, wp.vec3)
+        e.ratio = self._entries(mm, float)
+        e.point, e.normal = self._entries(qq, wp.vec3), self._entries(qq, wp.vec3)
+        e.distance, e.body = self._entries(qq, float), self._entries(qq, int)
+        self.scratch = e
         # History as it was before a rebuild (the rebuild reads it to carry springs over).
         self._prev = {
             "neighbour": self._entries(m, int),
@@ -501,26 +524,23 @@ class Solver:
 
     # ----------------------------------------------------------------------------- stepping
     def _launch_step(self) -> None:
-        if self._pair_kernel is not None:
+        k, c, n, d = self._kernels, self.contacts, self.capacity, self.device
+        state = [self.x[0], self.v[0], self.w[0], self.bridges[0]]
+        common = [self.params, self.model.pairs, self.particles, *state, c, self.sensors]
+        if k.pairs_once is not None:
+            wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
+        if k.pair_entries is not None:
+            dim = (c.neighbour.shape[0], n)
+            wp.launch(k.pair_entries, dim=dim, inputs=[*common, self.scratch], device=d)
+        if k.wall_entries is not None:
             wp.launch(
-                self._pair_kernel,
-                dim=self.capacity,
-                inputs=[
-                    self.params,
-                    self.model.pairs,
-                    self.particles,
-                    self.x[0],
-                    self.v[0],
-                    self.w[0],
-                    self.bridges[0],
-                    self.contacts,
-                    self.sensors,
-                    *self._pair_sums,
-                ],
-                device=self.device,
+                k.wall_entries,
+                dim=(c.wall_candidate.shape[0], n),
+                inputs=[self.particles, self.model.walls, self.x[0], c, self.scratch],
+                device=d,
             )
         wp.launch(
-            self._kernel,
+            k.step,
             dim=self.capacity,
             inputs=[
                 self.params,
@@ -538,6 +558,7 @@ class Solver:
                 self.bridges[1],
                 self.sensors,
                 *self._pair_sums,
+                self.scratch,
             ],
             device=self.device,
         )

@@ -156,6 +156,28 @@ class Contacts:
 
 
 @wp.struct
+class EntryScratch:
+    """Per-entry results of the split step (``SolverOptions.split_step``): one thread per
+    list entry or wall candidate computes it, the step kernel gathers it. Shape [M, N] for
+    pair entries and [Q, N] for wall candidates; [1, 1] when the step is fused."""
+
+    force: wp.array2d(dtype=wp.vec3)
+    """Force of pair entry s on its particle [N]."""
+    torque: wp.array2d(dtype=wp.vec3)
+    """Torque of pair entry s on its particle [N m]."""
+    ratio: wp.array2d(dtype=float)
+    """Overlap over radius of pair entry s (0 when not in contact)."""
+    point: wp.array2d(dtype=wp.vec3)
+    """Closest point of wall candidate q [m]."""
+    normal: wp.array2d(dtype=wp.vec3)
+    """Normal of wall candidate q towards the particle (an open shell face's own normal)."""
+    distance: wp.array2d(dtype=float)
+    """Distance from the particle centre to wall candidate q [m]."""
+    body: wp.array2d(dtype=int)
+    """Wall body of candidate q times 2, plus 1 when the element knows its side."""
+
+
+@wp.struct
 class StepParams:
     dt: float
     """Time step [s]."""

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # On a CUDA machine, from the repository root: the live loop's real-time factor on the 633
 # chute with the fused and the split step, and at a coarser time step, with each kernel's
-# device time per step; the dense-bed benchmark at 100k (fused and split) and 1M particles,
-# and at 1M with half lists (the ratios are their gains, measured in one call on one card);
-# then the core tests on the GPU.
+# device time per step; the dense-bed benchmark at 100k and 1M particles, fused and split,
+# and split with entry-major storage at 1M (the ratios are their gains, measured in one call
+# on one card); then the core tests on the GPU (TESTS: other test paths).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the coarser live run and the
-# half-list run.
+# entry-major run.
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
@@ -24,8 +24,9 @@ live
 bench -n 100000 --split off --profile
 bench -n 100000 --split on --profile
 bench -n 1000000 --profile
-[ -n "$QUICK" ] || bench -n 1000000 --lists half
-(time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-200} python3 -m pytest tests/core -q \
+bench -n 1000000 --split on --profile
+[ -n "$QUICK" ] || bench -n 1000000 --split on --layout entry
+(time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-200} python3 -m pytest ${TESTS:-tests/core} -q \
     -p no:cacheprovider -o addopts="--import-mode=importlib" 2>&1 | tail -15) 2>&1 \
     | tee "$OUT/cuda_tests.txt"
 python3 - "$OUT" <<'PY'

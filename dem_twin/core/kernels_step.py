@@ -687,9 +687,10 @@ def make_step_kernel(
             params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
             i, s, contacts.neighbour[s, i], x, v, w, r, m, inertia, mat, share_i,
         )  # fmt: skip
-        scratch.force[s, i] = f_pair
-        scratch.torque[s, i] = tq
-        scratch.ratio[s, i] = ratio
+        if state != 0:  # the step kernel reads only the entries that touch
+            scratch.force[s, i] = f_pair
+            scratch.torque[s, i] = tq
+            scratch.ratio[s, i] = ratio
 
     @wp.kernel(enable_backward=False, module="unique")
     def wall_entries(

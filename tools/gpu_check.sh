@@ -4,8 +4,7 @@
 # device time per step; the dense-bed benchmark at 100k and 1M particles, fused and split,
 # and split with entry-major storage at 1M (the ratios are their gains, measured in one call
 # on one card); then the core tests on the GPU (TESTS: other test paths).
-# Results go to $OUT (default ./gpu_out). QUICK=1: without the coarser live run and the
-# entry-major run.
+# Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run.
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
@@ -20,7 +19,7 @@ bench() {
 }
 live --set solver.split_step=false
 live
-[ -n "$QUICK" ] || live --set solver.time_step_factor=0.1
+live --set solver.time_step_factor=0.1
 bench -n 100000 --split off --profile
 bench -n 100000 --split on --profile
 bench -n 1000000 --profile

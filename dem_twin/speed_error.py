@@ -259,6 +259,19 @@ def preset(rows: list[dict], limits: dict) -> dict | None:
     return max(ok, key=lambda r: r["speed_up"]) if ok else None
 
 
+def resolution(rows: list[dict], span: float, limit: float = LIVE_LIMITS["energy_l1"]) -> dict:
+    """Whether runs this long resolve an energy-map ``limit``: the noise floor (the
+    reference against itself with another feeder seed) should be at most half of it. Seed
+    noise in a time-averaged map falls as one over the square root of the averaged span, so
+    the span that would bring the floor to half the limit is ``span (floor / (limit / 2))^2``.
+    """
+    floor = next((r["energy_l1"] for r in rows if r["name"] == "noise floor"), math.nan)
+    if math.isnan(floor):
+        return {"floor": floor, "resolved": None, "span_needed_s": math.nan}
+    needed = span * (floor / (0.5 * limit)) ** 2
+    return {"floor": floor, "resolved": floor <= 0.5 * limit, "span_needed_s": needed}
+
+
 def plot(scene_rows: dict[str, list[dict]], path: Path) -> None:
     import matplotlib
 
@@ -329,6 +342,21 @@ def report(results: dict, meta: dict, out: Path) -> Path:
                 f"{_fmt(r['sound_db'], '.2f')} | {_fmt(100 * r['mass_flow'], '.1f')} | "
                 f"{_fmt(r.get('repose_deg'), '.1f')} |"
             )
+        res = block.get("resolution")
+        if res and res["resolved"] is not None:
+            lines.append("")
+            lines.append(
+                f"**Noise floor:** the reference with another feeder seed differs by "
+                f"{100 * res['floor']:.1f} % in the energy map. "
+                + (
+                    "That is under half the live limit: the runs resolve it."
+                    if res["resolved"]
+                    else "Runs this long cannot resolve the live limit of "
+                    f"{100 * LIVE_LIMITS['energy_l1']:.0f} %: about "
+                    f"{res['span_needed_s']:.0f} s of averaged span would bring the floor to "
+                    "half of it."
+                )
+            )
         for label, key in (("Live preset", "live"), ("Analysis preset", "analysis")):
             p = block[key]
             lines.append("")
@@ -388,9 +416,26 @@ def run_scene(path: Path, args, out: Path) -> dict:
             row["repose_diff_deg"] = abs(row["repose_deg"] - rows[0]["repose_deg"])
     return {
         "rows": rows,
+        "resolution": resolution(rows, args.duration - args.steady_after),
         "live": preset(rows, LIVE_LIMITS),
         "analysis": preset(rows, ANALYSIS_LIMITS),
     }
+
+
+def rebuild(out: Path) -> None:
+    """The report, plot and JSON again from ``out/speed_error.json``, with the presets and
+    the noise-floor resolution recomputed from its rows."""
+    data = json.loads((out / "speed_error.json").read_text())
+    meta = data.pop("meta")
+    span = meta["duration"] - meta["steady_after"]
+    for block in data.values():
+        rows = block["rows"]
+        block["resolution"] = resolution(rows, span)
+        block["live"] = preset(rows, LIVE_LIMITS)
+        block["analysis"] = preset(rows, ANALYSIS_LIMITS)
+    plot({k: v["rows"] for k, v in data.items()}, out / "speed_error.png")
+    report(data, meta, out)
+    (out / "speed_error.json").write_text(json.dumps({"meta": meta, **data}, indent=2))
 
 
 def main(argv=None) -> int:
@@ -400,7 +445,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="dem-twin bench speed-error", description=__doc__.split("\n")[0]
     )
-    parser.add_argument("scenes", nargs="+", help="scene files")
+    parser.add_argument("scenes", nargs="*", help="scene files")
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--duration", type=float, default=6.0, help="simulated s per run")
     parser.add_argument("--steady-after", type=float, default=3.0, help="errors after this [s]")
@@ -412,8 +457,18 @@ def main(argv=None) -> int:
         "--repose", type=int, default=0, help="heap particles for the repose angle (0: none)"
     )
     parser.add_argument("--out", default="speed_error", help="output folder")
+    parser.add_argument(
+        "--rebuild",
+        action="store_true",
+        help="rewrite the report and plot from --out's speed_error.json (no runs)",
+    )
     args = parser.parse_args(argv)
     out = Path(args.out)
+    if args.rebuild:
+        rebuild(out)
+        return 0
+    if not args.scenes:
+        parser.error("give one or more scene files (or --rebuild)")
     out.mkdir(parents=True, exist_ok=True)
     import warp as wp
 

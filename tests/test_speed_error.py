@@ -102,4 +102,24 @@ def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
         tmp_path,
     )
     assert "| dt x2 |" in md.read_text() and (tmp_path / "speed_error.png").stat().st_size > 0
-    json.dumps(rows)  # the rows are JSON as written to speed_error.json
+    # Rebuilt from its JSON, with a noise floor the runs cannot resolve (as the CLI does).
+    rows[1]["name"] = "noise floor"
+    meta = {"command": "test", "device": "cpu", "date": "-", "duration": 0.6, "steady_after": 0.2}
+    (tmp_path / "speed_error.json").write_text(json.dumps({"meta": meta, "wet_plate": block}))
+    se.main(["--rebuild", "--out", str(tmp_path)])
+    text = md.read_text()
+    assert "**Noise floor:**" in text and ("cannot resolve" in text) == (
+        rows[1]["energy_l1"] > 0.05
+    )
+
+
+def test_noise_floor_sets_the_span_that_resolves_a_limit():
+    """A floor of 13 % over 4.5 s: half the 10 % limit (5 %) needs (13 / 5)^2 times the span;
+    a floor of 4 % is resolved already."""
+    rows = [{"name": "reference", "energy_l1": 0.0}, {"name": "noise floor", "energy_l1": 0.13}]
+    r = se.resolution(rows, 4.5)
+    assert r["resolved"] is False
+    assert r["span_needed_s"] == pytest.approx(4.5 * (0.13 / 0.05) ** 2)
+    rows[1]["energy_l1"] = 0.04
+    assert se.resolution(rows, 4.5)["resolved"] is True
+    assert se.resolution(rows[:1], 4.5)["resolved"] is None

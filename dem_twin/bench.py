@@ -220,7 +220,7 @@ def run(
     skin: float = 0.4,
     layout: str = "particle",
     lists: str = "auto",
-    split: str = "auto",
+    split: str = "off",
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
@@ -232,7 +232,7 @@ def run(
         skin=skin,
         entry_major=layout == "entry",
         half_lists=half,
-        split_step={"auto": None, "on": True, "off": False}[split],
+        split_step=split == "on",
     )
     dev = solver.device
     batch = GRAPH_STEPS  # one CUDA graph per batch
@@ -311,10 +311,10 @@ def main(argv=None) -> None:
     )
     parser.add_argument(
         "--split",
-        default="auto",
-        choices=["auto", "on", "off"],
+        default="off",
+        choices=["on", "off"],
         help="a thread per list entry and wall candidate before the per-particle step (full "
-        "lists only); auto: the solver's default (on CUDA up to SPLIT_STEP_CAPACITY slots)",
+        "lists only: with --lists auto, CUDA)",
     )
     parser.add_argument(
         "--profile",

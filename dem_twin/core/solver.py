@@ -39,9 +39,6 @@ log = logging.getLogger(__name__)
 GRAPH_STEPS = 64
 """Largest CUDA graph [steps]: longer batches replay it repeatedly."""
 
-SPLIT_STEP_CAPACITY = 32768
-"""Up to this many particle slots, CUDA splits the step by default (``SolverOptions``)."""
-
 
 class ContactOverflowError(RuntimeError):
     """A fixed-capacity contact buffer overflowed and could not be grown."""
@@ -84,10 +81,11 @@ class SolverOptions:
     """List each pair once (by the lower id) and compute it once, adding its force to both
     particles atomically; None: on the CPU (where this halves the pair work and stays
     deterministic), not on CUDA (where the step gathers each pair from both sides)."""
-    split_step: bool | None = None
+    split_step: bool = False
     """Give each pair entry and wall candidate a thread of its own, before the step kernel
-    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``).
-    None: on CUDA with full lists at up to ``SPLIT_STEP_CAPACITY`` particle slots."""
+    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``). Off
+    by default until a GPU measurement shows where it pays (``tools/gpu_check.sh`` times
+    both); on the CPU it is much slower."""
 
 
 class Solver:
@@ -113,12 +111,9 @@ class Solver:
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
         """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
-        split = options.split_step
-        if split is None:
-            split = self.device.is_cuda and capacity <= SPLIT_STEP_CAPACITY and not half
-        if split and self.half_lists:
+        if options.split_step and self.half_lists:
             raise ValueError("the split step needs full lists (half_lists=False)")
-        self.split_step = bool(split)
+        self.split_step = bool(options.split_step)
         """Pair entries and wall candidates in threads of their own (see ``SolverOptions``)."""
         self._kernels = make_step_kernel(
             model.normal_model,

@@ -127,6 +127,8 @@ class RunResult:
     steps: int
     dt: float
     particle_steps: float
+    dt_capped: bool = False
+    """The time step is the stability cap, shorter than the time-step factor asked for."""
 
 
 def run_variant(data, variant, base, device, duration, steady_after, report_every, out):
@@ -149,7 +151,13 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
         sink.write(frame)
     wall = time.perf_counter() - start
     summary = sink.close()
-    return RunResult(variant, out, summary, wall, twin.solver.step_count, twin.dt, particle_steps)
+    report = twin.time_step_report
+    factor = twin.scene.solver.time_step_factor
+    capped = twin.scene.solver.time_step is None and report.recommended < factor * (
+        report.contact_time * (1 - 1e-9)
+    )
+    steps = twin.solver.step_count
+    return RunResult(variant, out, summary, wall, steps, twin.dt, particle_steps, capped)
 
 
 def _energy(run: RunResult) -> np.ndarray:
@@ -401,7 +409,8 @@ def run_scene(path: Path, args, out: Path) -> dict:
     for r in runs:
         row = {
             "name": r.variant.name,
-            "knobs": r.variant.describe(),
+            "knobs": r.variant.describe()
+            + (" (dt capped at 0.9 x the stability limit)" if r.dt_capped else ""),
             "dt_s": r.dt,
             "wall_s": r.wall_s,
             "particle_steps_per_s": r.particle_steps / r.wall_s,

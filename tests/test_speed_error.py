@@ -123,3 +123,19 @@ def test_noise_floor_sets_the_span_that_resolves_a_limit():
     rows[1]["energy_l1"] = 0.04
     assert se.resolution(rows, 4.5)["resolved"] is True
     assert se.resolution(rows[:1], 4.5)["resolved"] is None
+
+
+def test_a_time_step_capped_by_stability_is_flagged(tmp_path):
+    """At time-step factor 0.5 the wet plate's step is the stability cap (0.9 of the limit),
+    not half the contact time: the run says so, so that its knob is not read as dt x10."""
+    path = ROOT / "tests" / "ros" / "wet_plate.yaml"
+    data, base = scene_dict(path), dem_twin.load_scene(path)
+    capped, free = (
+        se.run_variant(data, se.Variant(n, k), base, "cpu", 0.1, 0.0, 0.1, tmp_path / n)
+        for n, k in (("wide", {"factor": 0.5}), ("shipped", {}))
+    )
+    twin = dem_twin.Twin(se.apply_knobs(data, {"factor": 0.5}, base))
+    report = twin.time_step_report
+    assert capped.dt == pytest.approx(0.9 * report.stable_limit)
+    assert capped.dt < 0.5 * report.contact_time
+    assert capped.dt_capped and not free.dt_capped

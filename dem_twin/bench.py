@@ -143,18 +143,20 @@ def _synced(device) -> float:
 
 
 def _array_bytes(solver: Solver) -> int:
+    """Bytes of the solver's device arrays (elements times element size: a transposed view
+    of a whole array reports a smaller ``capacity`` than the storage it sees)."""
     seen, total = set(), 0
 
     def add(a):
         nonlocal total
         if isinstance(a, wp.array) and id(a) not in seen:
             seen.add(id(a))
-            total += a.capacity
+            total += a.size * wp.types.type_size_in_bytes(a.dtype)
 
     for group in (solver.x, solver.v, solver.w):
         for a in group:
             add(a)
-    for obj in (solver.particles, solver.contacts):
+    for obj in (solver.particles, solver.contacts, solver.scratch):
         for name in dir(obj):
             if not name.startswith("_"):
                 add(getattr(obj, name, None))

@@ -134,7 +134,6 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
     return v
 
 
-@cache
 class StepKernels(NamedTuple):
     """The kernels of one step, in launch order (None where a scene's step has no such
     kernel)."""
@@ -149,6 +148,7 @@ class StepKernels(NamedTuple):
     """Walls, sums and integration, one thread per particle (dim: capacity)."""
 
 
+@cache
 def make_step_kernel(
     normal_model: int,
     rolling_model: int,

@@ -151,11 +151,7 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
         sink.write(frame)
     wall = time.perf_counter() - start
     summary = sink.close()
-    report = twin.time_step_report
-    factor = twin.scene.solver.time_step_factor
-    capped = twin.scene.solver.time_step is None and report.recommended < factor * (
-        report.contact_time * (1 - 1e-9)
-    )
+    capped = twin.scene.solver.time_step is None and twin.time_step_report.capped
     steps = twin.solver.step_count
     return RunResult(variant, out, summary, wall, steps, twin.dt, particle_steps, capped)
 
@@ -442,9 +438,14 @@ def rebuild(out: Path) -> None:
         block["resolution"] = resolution(rows, span)
         block["live"] = preset(rows, LIVE_LIMITS)
         block["analysis"] = preset(rows, ANALYSIS_LIMITS)
-    plot({k: v["rows"] for k, v in data.items()}, out / "speed_error.png")
-    report(data, meta, out)
-    (out / "speed_error.json").write_text(json.dumps({"meta": meta, **data}, indent=2))
+    write_outputs(data, meta, out)
+
+
+def write_outputs(results: dict, meta: dict, out: Path) -> None:
+    """``speed_error.png``, ``speed_error.md`` and ``speed_error.json`` in ``out``."""
+    plot({k: v["rows"] for k, v in results.items()}, out / "speed_error.png")
+    report(results, meta, out)
+    (out / "speed_error.json").write_text(json.dumps({"meta": meta, **results}, indent=2))
 
 
 def main(argv=None) -> int:
@@ -494,8 +495,6 @@ def main(argv=None) -> int:
     for scene in args.scenes:
         results[Path(scene).stem] = run_scene(Path(scene), args, out)
         # The report so far after each scene: a run cut short still leaves one.
-        plot({k: v["rows"] for k, v in results.items()}, out / "speed_error.png")
-        report(results, meta, out)
-        (out / "speed_error.json").write_text(json.dumps({"meta": meta, **results}, indent=2))
+        write_outputs(results, meta, out)
     print(f"wrote {out / 'speed_error.md'}")
     return 0

@@ -36,6 +36,8 @@ class TimeStepReport:
     """factor x contact_time, capped below the stable limit [s]."""
     limiting_pair: str
     """Which contact sets the limit (material names and radius)."""
+    capped: bool = False
+    """The recommended step is the stability cap, shorter than factor x contact_time."""
 
 
 def _pair_limits(normal_model, e_star, g_star, damping, r_eff, m_eff, v):
@@ -111,8 +113,9 @@ def time_step_limits(
             else:
                 best = (min(best[0], t_c), best[1], best[2])
     t_c, stable, what = best
-    recommended = min(factor * t_c, 0.9 * stable)
-    return TimeStepReport(t_c, t_rayleigh, stable, recommended, what)
+    capped = 0.9 * stable < factor * t_c
+    recommended = 0.9 * stable if capped else factor * t_c
+    return TimeStepReport(t_c, t_rayleigh, stable, recommended, what, capped)
 
 
 def check_time_step(dt: float, report: TimeStepReport) -> None:

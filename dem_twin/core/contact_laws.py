@@ -37,25 +37,29 @@ ROLLING_C = 2
 @wp.func
 def project_onto_plane(spring: wp.vec3, n: wp.vec3):
     """Rotate a stored tangential vector into the plane normal to ``n``, keeping its length."""
-    old = wp.length(spring)
+    old = wp.dot(spring, spring)
     if old == 0.0:
         return spring
-    t = spring - n * wp.dot(spring, n)
-    new = wp.length(t)
-    if new < 1.0e-12 * old:
+    out = wp.dot(spring, n)
+    t = spring - n * out
+    if out * out <= 1.0e-7 * old:  # the length changes by less than float32 rounding
+        return t
+    new = wp.dot(t, t)
+    if new < 1.0e-24 * old:
         return wp.vec3(0.0)
-    return t * (old / new)
+    return t * wp.sqrt(old / new)
 
 
 @wp.func
 def hertz_normal(
     overlap: float, v_n: float, r_eff: float, m_eff: float, e_star: float, beta: float
 ):
-    """Hertz normal force magnitude [N] (>= 0) and its tangent stiffness S_n [N/m]."""
+    """Hertz normal force magnitude [N] (>= 0), its tangent stiffness S_n [N/m] and
+    ``sqrt(R* delta)`` [m] (the Mindlin stiffness is ``8 G*`` times it)."""
     root = wp.sqrt(r_eff * overlap)
     s_n = 2.0 * e_star * root
     f = (4.0 / 3.0) * e_star * root * overlap - 2.0 * beta * wp.sqrt(m_eff * s_n) * v_n
-    return wp.max(f, 0.0), s_n
+    return wp.max(f, 0.0), s_n, root
 
 
 @wp.func
@@ -93,14 +97,14 @@ def tangential_force(
     s = project_onto_plane(spring, n) + v_t * dt
     limit = mu * f_n
     elastic = s * (-k_t)
-    mag = wp.length(elastic)
-    if mag > limit:
-        s = s * (limit / mag)
+    mag2 = wp.dot(elastic, elastic)  # squared magnitudes: a root only when a cap applies
+    if mag2 > limit * limit:
+        s = s * (limit / wp.sqrt(mag2))
         return s * (-k_t), s
     f = elastic - c_t * v_t
-    mag = wp.length(f)
-    if mag > limit:
-        f = f * (limit / mag)
+    mag2 = wp.dot(f, f)
+    if mag2 > limit * limit:
+        f = f * (limit / wp.sqrt(mag2))
     return f, s
 
 
@@ -110,8 +114,9 @@ def rolling_torque_a(w_roll: wp.vec3, m_max: float, i_roll: float, dt: float):
     speed = wp.length(w_roll)
     if speed == 0.0:
         return wp.vec3(0.0)
-    mag = wp.min(m_max, speed * i_roll / dt)
-    return -w_roll * (mag / speed)
+    if speed * i_roll < m_max * dt:  # the torque that stops the rolling within the step
+        return -w_roll * (i_roll / dt)
+    return -w_roll * (m_max / speed)
 
 
 @wp.func
@@ -176,8 +181,9 @@ def make_contact(normal_model: int, rolling_model: int):
         k_n = float(0.0)
         k_t = float(0.0)
         if wp.static(normal_model == NORMAL_HERTZ):
-            f_n, k_n = hertz_normal(overlap, v_n, r_eff, m_eff, e_star, damping)
-            k_t = 8.0 * g_star * wp.sqrt(r_eff * overlap)
+            root = float(0.0)
+            f_n, k_n, root = hertz_normal(overlap, v_n, r_eff, m_eff, e_star, damping)
+            k_t = 8.0 * g_star * root
         else:
             k_n = linear_stiffness(r_eff, m_eff, e_star, v_char)
             f_n = linear_normal(overlap, v_n, m_eff, k_n, damping)

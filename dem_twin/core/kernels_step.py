@@ -69,7 +69,7 @@ def wall_element(walls: Walls, code: int, x: wp.vec3):
         d = wp.length(x - p)
         n = walls.tri_normal[code]
         if d > 1.0e-12:
-            n = (x - p) / d
+            n = (x - p) * (1.0 / d)
         return p, n, d, feature, walls.tri_wall[code], 0
     k = code - walls.triangle_count
     if k < walls.plane_count:
@@ -123,14 +123,27 @@ def best_match(slot: vec8i, match: vec8f, keep: vec8i, nc: int, c: int, kept_onl
 
 
 @wp.func
+def rolling_coefficient(pairs: PairParams, k: int, r_eff: float):
+    """Rolling friction coefficient of pair kind k at effective radius r_eff [m]: the
+    coefficient plus the rolling length over the radius (no division where it is zero)."""
+    mu_r = pairs.rolling_friction[k]
+    length = pairs.rolling_length[k]
+    if length != 0.0:
+        mu_r += length / r_eff
+    return mu_r
+
+
+@wp.func
 def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
     """Velocity [m/s] of wall body w's surface at point p (rigid motion plus belt travel)."""
     v = walls.velocity[w] + wp.cross(walls.angular_velocity[w], p - walls.origin[w])
-    d = walls.belt_direction[w]
-    t = d - n * wp.dot(d, n)
-    lt = wp.length(t)
-    if lt > 1.0e-6:
-        v += t * (walls.belt_speed[w] / lt)
+    speed = walls.belt_speed[w]
+    if speed != 0.0:
+        d = walls.belt_direction[w]
+        t = d - n * wp.dot(d, n)
+        lt = wp.length(t)
+        if lt > 1.0e-6:
+            v += t * (speed / lt)
     return v
 
 
@@ -377,7 +390,7 @@ def make_step_kernel(
                         pairs.g_star[k],
                         pairs.damping[k],
                         pairs.friction[k],
-                        pairs.rolling_friction[k] + pairs.rolling_length[k] / r,
+                        rolling_coefficient(pairs, k, r),
                         params.v_char,
                         params.eta_r,
                         params.dt,
@@ -468,11 +481,16 @@ def make_step_kernel(
         dist = float(0.0)
         if particles.flags[j] == PARTICLE_ACTIVE:
             delta = x - x_in[j]
-            dist = wp.length(delta)
-            overlap = r + particles.radius[j] - dist
-        if wp.static(not wet):
-            if overlap <= 0.0 and live == 0:
-                return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0  # apart, and was
+            reach = r + particles.radius[j]
+            dist2 = wp.dot(delta, delta)
+            if wp.static(not wet):
+                if live == 0 and dist2 >= reach * reach:
+                    return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0  # apart, and was
+            dist = wp.sqrt(dist2)
+            overlap = reach - dist
+        elif wp.static(not wet):
+            if live == 0:
+                return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0
         state = int(0)
         f_pair = wp.vec3(0.0)
         f_cap = float(0.0)
@@ -480,9 +498,9 @@ def make_step_kernel(
         # The normal only where it is used: bridges (wet scenes) and contacts.
         if wp.static(wet):
             if overlap > -1.0e29 and dist > 0.0:
-                n = delta / dist
+                n = delta * (1.0 / dist)
         elif overlap > 0.0 and dist > 0.0:
-            n = delta / dist
+            n = delta * (1.0 / dist)
         if wp.static(wet):
             bridged = (live & TOUCH_BRIDGE) != 0 or overlap > 0.0
             if bridged and overlap > -1.0e29:
@@ -533,7 +551,7 @@ def make_step_kernel(
                 pairs.g_star[k],
                 pairs.damping[k],
                 pairs.friction[k],
-                pairs.rolling_friction[k] + pairs.rolling_length[k] / r_eff,
+                rolling_coefficient(pairs, k, r_eff),
                 params.v_char,
                 params.eta_r,
                 params.dt,

@@ -165,7 +165,9 @@ def test_ten_to_one_polydisperse_pile_settles():
         }
     )
     energies = []
-    for _ in range(40):
+    # 1.2 s: by then the energy halves about every 0.1 s; a rounding-level change to the
+    # contact law moves the tail's level by a third, so it must sit well below the bound.
+    for _ in range(48):
         twin.run(0.025)
         p = twin.particles()
         assert len(p["id"]) == len(parts)

@@ -40,12 +40,11 @@ def project_onto_plane(spring: wp.vec3, n: wp.vec3):
     old = wp.dot(spring, spring)
     if old == 0.0:
         return spring
-    out = wp.dot(spring, n)
-    t = spring - n * out
-    if out * out <= 1.0e-7 * old:  # the length changes by less than float32 rounding
-        return t
+    t = spring - n * wp.dot(spring, n)
     new = wp.dot(t, t)
-    if new < 1.0e-24 * old:
+    # Less than 1e-5 of the spring in the plane is float32 rounding, not a direction ("<=":
+    # for a tiny spring the bound underflows to zero).
+    if new <= 1.0e-10 * old:
         return wp.vec3(0.0)
     return t * wp.sqrt(old / new)
 

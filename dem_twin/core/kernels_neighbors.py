@@ -149,7 +149,14 @@ def build_wall_candidates(
     candidate: wp.array2d(dtype=int),
     candidate_count: wp.array(dtype=int),
     solver_flags: wp.array(dtype=int),
+    slot_wall: wp.array2d(dtype=int),
+    slot_spring_t: wp.array2d(dtype=wp.vec3),
+    slot_spring_r: wp.array2d(dtype=wp.vec3),
+    slot_bridge: wp.array2d(dtype=int),
 ):
+    """Wall elements within a particle's radius plus the skin. A particle with none frees its
+    wall history slots here, so that until the next rebuild the step has nothing to do for
+    it (its candidates change only here)."""
     i = wp.tid()
     if flags[i] != PARTICLE_ACTIVE:
         candidate_count[i] = 0
@@ -194,6 +201,13 @@ def build_wall_candidates(
                 candidate[n, i] = walls.triangle_count + walls.plane_count + k
             n += 1
     candidate_count[i] = n
+    if n == 0:
+        for q in range(slot_wall.shape[0]):
+            if slot_wall[q, i] >= 0:
+                slot_wall[q, i] = -1
+                slot_spring_t[q, i] = wp.vec3(0.0)
+                slot_spring_r[q, i] = wp.vec3(0.0)
+                slot_bridge[q, i] = 0
     if n > capacity:
         wp.atomic_max(solver_flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
 

@@ -228,13 +228,7 @@ def make_step_kernel(
     ):
         n_slots = contacts.wall_slot_wall.shape[0]
         n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
-        if n_cand == 0:  # no wall near (most particles): free any slot still held, and done
-            for h in range(n_slots):
-                if contacts.wall_slot_wall[h, i] >= 0:
-                    contacts.wall_slot_wall[h, i] = -1
-                    contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
-                    contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
-                    contacts.wall_slot_bridge[h, i] = 0
+        if n_cand == 0:  # no wall near (most particles; the rebuild freed their slots)
             return wp.vec3(0.0), wp.vec3(0.0), float(0.0), int(0)
         # Pass 1: gather elements within reach (the radius, plus the bridge reach when wet).
         dist = vec8f()
@@ -831,7 +825,8 @@ def make_step_kernel(
         v_out[i] = v_new
         w_out[i] = w_new
         bridges_out[i] = bridges
-        if wp.length(x_new - contacts.position_at_build[i]) > params.half_skin:
+        moved = x_new - contacts.position_at_build[i]
+        if wp.dot(moved, moved) > params.half_skin * params.half_skin:
             contacts.flags[FLAG_REBUILD] = 1
         if max_ratio > 0.0:
             wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)

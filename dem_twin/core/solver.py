@@ -433,6 +433,10 @@ class Solver:
                     c.wall_candidate,
                     c.wall_candidate_count,
                     c.flags,
+                    c.wall_slot_wall,
+                    c.wall_slot_spring_t,
+                    c.wall_slot_spring_r,
+                    c.wall_slot_bridge,
                 ],
                 device=self.device,
             )

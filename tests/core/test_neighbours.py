@@ -129,12 +129,17 @@ def test_half_lists_equal_full_lists():
     """Each pair computed once and added to both particles (half lists, the CPU default)
     gives the run that gathering each pair from both sides (the CUDA default) gives, up to
     float32 rounding of the sums' order: a dense bed in a mesh box, sorted at every rebuild.
-    On CUDA half lists add with atomics in no fixed order, so two half-list runs differ too
-    (that rounding, grown by the bed's chaos): there the list kinds must agree within ten
-    times as closely as two half-list runs agree with each other."""
+    The bed is chaotic: rattlers grow any rounding difference by orders of magnitude within
+    the run. So the floor is measured: the same full-list run with every coordinate moved by
+    one ulp. The list kinds must agree within ten times that (on CUDA, where half lists add
+    with atomics in no fixed order, within ten times as closely as two half-list runs agree
+    too). A wrong share of a pair for either particle moves the bed by millimetres."""
 
-    def run(half):
+    def run(half, nudge=False):
         solver = dense_bed(800, DEVICE, sort_interval=1, half_lists=half)
+        if nudge:
+            x = solver.x[0].numpy()
+            solver.x[0].assign(np.nextafter(x, np.float32(np.inf)))
         solver.step(300)
         assert solver.half_lists == half and solver.rebuild_count > 2
         order = np.argsort(solver.ids.numpy())
@@ -142,14 +147,14 @@ def test_half_lists_equal_full_lists():
         return state, solver.contact_counts()[order]
 
     (half, half_contacts), (full, full_contacts) = run(True), run(False)
-    floor = [0.0, 0.0, 0.0]
+    nudged, _ = run(False, nudge=True)
+    floor = [np.abs(a - b).max() for a, b in zip(full, nudged, strict=True)]
     if DEVICE.startswith("cuda"):
         again, _ = run(True)
-        floor = [np.abs(a - b).max() for a, b in zip(half, again, strict=True)]
+        floor = [max(f, np.abs(a - b).max()) for f, a, b in zip(floor, half, again, strict=True)]
+    print(f"RELIABILITY half/full lists: one-ulp floor x {floor[0]:.2e} m, v {floor[1]:.2e} m/s")
     moved = half[0] - dense_bed(800, DEVICE).x[0].numpy()
-    spin = np.abs(full[2]).max()  # rattlers spin fast and diverge most
-    atol = [1e-6, 1e-3, 0.01 * spin]  # [m], [m/s], [rad/s]
-    assert np.abs(moved).max() > 10 * max(atol[0], 10 * floor[0])  # the bed settles far more
-    for a, b, tol, noise in zip(half, full, atol, floor, strict=True):
-        np.testing.assert_allclose(a, b, rtol=0, atol=max(tol, 10 * noise))
+    assert np.abs(moved).max() > 100 * max(1e-6, 10 * floor[0])  # the bed settles far more
+    for a, b, noise in zip(half, full, floor, strict=True):
+        np.testing.assert_allclose(a, b, rtol=0, atol=10 * noise)
     assert np.abs(half_contacts - full_contacts).sum() <= 0.01 * full_contacts.sum()

@@ -36,11 +36,19 @@ ROLLING_C = 2
 
 @wp.func
 def project_onto_plane(spring: wp.vec3, n: wp.vec3):
-    """Rotate a stored tangential vector into the plane normal to ``n``, keeping its length."""
+    """Rotate a stored tangential vector into the plane normal to ``n``, keeping its length.
+
+    Where the spring leaves the plane by so little that projecting shortens it by less than
+    float32 rounding (the squared tilt under 1e-7 of its squared length, a change of at most
+    5e-8), the projection is taken as it is: no division and root for most steps of a
+    sticking contact. (LIGGGHTS' tangential history projects without ever rescaling.)"""
     old = wp.dot(spring, spring)
     if old == 0.0:
         return spring
-    t = spring - n * wp.dot(spring, n)
+    out = wp.dot(spring, n)
+    t = spring - n * out
+    if out * out <= 1.0e-7 * old:
+        return t
     new = wp.dot(t, t)
     # Less than 1e-5 of the spring in the plane is float32 rounding, not a direction ("<=":
     # for a tiny spring the bound underflows to zero).

@@ -188,7 +188,6 @@ def make_contact(normal_model: int, rolling_model: int):
         k_n = float(0.0)
         k_t = float(0.0)
         if wp.static(normal_model == NORMAL_HERTZ):
-            root = float(0.0)
             f_n, k_n, root = hertz_normal(overlap, v_n, r_eff, m_eff, e_star, damping)
             k_t = 8.0 * g_star * root
         else:

@@ -4,7 +4,13 @@ candidates, history carried over between builds, and spatial sorting."""
 import warp as wp
 
 from .geometry import closest_point_triangle
-from .types import FLAG_NEIGHBOUR_OVERFLOW, FLAG_WALL_CANDIDATE_OVERFLOW, PARTICLE_ACTIVE, Walls
+from .types import (
+    FLAG_NEIGHBOUR_OVERFLOW,
+    FLAG_WALL_CANDIDATE_OVERFLOW,
+    PARTICLE_ACTIVE,
+    Contacts,
+    Walls,
+)
 
 
 @wp.func
@@ -139,6 +145,16 @@ def build_neighbour_lists(
         wp.atomic_max(solver_flags, FLAG_NEIGHBOUR_OVERFLOW, n)
 
 
+@wp.func
+def free_wall_slot(contacts: Contacts, h: int, i: int):
+    """Free wall history slot h of particle i (if held): no wall, no spring, no bridge."""
+    if contacts.wall_slot_wall[h, i] >= 0:
+        contacts.wall_slot_wall[h, i] = -1
+        contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
+        contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
+        contacts.wall_slot_bridge[h, i] = 0
+
+
 @wp.kernel(enable_backward=False)
 def build_wall_candidates(
     x: wp.array(dtype=wp.vec3),
@@ -146,24 +162,18 @@ def build_wall_candidates(
     flags: wp.array(dtype=int),
     walls: Walls,
     skin: float,
-    candidate: wp.array2d(dtype=int),
-    candidate_count: wp.array(dtype=int),
-    solver_flags: wp.array(dtype=int),
-    slot_wall: wp.array2d(dtype=int),
-    slot_spring_t: wp.array2d(dtype=wp.vec3),
-    slot_spring_r: wp.array2d(dtype=wp.vec3),
-    slot_bridge: wp.array2d(dtype=int),
+    contacts: Contacts,
 ):
     """Wall elements within a particle's radius plus the skin. A particle with none frees its
     wall history slots here, so that until the next rebuild the step has nothing to do for
     it (its candidates change only here)."""
     i = wp.tid()
     if flags[i] != PARTICLE_ACTIVE:
-        candidate_count[i] = 0
+        contacts.wall_candidate_count[i] = 0
         return
     xi = x[i]
     reach = radius[i] + skin
-    capacity = candidate.shape[0]
+    capacity = contacts.wall_candidate.shape[0]
     n = int(0)
     if walls.triangle_count > 0:
         ext = wp.vec3(reach)
@@ -176,12 +186,12 @@ def build_wall_candidates(
             p, feature = closest_point_triangle(xi, a, b, c)
             if wp.length(xi - p) < reach:
                 if n < capacity:
-                    candidate[n, i] = t
+                    contacts.wall_candidate[n, i] = t
                 n += 1
     for k in range(walls.plane_count):
         if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < reach:
             if n < capacity:
-                candidate[n, i] = walls.triangle_count + k
+                contacts.wall_candidate[n, i] = walls.triangle_count + k
             n += 1
     for k in range(walls.cylinder_count):
         rel = xi - walls.cyl_centre[k]
@@ -198,18 +208,14 @@ def build_wall_candidates(
             )
         if near:
             if n < capacity:
-                candidate[n, i] = walls.triangle_count + walls.plane_count + k
+                contacts.wall_candidate[n, i] = walls.triangle_count + walls.plane_count + k
             n += 1
-    candidate_count[i] = n
+    contacts.wall_candidate_count[i] = n
     if n == 0:
-        for q in range(slot_wall.shape[0]):
-            if slot_wall[q, i] >= 0:
-                slot_wall[q, i] = -1
-                slot_spring_t[q, i] = wp.vec3(0.0)
-                slot_spring_r[q, i] = wp.vec3(0.0)
-                slot_bridge[q, i] = 0
+        for q in range(contacts.wall_slot_wall.shape[0]):
+            free_wall_slot(contacts, q, i)
     if n > capacity:
-        wp.atomic_max(solver_flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
+        wp.atomic_max(contacts.flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
 
 
 @wp.kernel(enable_backward=False)

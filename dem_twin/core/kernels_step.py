@@ -29,6 +29,7 @@ import warp as wp
 from .capillary import CAPILLARY_NONE, make_capillary, rupture_distance
 from .contact_laws import make_contact
 from .geometry import FEATURE_FACE, closest_point_cylinder, closest_point_triangle
+from .kernels_neighbors import free_wall_slot
 from .sensors import Sensors, record_pair_impact, record_wall_impact, record_wall_shear
 from .types import (
     FAULT_ID_CAPACITY,
@@ -410,11 +411,8 @@ def make_step_kernel(
                     contacts.wall_slot_spring_r[h, i] = sr
                     contacts.wall_slot_bridge[h, i] = bridged
         for h in range(n_slots):
-            if (claimed & (int(1) << h)) == 0 and contacts.wall_slot_wall[h, i] >= 0:
-                contacts.wall_slot_wall[h, i] = -1
-                contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
-                contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
-                contacts.wall_slot_bridge[h, i] = 0
+            if (claimed & (int(1) << h)) == 0:
+                free_wall_slot(contacts, h, i)
         return force, torque, max_ratio, bridges
 
     @wp.func
@@ -477,14 +475,15 @@ def make_step_kernel(
             delta = x - x_in[j]
             reach = r + particles.radius[j]
             dist2 = wp.dot(delta, delta)
-            if wp.static(not wet):
-                if live == 0 and dist2 >= reach * reach:
-                    return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0  # apart, and was
-            dist = wp.sqrt(dist2)
-            overlap = reach - dist
-        elif wp.static(not wet):
-            if live == 0:
-                return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0
+            measure = live != 0 or dist2 < reach * reach  # dry and apart: no root needed
+            if wp.static(wet):
+                measure = True  # a bridge reaches past contact
+            if measure:
+                dist = wp.sqrt(dist2)
+                overlap = reach - dist
+        if wp.static(not wet):
+            if overlap <= 0.0 and live == 0:
+                return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0), 0.0, 0  # apart, and was
         state = int(0)
         f_pair = wp.vec3(0.0)
         f_cap = float(0.0)

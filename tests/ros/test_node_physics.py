@@ -109,34 +109,43 @@ def _mass(diagnostics, key: str) -> float:
     raise KeyError(key)
 
 
+def _diagnostics_of(probe, status):
+    """The diagnostics published with ``status`` (same stamp; they may arrive after it)."""
+
+    def found():
+        return [d for d in probe.got["diagnostics"] if d.header.stamp == status.header.stamp]
+
+    probe.spin_until(lambda: bool(found()))
+    return found()[0]
+
+
 def test_wet_fines_hold_up_on_a_plate_that_dry_fines_leave(tmp_path):
+    """The feed comes in batches; the moisture switches over ROS once the first batch has
+    had time to leave. The run goes as fast as it can and the node applies the switch at a
+    tick between two reports, so the masses are taken at the last report before the switch
+    (all fed before it was dry) and the first after it (all fed after it is wet), and 1.8 s
+    later. What was fed dry leaves, what was fed wet stays."""
     scene = HERE / "wet_plate.yaml"
     process, probe = _run(tmp_path, f"scene:={scene}", "window:=0.1")
+    wet = pytest.approx(10.0)
     try:
-        probe.spin_until(
-            lambda: (
-                probe.got["status"]
-                and probe.got["status"][-1].sim_time >= 0.9
-                and probe.got["diagnostics"]
-            )  # published on its own timer: may come later
+        probe.spin_until(lambda: probe.got["status"] and probe.got["status"][-1].sim_time >= 0.9)
+        probe.send_until("moisture", 10.0, lambda: probe.got["status"][-1].moisture == wet)
+        statuses = probe.got["status"]
+        first_wet = next(k for k, st in enumerate(statuses) if st.moisture == wet)
+        before, after = (
+            _diagnostics_of(probe, st) for st in statuses[first_wet - 1 : first_wet + 1]
         )
-        dry = probe.got["diagnostics"][-1]
-        probe.send_until(
-            "moisture", 10.0, lambda: probe.got["status"][-1].moisture == pytest.approx(10.0)
-        )
-        wet_from = probe.got["diagnostics"][-1]
-        switched = probe.got["status"][-1].sim_time
+        switched = statuses[first_wet].sim_time
         probe.spin_until(lambda: probe.got["status"][-1].sim_time >= switched + 1.8, timeout=120)
-        end = probe.got["diagnostics"][-1]
-        held = probe.got["status"][-1].particle_mass
+        last = probe.got["status"][-1]
+        end, held = _diagnostics_of(probe, last), last.particle_mass
     finally:
         _stop(process, probe)
-    # Dry: the first feed has left by the outlet (mass balance closes on the outlet).
-    fed_dry = _mass(dry, "inserted_mass_kg")
-    assert fed_dry > 0.1
-    assert _mass(dry, "outlet_mass_kg") == pytest.approx(fed_dry, rel=0.05)
-    # Wet: what was fed after the switch stays on the plate.
-    fed_wet = _mass(end, "inserted_mass_kg") - _mass(wet_from, "inserted_mass_kg")
-    assert fed_wet > 0.1
-    assert held > 0.8 * fed_wet
-    assert _mass(end, "outlet_mass_kg") - _mass(wet_from, "outlet_mass_kg") < 0.2 * fed_wet
+    fed_dry = _mass(before, "inserted_mass_kg")
+    fed_wet = _mass(end, "inserted_mass_kg") - _mass(after, "inserted_mass_kg")
+    assert fed_dry > 0.1 and fed_wet > 0.1
+    left = _mass(end, "outlet_mass_kg")
+    assert left > 0.95 * fed_dry  # the dry feed has left by the outlet
+    assert left < 1.05 * _mass(after, "inserted_mass_kg")  # the wet feed has not
+    assert held > 0.8 * fed_wet  # it stays on the plate

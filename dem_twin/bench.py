@@ -6,7 +6,7 @@ tangential contact (history), rolling resistance (type A by default) and sliding
 Uses the core only (warp and numpy), so it runs on a machine without the scene layer.
 
 Prints JSON: device, N, steps, ms per step by phase, particle-steps per second, mean
-contacts per particle, memory, and whether a CUDA graph was used.
+contacts per particle, memory, and whether graphs were used.
 """
 
 import argparse
@@ -237,7 +237,7 @@ def run(
         split_step=split == "on",
     )
     dev = solver.device
-    batch = GRAPH_STEPS  # one CUDA graph per batch
+    batch = GRAPH_STEPS  # one graph per batch
     solver.step(batch, use_graph=graph)  # compile and capture
     for _ in range(max(settle // batch, 0)):
         solver.step(batch, use_graph=graph)
@@ -265,7 +265,7 @@ def run(
         "particles": count,
         "steps": timed,
         "dt_s": solver.options.dt,
-        "cuda_graph": bool(graph and dev.is_cuda),
+        "graph": bool(graph),
         "rolling_model": rolling,
         "skin_radii": skin,
         "entry_major": solver.contacts.neighbour.is_contiguous,
@@ -296,7 +296,7 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--rolling", default="constant_torque", choices=["none", "constant_torque", "epsd"]
     )
-    parser.add_argument("--no-graph", action="store_true", help="launch every step (CUDA)")
+    parser.add_argument("--no-graph", action="store_true", help="launch every step (no graphs)")
     parser.add_argument("--skin", type=float, default=0.4, help="Verlet skin [largest radii]")
     parser.add_argument(
         "--layout",

@@ -86,7 +86,7 @@ def run(
         "live_windows": windows,
         "window_s": window,
         "tick_s": TICK_PERIOD,
-        "cuda_graph": bool(dev.is_cuda and twin.graph_steps),
+        "graph": twin.solver.uses_graphs,
         "split_step": twin.solver.split_step,
         **extra,
     }

@@ -149,7 +149,6 @@ class Twin:
                 p["material"],
                 self._liquid(p["radius"], p["material"]),
             )
-        self.graph_steps = GRAPH_STEPS if self.model.device.is_cuda else 0
         for w in self.scene.walls:
             if w.follow_belt is not None:
                 self._follow(w)
@@ -298,9 +297,7 @@ class Twin:
         remaining = int(count)
         while remaining > 0:
             self._feed()
-            chunk = remaining
-            if self.graph_steps:
-                chunk = min(remaining, self.graph_steps)
+            chunk = min(remaining, GRAPH_STEPS)  # one graph: faults surface within it
             for f in self.feeders:
                 if f.next_time < math.inf and f.next_time > self.time:
                     chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))

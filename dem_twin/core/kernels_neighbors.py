@@ -5,8 +5,14 @@ import warp as wp
 
 from .geometry import closest_point_triangle
 from .types import (
+    FLAG_HOLD,
     FLAG_NEIGHBOUR_OVERFLOW,
+    FLAG_REBUILD,
+    FLAG_REBUILDS,
+    FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
+    HOLD_OVERFLOW,
+    HOLD_SORT,
     PARTICLE_ACTIVE,
     Contacts,
     Walls,
@@ -95,6 +101,8 @@ def build_neighbour_lists(
     solver_flags: wp.array(dtype=int),
 ):
     i = wp.tid()
+    if solver_flags[FLAG_HOLD] == HOLD_SORT:
+        return  # the host sorts and builds
     position_at_build[i] = x[i]
     if flags[i] != PARTICLE_ACTIVE:
         count_out[i] = 0
@@ -143,6 +151,7 @@ def build_neighbour_lists(
     count_out[i] = n
     if n > capacity:
         wp.atomic_max(solver_flags, FLAG_NEIGHBOUR_OVERFLOW, n)
+        solver_flags[FLAG_HOLD] = HOLD_OVERFLOW
 
 
 @wp.func
@@ -168,6 +177,8 @@ def build_wall_candidates(
     wall history slots here, so that until the next rebuild the step has nothing to do for
     it (its candidates change only here)."""
     i = wp.tid()
+    if contacts.flags[FLAG_HOLD] == HOLD_SORT:
+        return  # the host sorts and builds
     if flags[i] != PARTICLE_ACTIVE:
         contacts.wall_candidate_count[i] = 0
         return
@@ -216,6 +227,7 @@ def build_wall_candidates(
             free_wall_slot(contacts, q, i)
     if n > capacity:
         wp.atomic_max(contacts.flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
+        contacts.flags[FLAG_HOLD] = HOLD_OVERFLOW
 
 
 @wp.kernel(enable_backward=False)
@@ -257,6 +269,17 @@ def gather_columns_vec3(
 
 
 @wp.kernel(enable_backward=False)
-def count_event(counters: wp.array(dtype=int), index: int):
-    """Add one to ``counters[index]`` (single thread)."""
-    counters[index] = counters[index] + 1
+def hold_if_sort_due(flags: wp.array(dtype=int), sort_interval: int):
+    """Before a rebuild inside a graph (single thread): hold the steps if the spatial sort is
+    due, so the host sorts at the rebuild, as stepping without a graph does."""
+    if sort_interval > 0 and flags[FLAG_REBUILDS] - flags[FLAG_REBUILDS_AT_SORT] >= sort_interval:
+        flags[FLAG_HOLD] = HOLD_SORT
+
+
+@wp.kernel(enable_backward=False)
+def end_rebuild(flags: wp.array(dtype=int)):
+    """After a build (single thread): clear the rebuild request and count the build, unless
+    the build was left to the host."""
+    if flags[FLAG_HOLD] != HOLD_SORT:
+        flags[FLAG_REBUILD] = 0
+        flags[FLAG_REBUILDS] = flags[FLAG_REBUILDS] + 1

@@ -34,6 +34,8 @@ from .sensors import Sensors, record_pair_impact, record_wall_impact, record_wal
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_FAULT_COUNT,
+    FLAG_HELD_STEPS,
+    FLAG_HOLD,
     FLAG_REBUILD,
     FLAG_WALL_CONTACT_OVERFLOW,
     MAX_WALL_CONTACTS,
@@ -654,7 +656,7 @@ def make_step_kernel(
     ):
         """Half lists: each pair once, its force and torque added to both particles."""
         i = wp.tid()
-        if particles.flags[i] != PARTICLE_ACTIVE:
+        if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
         x, v, w, r, m, inertia, mat, share_i = own_state(
             particles, x_in, v_in, w_in, bridges_in, i
@@ -687,7 +689,7 @@ def make_step_kernel(
         """Split step: entry s of particle i's list, its force and torque on i kept for the
         step kernel to sum (the entry's history is updated here)."""
         s, i = wp.tid()
-        if particles.flags[i] != PARTICLE_ACTIVE:
+        if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
         if s >= wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0]):
             return
@@ -713,7 +715,7 @@ def make_step_kernel(
     ):
         """Split step: closest point of wall candidate q of particle i."""
         q, i = wp.tid()
-        if particles.flags[i] != PARTICLE_ACTIVE:
+        if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
         if q >= wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0]):
             return
@@ -752,6 +754,14 @@ def make_step_kernel(
         scratch: EntryScratch,
     ):
         i = wp.tid()
+        if contacts.flags[FLAG_HOLD] != 0:  # the state carries over until the host acts
+            x_out[i] = x_in[i]
+            v_out[i] = v_in[i]
+            w_out[i] = w_in[i]
+            bridges_out[i] = bridges_in[i]
+            if i == 0:
+                contacts.flags[FLAG_HELD_STEPS] = contacts.flags[FLAG_HELD_STEPS] + 1
+            return
         if particles.flags[i] != PARTICLE_ACTIVE:
             x_out[i] = x_in[i]
             v_out[i] = v_in[i]

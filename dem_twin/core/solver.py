@@ -2,9 +2,11 @@
 
 Host wrappers only: every kernel lives in a ``kernels_*`` module. A step is one launch of the
 fused step kernel (forces and integration) plus, when some particle moved more than half the
-skin since the last build, a neighbour rebuild. On CUDA a batch of steps can be captured once
-as a graph, with the rebuild as a conditional node (``wp.capture_if``), so the host neither
-launches nor synchronises per step.
+skin since the last build, a neighbour rebuild. A batch of steps is captured once as a graph,
+with the rebuild as a conditional node (``wp.capture_if``), so the host neither launches nor
+synchronises per step: a CUDA graph on the GPU, and on the CPU Warp's recorded operation
+stream, replayed in C++ (which spares the Python argument packing of every launch: several
+times faster on small scenes, BENCHMARKS.md).
 """
 
 import logging
@@ -22,11 +24,15 @@ from .types import (
     FAULT_ID_CAPACITY,
     FLAG_COUNT,
     FLAG_FAULT_COUNT,
+    FLAG_HELD_STEPS,
+    FLAG_HOLD,
     FLAG_NEIGHBOUR_OVERFLOW,
     FLAG_REBUILD,
     FLAG_REBUILDS,
+    FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_CONTACT_OVERFLOW,
+    HOLD_OVERFLOW,
     TOUCH_CONTACT,
     Contacts,
     EntryScratch,
@@ -37,7 +43,11 @@ from .types import (
 log = logging.getLogger(__name__)
 
 GRAPH_STEPS = 64
-"""Largest CUDA graph [steps]: longer batches replay it repeatedly."""
+"""Largest graph on CUDA [steps]: longer batches replay it repeatedly."""
+CPU_GRAPH_STEPS = 8
+"""Largest graph on the CPU [steps]. Recording a step takes milliseconds there and replaying a
+graph tens of microseconds, so short graphs pay back sooner (feeder events cut batches, and a
+capture follows each growth of the lists)."""
 
 
 class ContactOverflowError(RuntimeError):
@@ -88,6 +98,13 @@ class SolverOptions:
     both); on the CPU it is much slower."""
 
 
+def _copy_entries(dst: wp.array, src: wp.array) -> None:
+    """Copy a per-entry array (``Solver._entries``) into another of the same shape."""
+    if not src.is_contiguous:  # particle-major: copy the contiguous storage
+        dst, src = dst.transpose(), src.transpose()
+    wp.copy(dst, src)
+
+
 class Solver:
     """Particles in fixed-capacity slots on one device, advanced by ``step``."""
 
@@ -105,7 +122,9 @@ class Solver:
         self.device = model.device
         self.step_count = 0
         self._next_id = 0
-        self._rebuilds_at_sort = 0
+        self.held_steps = 0
+        """Graph steps that held their state for the host to sort or grow the lists, and ran
+        again after it had (see ``FLAG_HOLD``)."""
         self.sensors = make_sensors(options.grid, model.walls.triangle_count, self.device)
         """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         half = options.half_lists
@@ -139,8 +158,9 @@ class Solver:
         self.params.contact_angle = model.spec.contact_angle
         self.params.bridge_reach = options.bridge_reach
         self._graphs: dict[int, object] = {}
-        """CUDA graphs by the (even, power-of-two) number of steps each replays."""
+        """Graphs by the (even, power-of-two) number of steps each replays."""
         self._graphs_failed = False
+        self._graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
         self.overflow_events = 0
         """Builds that overflowed a contact buffer (grown since) or wall-slot overflows."""
 
@@ -370,10 +390,7 @@ class Solver:
             ("spring_t", c.spring_t),
             ("spring_r", c.spring_r),
         ):
-            dst = p[key]
-            if not src.is_contiguous:  # particle-major: copy the contiguous storage
-                dst, src = dst.transpose(), src.transpose()
-            wp.copy(dst, src)
+            _copy_entries(p[key], src)
         self._build_lists()
 
     def _build_lists(self) -> None:
@@ -434,11 +451,21 @@ class Solver:
                 ],
                 device=self.device,
             )
-        self._rebuild_flag.zero_()
-        wp.launch(kn.count_event, dim=1, inputs=[c.flags, FLAG_REBUILDS], device=self.device)
+        wp.launch(kn.end_rebuild, dim=1, inputs=[c.flags], device=self.device)
+
+    def _rebuild_in_graph(self) -> None:
+        """A rebuild captured in a graph: held for the host if the spatial sort is due."""
+        flags = self.contacts.flags
+        interval = self.options.sort_interval
+        wp.launch(kn.hold_if_sort_due, dim=1, inputs=[flags, interval], device=self.device)
+        self._rebuild()
 
     def _sort(self) -> None:
-        """Reorder particle slots along the cell hash so neighbours sit close in memory."""
+        """Reorder particle slots along the cell hash so neighbours sit close in memory.
+
+        Each array is gathered into scratch and copied back, so every array keeps its place
+        and the captured graphs, which hold their addresses, stay valid (the state's double
+        buffers only swap, as a step does)."""
         n, d = self.capacity, self.device
         self._compute_order()
         order = self._order[:n]
@@ -457,11 +484,9 @@ class Solver:
             ("liquid", kn.gather_float),
         ):
             src = getattr(pa, name)
-            dst = wp.empty_like(src)
-            wp.launch(kernel, dim=n, inputs=[src, order, dst], device=d)
-            setattr(pa, name, dst)
-        ids_before = self.ids
-        self.ids = wp.empty_like(ids_before)
+            before = wp.clone(src)
+            wp.launch(kernel, dim=n, inputs=[before, order, src], device=d)
+        ids_before = wp.clone(self.ids)
         wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
         c = self.contacts
         for name, kernel in (
@@ -471,18 +496,19 @@ class Solver:
             ("wall_slot_spring_r", kn.gather_columns_vec3),
             ("wall_slot_bridge", kn.gather_columns_int),
         ):
-            src = getattr(c, name)
-            dst = self._entries(src.shape[0], src.dtype)
-            wp.launch(kernel, dim=src.shape, inputs=[src, order, dst], device=d)
-            setattr(c, name, dst)
+            dst = getattr(c, name)
+            before = self._entries(dst.shape[0], dst.dtype)
+            _copy_entries(before, dst)
+            wp.launch(kernel, dim=dst.shape, inputs=[before, order, dst], device=d)
         # The rebuild that follows maps the old rows' history onto the new rows.
         self._row_of = wp.clone(order)
         self._id_before_sort = ids_before
         self._rebuild()
         self._row_of = self._row_identity
         self._id_before_sort = self.ids
-        self._rebuilds_at_sort = self.rebuild_count
-        self._graphs = {}  # arrays were replaced
+        self.contacts.flags[FLAG_REBUILDS_AT_SORT : FLAG_REBUILDS_AT_SORT + 1].fill_(
+            self.rebuild_count
+        )
 
     def contact_counts(self) -> np.ndarray:
         """Particle-particle contacts of each slot at the last step (both partners count the
@@ -503,7 +529,8 @@ class Solver:
 
     def _sort_due(self) -> bool:
         interval = self.options.sort_interval
-        return bool(interval) and self.rebuild_count - self._rebuilds_at_sort >= interval
+        f = self.contacts.flags.numpy()
+        return bool(interval) and f[FLAG_REBUILDS] - f[FLAG_REBUILDS_AT_SORT] >= interval
 
     def _maybe_rebuild(self) -> None:
         if self._rebuild_flag.numpy()[0] != 0:
@@ -608,21 +635,40 @@ class Solver:
 
         Args:
             count: number of steps.
-            use_graph: capture the batch as a CUDA graph (default: on CUDA, when no mesh moves).
+            use_graph: capture the batch as a graph (default: when no mesh moves).
         """
         if count <= 0:
             return
-        if use_graph is None:
-            use_graph = self.device.is_cuda and not self._moving_mesh
-        use_graph = use_graph and self.device.is_cuda and not self._graphs_failed
-        if use_graph:
-            if self._sort_due():  # a graph replays on the device: sort between batches
-                self._sort()
-            self._step_graph(count)
-        else:
-            self._plain_steps(count)
-        self.step_count += count
+        use_graph = (
+            self.uses_graphs if use_graph is None else use_graph and not self._graphs_failed
+        )
+        left = count
+        while left > 0:
+            skipped = self._step_graph(left) if use_graph else self._plain_steps(left)
+            held = self._release_hold() + skipped
+            self.step_count += left - held
+            left = held
         self.check()
+
+    def _release_hold(self) -> int:
+        """After a batch: if its steps held (``FLAG_HOLD``), do what they waited for (grow
+        the lists, or sort) and return how many held, to run again."""
+        f = self.contacts.flags.numpy()
+        hold, held = int(f[FLAG_HOLD]), int(f[FLAG_HELD_STEPS])
+        if not hold:
+            return 0
+        self.contacts.flags[FLAG_HOLD : FLAG_HELD_STEPS + 1].zero_()
+        self.held_steps += held
+        if hold == HOLD_OVERFLOW:
+            self._grow_if_overflowed()
+        else:
+            self._maybe_rebuild()  # the rebuild request stands, and the sort is due
+        return held
+
+    @property
+    def uses_graphs(self) -> bool:
+        """Whether ``step`` replays graphs by default (no mesh moves, capture works)."""
+        return not self._moving_mesh and not self._graphs_failed
 
     @property
     def time(self) -> float:
@@ -630,10 +676,12 @@ class Solver:
         the steps were batched (a sum of batch durations would, in its last bits)."""
         return self.step_count * self.options.dt
 
-    def _step_graph(self, count: int) -> None:
-        """``count`` steps as CUDA graphs of power-of-two sizes up to ``GRAPH_STEPS`` (each
+    def _step_graph(self, count: int) -> int:
+        """``count`` steps as graphs of power-of-two sizes up to the device's largest (each
         captured once, so a batch cut short by a feeder event reuses the graphs instead of
-        capturing anew); an odd last step runs plainly."""
+        capturing anew); an odd last step runs plainly. Where the graphs' steps hold, what
+        would run on the host (a capture, which rebuilds first, or the odd step) is skipped
+        for the host to act first. Returns the steps skipped."""
         if self._graphs and self.x[0] is not self._graph_home:
             # An odd plain step left the state in the other buffer of each pair: the graphs
             # read the buffers they were captured with, so move the state back there.
@@ -642,23 +690,31 @@ class Solver:
                 buffers[0], buffers[1] = buffers[1], buffers[0]
         left = count
         while left >= 2:
-            size = min(1 << (left.bit_length() - 1), GRAPH_STEPS)
-            graph = self._graphs.get(size) or self._capture(size)
+            size = min(1 << (left.bit_length() - 1), self._graph_steps)
+            graph = self._graphs.get(size)
+            if graph is None:
+                if self._holding():
+                    return left
+                graph = self._capture(size)
             if graph is None:  # capture unsupported: the rest runs plainly
-                self._plain_steps(left)
-                return
+                return self._plain_steps(left)
             wp.capture_launch(graph)
             left -= size
-        if left:
-            self._plain_steps(1)
+        if left and self._holding():
+            return left
+        return self._plain_steps(left)
 
-    def _plain_steps(self, count: int) -> None:
+    def _holding(self) -> bool:
+        return bool(self.contacts.flags.numpy()[FLAG_HOLD])
+
+    def _plain_steps(self, count: int) -> int:
         for _ in range(count):
             self._maybe_rebuild()
             self._launch_step()
             if self._moving_mesh:
                 self._move_walls()
             self._remove_outside()
+        return 0
 
     def _capture(self, size: int):
         """Capture ``size`` (even) steps as a graph; None if this build cannot capture."""
@@ -669,11 +725,11 @@ class Solver:
         try:
             with wp.ScopedCapture(device=self.device) as capture:
                 for _ in range(size):
-                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild)
+                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild_in_graph)
                     self._launch_step()
                     self._remove_outside()
         except Exception as exc:  # capture is unsupported by this driver or build
-            log.warning("CUDA graph capture failed (%s); stepping without graphs", exc)
+            log.warning("graph capture failed (%s); stepping without graphs", exc)
             self._graphs_failed = True
             return None
         self._graphs[size] = capture.graph
@@ -707,9 +763,9 @@ class Solver:
         """Grow overflowing contact buffers; report non-finite particles.
 
         A neighbour or wall-candidate overflow means a build dropped entries. Stepping without
-        a graph checks after every build, so no step runs with a truncated list; inside a CUDA
-        graph batch the check runs after the batch, and the steps since that build may have
-        missed contacts. Either way ``overflow_events`` counts it: never silently.
+        a graph grows the lists after every build that overflowed; inside a graph the steps
+        after it hold their state until the host has grown them (``FLAG_HOLD``). So no step
+        runs with a truncated list, and ``overflow_events`` counts each growth.
         """
         self._grow_if_overflowed()
         f = self.flags()
@@ -734,9 +790,10 @@ class Solver:
         old = self.contacts
         self._allocate_contacts(m, q)
         c, p = self.contacts, self._prev
-        counters = np.zeros(FLAG_COUNT, dtype=np.int32)
-        counters[FLAG_REBUILDS] = old.flags.numpy()[FLAG_REBUILDS]
+        counters = old.flags.numpy().copy()  # faults and counts carry over
+        counters[[FLAG_NEIGHBOUR_OVERFLOW, FLAG_WALL_CANDIDATE_OVERFLOW, FLAG_HOLD]] = 0
         c.flags.assign(counters)
+        c.fault_ids, c.max_overlap_ratio = old.fault_ids, old.max_overlap_ratio
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
         c.wall_slot_bridge = old.wall_slot_bridge

@@ -31,8 +31,20 @@ FLAG_WALL_CONTACT_OVERFLOW = 3
 FLAG_FAULT_COUNT = 4
 """Particles whose new state was non-finite (state not written, id logged)."""
 FLAG_REBUILDS = 5
-"""Neighbour rebuilds so far (counted on the device, so CUDA graphs count them too)."""
-FLAG_COUNT = 6
+"""Neighbour rebuilds so far (counted on the device, so graphs count them too)."""
+FLAG_HOLD = 6
+"""Nonzero: the steps hold their state until the host acts (``HOLD_SORT``, ``HOLD_OVERFLOW``).
+Inside a graph batch, where the host cannot act between steps, this keeps every step exactly
+as stepping without a graph would run it."""
+FLAG_HELD_STEPS = 7
+"""Steps that held their state (the host runs them again)."""
+FLAG_REBUILDS_AT_SORT = 8
+"""``FLAG_REBUILDS`` at the last spatial sort."""
+FLAG_COUNT = 9
+HOLD_SORT = 1
+"""A rebuild found the spatial sort due: the build is left to the host, which sorts."""
+HOLD_OVERFLOW = 2
+"""A build overflowed a list: the host grows the lists before the next step."""
 FAULT_ID_CAPACITY = 64
 
 

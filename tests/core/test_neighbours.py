@@ -110,16 +110,22 @@ def test_storage_layout_does_not_change_results():
     assert np.array_equal(runs[0], runs[1])
 
 
-@pytest.mark.skipif(not DEVICE.startswith("cuda"), reason="CUDA graphs exist on CUDA only")
-def test_graph_batches_equal_plain_steps():
-    """Steps replayed as CUDA graphs (batches of odd and uneven sizes, as feeder events cut
-    them, with rebuilds inside the graphs) give the run that plain launches give."""
+@pytest.mark.parametrize("sort_interval, capacity", [(0, 24), (1, 4)])
+def test_graph_batches_equal_plain_steps(sort_interval, capacity):
+    """Steps replayed as graphs (CUDA graphs, or Warp's recorded operation stream on the CPU;
+    batches of odd and uneven sizes, as feeder events cut them, with rebuilds inside the
+    graphs) give the run that plain launches give, bit for bit. Also where lists overflow and
+    grow, and the bed is sorted at every rebuild: the graph's steps hold their state for the
+    host to act, so none runs on a truncated list or skips a sort."""
     runs = []
     for batches, graph in (((300,), False), ((64, 1, 37, 2, 128, 68), True)):
-        solver = dense_bed(800, DEVICE, sort_interval=0)
+        solver = dense_bed(800, DEVICE, sort_interval=sort_interval, neighbour_capacity=capacity)
         for count in batches:
             solver.step(count, use_graph=graph)
-        assert solver.rebuild_count > 2
+        assert solver.step_count == 300 and solver.rebuild_count > 2
+        assert bool(solver._graphs) == graph and not solver._graphs_failed
+        assert (solver.held_steps > 0) == (graph and sort_interval > 0)
+        assert (solver.overflow_events > 0) == (capacity < 24)
         runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])

@@ -122,9 +122,10 @@ class Solver:
         self.device = model.device
         self.step_count = 0
         self._next_id = 0
+        self.holds = 0
+        """Times graph steps held their state for the host to sort or grow the lists."""
         self.held_steps = 0
-        """Graph steps that held their state for the host to sort or grow the lists, and ran
-        again after it had (see ``FLAG_HOLD``)."""
+        """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
         self.sensors = make_sensors(options.grid, model.walls.triangle_count, self.device)
         """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         half = options.half_lists
@@ -658,6 +659,7 @@ class Solver:
         if not hold:
             return 0
         self.contacts.flags[FLAG_HOLD : FLAG_HELD_STEPS + 1].zero_()
+        self.holds += 1
         self.held_steps += held
         if hold == HOLD_OVERFLOW:
             self._grow_if_overflowed()
@@ -679,9 +681,10 @@ class Solver:
     def _step_graph(self, count: int) -> int:
         """``count`` steps as graphs of power-of-two sizes up to the device's largest (each
         captured once, so a batch cut short by a feeder event reuses the graphs instead of
-        capturing anew); an odd last step runs plainly. Where the graphs' steps hold, what
-        would run on the host (a capture, which rebuilds first, or the odd step) is skipped
-        for the host to act first. Returns the steps skipped."""
+        capturing anew); an odd last step runs plainly. After a graph whose steps held, the
+        rest is left for after the host has acted (the hold flag is read after each graph:
+        a sync on CUDA, where ``Twin.step`` syncs once a graph anyway). Returns the steps
+        left."""
         if self._graphs and self.x[0] is not self._graph_home:
             # An odd plain step left the state in the other buffer of each pair: the graphs
             # read the buffers they were captured with, so move the state back there.
@@ -691,17 +694,13 @@ class Solver:
         left = count
         while left >= 2:
             size = min(1 << (left.bit_length() - 1), self._graph_steps)
-            graph = self._graphs.get(size)
-            if graph is None:
-                if self._holding():
-                    return left
-                graph = self._capture(size)
+            graph = self._graphs.get(size) or self._capture(size)
             if graph is None:  # capture unsupported: the rest runs plainly
                 return self._plain_steps(left)
             wp.capture_launch(graph)
             left -= size
-        if left and self._holding():
-            return left
+            if self._holding():
+                return left  # the host acts before any more steps
         return self._plain_steps(left)
 
     def _holding(self) -> bool:

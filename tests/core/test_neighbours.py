@@ -125,6 +125,8 @@ def test_graph_batches_equal_plain_steps(sort_interval, capacity):
         assert solver.step_count == 300 and solver.rebuild_count > 2
         assert bool(solver._graphs) == graph and not solver._graphs_failed
         assert (solver.held_steps > 0) == (graph and sort_interval > 0)
+        # Each hold costs at most the rest of one graph, not the rest of the batch.
+        assert solver.held_steps <= solver.holds * solver._graph_steps
         assert (solver.overflow_events > 0) == (capacity < 24)
         runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves

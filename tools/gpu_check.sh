@@ -17,9 +17,9 @@ bench() {
     timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 --skin 0.6 \
         "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
-live
-live --set solver.split_step=true
-live --set solver.split_step=true --set solver.time_step_factor=0.1
+live --set solver.split_step=false
+live  # the default: split on CUDA at this size
+live --set solver.time_step_factor=0.1
 bench -n 100000 --split off --profile
 bench -n 100000 --split on --profile
 bench -n 1000000 --profile

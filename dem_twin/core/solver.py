@@ -91,11 +91,18 @@ class SolverOptions:
     """List each pair once (by the lower id) and compute it once, adding its force to both
     particles atomically; None: on the CPU (where this halves the pair work and stays
     deterministic), not on CUDA (where the step gathers each pair from both sides)."""
-    split_step: bool = False
+    split_step: bool | None = None
     """Give each pair entry and wall candidate a thread of its own, before the step kernel
-    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``). Off
-    by default until a GPU measurement shows where it pays (``tools/gpu_check.sh`` times
-    both); on the CPU it is much slower."""
+    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``).
+    None: on CUDA for up to ``SPLIT_STEP_MAX_CAPACITY`` particle slots, else not. Measured on
+    an H100 (BENCHMARKS.md): 2.05 times faster on the live 633 chute (8,000 slots, 2,300
+    particles, where one fused thread walks dozens of entries while the GPU idles), 2.1 and
+    3.2 times slower on the dense bed at 100k and 1M. On the CPU it is much slower."""
+
+
+SPLIT_STEP_MAX_CAPACITY = 16_000
+"""Largest capacity that gets the split step by default on CUDA: twice the measured 8,000
+slots where it pays (the crossover, between that and 100k where it loses, is not measured)."""
 
 
 def _copy_entries(dst: wp.array, src: wp.array) -> None:
@@ -131,9 +138,13 @@ class Solver:
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
         """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
-        if options.split_step and self.half_lists:
+        split = options.split_step
+        if split is None:
+            split = self.device.is_cuda and not self.half_lists
+            split = split and capacity <= SPLIT_STEP_MAX_CAPACITY
+        if split and self.half_lists:
             raise ValueError("the split step needs full lists (half_lists=False)")
-        self.split_step = bool(options.split_step)
+        self.split_step = bool(split)
         """Pair entries and wall candidates in threads of their own (see ``SolverOptions``)."""
         self._kernels = make_step_kernel(
             model.normal_model,

@@ -43,8 +43,9 @@ class SolverConfig:
     neighbour_capacity: int = 24
     capillary_model: str = "none"
     """Liquid bridge law: willett (default when a material is wet), rabinovich, toroidal."""
-    split_step: bool = False
-    """Pair entries and wall candidates in threads of their own (``SolverOptions``)."""
+    split_step: bool | None = None
+    """Pair entries and wall candidates in threads of their own; None (``auto``): the
+    solver's choice for the device and size (``SolverOptions.split_step``)."""
 
 
 @dataclass
@@ -378,7 +379,8 @@ def _solver(sec: Section, wet: bool) -> SolverConfig:
     cap = sec.raw("particle_capacity", "auto")
     if cap != "auto":
         cfg.particle_capacity = sec.integer("particle_capacity", low=1)
-    cfg.split_step = sec.boolean("split_step", False)
+    if sec.raw("split_step", "auto") != "auto":
+        cfg.split_step = sec.boolean("split_step", False)
     sec.finish()
     return cfg
 

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 import dem_twin
-from dem_twin.core.solver import Solver
+from dem_twin.core.solver import SPLIT_STEP_MAX_CAPACITY, Solver
 from dem_twin.scene.scene import load_scene, parse_overrides
 from dem_twin.twin import shipped_scene
 
@@ -44,3 +44,14 @@ def test_split_step_equals_fused_step():
     assert fused["bridges"].sum() > 0  # and is wet
     for key, value in fused.items():
         assert np.array_equal(value, split[key]), key
+
+
+def test_split_step_by_default_only_for_small_scenes_on_cuda():
+    """The default (``split_step`` None) splits on CUDA up to SPLIT_STEP_MAX_CAPACITY slots,
+    where it was measured to pay, and never on the CPU (half lists, which it cannot take)."""
+    twin = dem_twin.Twin(load_scene(shipped_scene("chute_633.yaml")), device=DEVICE)
+    s = twin.solver
+    assert s.options.split_step is None
+    assert s.split_step == (s.device.is_cuda and s.capacity <= SPLIT_STEP_MAX_CAPACITY)
+    big = Solver(s.model, SPLIT_STEP_MAX_CAPACITY + 1, s.options)
+    assert not big.split_step

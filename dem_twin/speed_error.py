@@ -142,6 +142,7 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
     sink = FileSink(out, steady_after)
     sink.open(twin.sink_meta())
     particle_steps, steps0 = 0.0, twin.solver.step_count
+    times, maps = [], []
     start = time.perf_counter()
     for _ in twin.run_in_parts(duration, round(duration / report_every)):
         frame = twin.frame()
@@ -149,19 +150,85 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
         steps, steps0 = twin.solver.step_count - steps0, twin.solver.step_count
         particle_steps += frame["diagnostics"]["particle_count"] * steps
         sink.write(frame)
+        times.append(frame["time"])
+        maps.append(np.array(frame["sensors"]["cumulative"]["impact_energy"], copy=True))
+        print(
+            f"  {twin.scene.name}: {variant.name}: {frame['time']:.1f} of {duration:g} s "
+            f"simulated, {time.perf_counter() - start:.0f} s wall",
+            flush=True,
+        )
     wall = time.perf_counter() - start
     summary = sink.close()
+    np.savez_compressed(out / FRAMES_FILE, time=np.asarray(times), energy=np.asarray(maps))
     capped = twin.scene.solver.time_step is None and twin.time_step_report.capped
     steps = twin.solver.step_count
     return RunResult(variant, out, summary, wall, steps, twin.dt, particle_steps, capped)
+
+
+FRAMES_FILE = "energy_frames.npz"
+"""Each frame's cumulative impact-energy map (time [s], energy [frames, cells] [J])."""
 
 
 def _energy(run: RunResult) -> np.ndarray:
     return np.load(run.out / "grids.npz")["impact_energy"].astype(float)
 
 
-def compare(run: RunResult, ref: RunResult) -> dict:
-    """Errors of ``run`` against the reference, and its speed-up."""
+def span_blocks(run: RunResult, steady_after: float, block_s: float = 1.0) -> np.ndarray | None:
+    """The run's energy map over its steady span cut into consecutive blocks of about
+    ``block_s`` [s] (whole frames): [blocks, cells] [J], scaled so that they sum to the whole
+    span's map where the blocks leave its last frames out. None when the run kept no frames
+    or its span holds fewer than two blocks."""
+    path = run.out / FRAMES_FILE
+    if not path.exists():
+        return None
+    f = np.load(path)
+    t, cum = f["time"], f["energy"].astype(float)
+    first = int(np.searchsorted(t, steady_after + 1e-9)) - 1  # the span starts at this frame
+    if first < 0:
+        t, cum, first = np.r_[0.0, t], np.vstack([np.zeros_like(cum[:1]), cum]), 0
+    t, cum = t[first:], cum[first:]
+    if len(t) < 3:
+        return None
+    edges = np.arange(0, len(t), max(1, round(block_s / float(np.median(np.diff(t))))))
+    blocks = np.diff(cum[edges], axis=0)
+    if len(blocks) < 2:
+        return None
+    return blocks * ((t[-1] - t[0]) / (t[edges[-1]] - t[0]))
+
+
+def noise_l1(
+    run: RunResult,
+    ref: RunResult,
+    steady_after: float,
+    block_s: float = 1.0,
+    draws: int = 200,
+    seed: int = 0,
+) -> float:
+    """The energy-map L1 that seed noise alone would give between ``run`` and ``ref``, by a
+    block bootstrap: each run's span blocks drawn again with replacement stand for another
+    realisation of its flow, whose map differs from its own by the noise (with the small-sample
+    correction); the mean over ``draws`` of the two noises' L1 difference, over the
+    reference's total. Blocks must be
+    longer than the flow's memory (a lump's path) and the flow steady over the span. NaN
+    when either run has no blocks."""
+    a, r = span_blocks(run, steady_after, block_s), span_blocks(ref, steady_after, block_s)
+    if a is None or r is None or r.sum() <= 0:
+        return math.nan
+    rng = np.random.default_rng(seed)
+
+    def noise(x: np.ndarray) -> np.ndarray:
+        # sqrt(n / (n - 1)): a resample's variance is (n - 1) / n of the blocks' own.
+        drawn = x[rng.integers(0, len(x), len(x))].sum(axis=0) - x.sum(axis=0)
+        return drawn * math.sqrt(len(x) / (len(x) - 1))
+
+    return float(np.mean([np.abs(noise(a) - noise(r)).sum() for _ in range(draws)]) / r.sum())
+
+
+def compare(
+    run: RunResult, ref: RunResult, steady_after: float | None = None, block_s: float = 1.0
+) -> dict:
+    """Errors of ``run`` against the reference, and its speed-up; with ``steady_after``,
+    also the energy-map error seed noise alone would give (``noise_l1``)."""
     e, e_ref = _energy(run), _energy(ref)
     total = e_ref.sum()
     s, s_ref = run.summary, ref.summary
@@ -178,6 +245,9 @@ def compare(run: RunResult, ref: RunResult) -> dict:
     flow_ref = sum(s_ref["outlet_t_per_h"].values())
     return {
         "energy_l1": float(np.abs(e - e_ref).sum() / total) if total > 0 else math.nan,
+        "noise_l1": math.nan
+        if steady_after is None
+        else noise_l1(run, ref, steady_after, block_s),
         "peak_shift_m": shift,
         "sound_db": max(diffs) if diffs else math.nan,
         "mass_flow": abs(flow - flow_ref) / flow_ref if flow_ref > 0 else math.nan,
@@ -185,6 +255,19 @@ def compare(run: RunResult, ref: RunResult) -> dict:
         "real_time_factor": s["simulated_s"] / run.wall_s,
         "total_impact_energy_J": s["total_impact_energy_J"],
         "outlet_t_per_h": flow,
+    }
+
+
+def result_row(run: RunResult, ref: RunResult, steady_after: float, block_s: float) -> dict:
+    """The report's row for ``run``: its knobs, step, wall time and errors."""
+    return {
+        "name": run.variant.name,
+        "knobs": run.variant.describe()
+        + (" (dt capped at 0.9 x the stability limit)" if run.dt_capped else ""),
+        "dt_s": run.dt,
+        "wall_s": run.wall_s,
+        "particle_steps_per_s": run.particle_steps / run.wall_s,
+        **compare(run, ref, steady_after, block_s),
     }
 
 
@@ -335,30 +418,42 @@ def report(results: dict, meta: dict, out: Path) -> Path:
             f"## {scene}",
             "",
             "| run | knobs | dt [s] | wall [s] | speed-up | RTF | energy map L1 [%] | "
-            "peak shift [m] | sound [dB] | mass flow [%] | repose [deg] |",
-            "|---|---|---|---|---|---|---|---|---|---|---|",
+            "seed noise [%] | peak shift [m] | sound [dB] | mass flow [%] | repose [deg] |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in rows:
             lines.append(
                 f"| {r['name']} | {r['knobs']} | {r['dt_s']:.3g} | {r['wall_s']:.1f} | "
                 f"{r['speed_up']:.2f} | {r['real_time_factor']:.3f} | "
-                f"{_fmt(100 * r['energy_l1'], '.1f')} | {_fmt(r['peak_shift_m'], '.2f')} | "
+                f"{_fmt(100 * r['energy_l1'], '.1f')} | "
+                f"{_fmt(100 * r.get('noise_l1', math.nan), '.1f')} | "
+                f"{_fmt(r['peak_shift_m'], '.2f')} | "
                 f"{_fmt(r['sound_db'], '.2f')} | {_fmt(100 * r['mass_flow'], '.1f')} | "
                 f"{_fmt(r.get('repose_deg'), '.1f')} |"
             )
         res = block.get("resolution")
         if res and res["resolved"] is not None:
             lines.append("")
+            predicted = rows[0].get("noise_l1", math.nan)
             lines.append(
                 f"**Noise floor:** the reference with another feeder seed differs by "
-                f"{100 * res['floor']:.1f} % in the energy map. "
+                f"{100 * res['floor']:.1f} % in the energy map"
                 + (
-                    "That is under half the live limit: the runs resolve it."
+                    f" (the block bootstrap of the reference's own frames predicts "
+                    f"{100 * predicted:.1f} %). "
+                    if not math.isnan(predicted)
+                    else ". "
+                )
+                + "Seed noise only adds to a run's cell-by-cell difference (in expectation "
+                "|bias + noise| >= |bias| in every cell), so a run within a limit is within "
+                "it. "
+                + (
+                    "The floor is under half the live limit: a run near the limit shows it."
                     if res["resolved"]
-                    else "Runs this long cannot resolve the live limit of "
-                    f"{100 * LIVE_LIMITS['energy_l1']:.0f} %: about "
-                    f"{res['span_needed_s']:.0f} s of averaged span would bring the floor to "
-                    "half of it."
+                    else "The floor is over half the live limit of "
+                    f"{100 * LIVE_LIMITS['energy_l1']:.0f} %, so runs this long cannot tell a "
+                    f"run near it from noise: about {res['span_needed_s']:.0f} s of averaged "
+                    "span would bring the floor to half of it."
                 )
             )
         for label, key in (("Live preset", "live"), ("Analysis preset", "analysis")):
@@ -375,12 +470,62 @@ def report(results: dict, meta: dict, out: Path) -> Path:
     lines += [
         "Limits: live preset energy map <= 10 %, sound <= 1 dB, mass flow <= 5 %; analysis "
         "preset <= 5 %, 0.5 dB, 2 %. The noise floor is the reference with another feeder "
-        "seed: differences below it are not resolved by runs this long.",
+        "seed: differences below it are not resolved by runs this long. Seed noise is the "
+        "energy-map L1 that seed noise alone would give between a run and the reference "
+        "(a block bootstrap of both runs' frames over the span): a run's error well above it "
+        "is systematic.",
         "",
     ]
     path = out / "speed_error.md"
     path.write_text("\n".join(lines))
     return path
+
+
+def run_folder(runs: Path, k: int, name: str) -> Path:
+    """The files of the scene's ``k``-th run (variant ``name``) under ``runs``."""
+    return runs / f"{k:02d}_{name.replace(' ', '_').replace('/', '')}"
+
+
+def _run_job(path: Path, variant: Variant, device, duration, steady_after, every, folder):
+    """One variant of the scene file ``path`` (a worker process's job)."""
+    from .scene import load_scene
+    from .scene.scene import scene_dict
+
+    data, base = scene_dict(path), load_scene(path)
+    return run_variant(data, variant, base, device, duration, steady_after, every, folder)
+
+
+def run_all(path: Path, variants: list[Variant], args, out: Path, name: str) -> list[RunResult]:
+    """Every variant's run, in order; ``args.jobs`` of them at once, each in a process of its
+    own (the longest, the reference and the noise floor, first)."""
+    jobs = [
+        (
+            path,
+            v,
+            args.device,
+            args.duration,
+            args.steady_after,
+            args.report_every,
+            run_folder(out / name, k, v.name),
+        )
+        for k, v in enumerate(variants)
+    ]
+
+    def done(r: RunResult) -> RunResult:
+        print(
+            f"{name}: {r.variant.name} ({r.variant.describe()}): {r.wall_s:.1f} s wall", flush=True
+        )
+        return r
+
+    if args.jobs <= 1:
+        return [done(_run_job(*job)) for job in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(args.jobs, mp_context=context) as pool:
+        futures = [pool.submit(_run_job, *job) for job in jobs]
+        return [done(f.result()) for f in futures]
 
 
 def run_scene(path: Path, args, out: Path) -> dict:
@@ -392,26 +537,11 @@ def run_scene(path: Path, args, out: Path) -> dict:
     variants = default_variants(args.reference_stiffness, args.reference_factor)
     if args.only:
         variants = [v for v in variants if v.name in ("reference", *args.only)]
-    runs = []
-    for k, v in enumerate(variants):
-        folder = out / base.name / f"{k:02d}_{v.name.replace(' ', '_').replace('/', '')}"
-        r = run_variant(
-            data, v, base, args.device, args.duration, args.steady_after, args.report_every, folder
-        )
-        print(f"{base.name}: {v.name} ({v.describe()}): {r.wall_s:.1f} s wall", flush=True)
-        runs.append(r)
+    runs = run_all(path, variants, args, out, base.name)
     ref = runs[0]
     rows = []
     for r in runs:
-        row = {
-            "name": r.variant.name,
-            "knobs": r.variant.describe()
-            + (" (dt capped at 0.9 x the stability limit)" if r.dt_capped else ""),
-            "dt_s": r.dt,
-            "wall_s": r.wall_s,
-            "particle_steps_per_s": r.particle_steps / r.wall_s,
-            **compare(r, ref),
-        }
+        row = result_row(r, ref, args.steady_after, args.block)
         if args.repose:
             work = r.out / "heap"
             row["repose_deg"] = repose_angle(data, base, r.variant, args.device, args.repose, work)
@@ -421,6 +551,7 @@ def run_scene(path: Path, args, out: Path) -> dict:
             row["repose_diff_deg"] = abs(row["repose_deg"] - rows[0]["repose_deg"])
     return {
         "rows": rows,
+        "runs": str(out / base.name),
         "resolution": resolution(rows, args.duration - args.steady_after),
         "live": preset(rows, LIVE_LIMITS),
         "analysis": preset(rows, ANALYSIS_LIMITS),
@@ -429,12 +560,23 @@ def run_scene(path: Path, args, out: Path) -> dict:
 
 def rebuild(out: Path) -> None:
     """The report, plot and JSON again from ``out/speed_error.json``, with the presets and
-    the noise-floor resolution recomputed from its rows."""
+    the noise-floor resolution recomputed from its rows, and each row's seed-noise estimate
+    from its run's frames where the runs' folders are still there."""
     data = json.loads((out / "speed_error.json").read_text())
     meta = data.pop("meta")
     span = meta["duration"] - meta["steady_after"]
-    for block in data.values():
+    for scene, block in data.items():
         rows = block["rows"]
+        runs = Path(block.get("runs", out / scene))
+        results = [
+            RunResult(Variant(r["name"]), run_folder(runs, k, r["name"]), {}, 0, 0, 0, 0)
+            for k, r in enumerate(rows)
+        ]
+        if all((r.out / FRAMES_FILE).exists() for r in results):
+            for r, row in zip(results, rows, strict=True):
+                row["noise_l1"] = noise_l1(
+                    r, results[0], meta["steady_after"], meta.get("block_s", 1.0)
+                )
         block["resolution"] = resolution(rows, span)
         block["live"] = preset(rows, LIVE_LIMITS)
         block["analysis"] = preset(rows, ANALYSIS_LIMITS)
@@ -468,6 +610,12 @@ def main(argv=None) -> int:
     )
     parser.add_argument("--out", default="speed_error", help="output folder")
     parser.add_argument(
+        "--block", type=float, default=1.0, help="batch-means block for the noise estimate [s]"
+    )
+    parser.add_argument(
+        "--jobs", type=int, default=1, help="runs at once, a process each (at most the cores)"
+    )
+    parser.add_argument(
         "--rebuild",
         action="store_true",
         help="rewrite the report and plot from --out's speed_error.json (no runs)",
@@ -486,10 +634,12 @@ def main(argv=None) -> int:
     meta = {
         "command": "dem-twin bench speed-error "
         + " ".join(sys.argv[1:] if argv is None else argv),
-        "device": dev.name if dev.is_cuda else "cpu (1 thread)",
+        "device": dev.name if dev.is_cuda else "cpu (1 thread a run)",
+        "jobs": args.jobs,
         "date": datetime.date.today().isoformat(),
         "duration": args.duration,
         "steady_after": args.steady_after,
+        "block_s": args.block,
     }
     results = {}
     for scene in args.scenes:

@@ -2,6 +2,7 @@
 it turns, and its runs (a repeated run has no error; a coarser one has)."""
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -108,9 +109,7 @@ def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
     (tmp_path / "speed_error.json").write_text(json.dumps({"meta": meta, "wet_plate": block}))
     se.main(["--rebuild", "--out", str(tmp_path)])
     text = md.read_text()
-    assert "**Noise floor:**" in text and ("cannot resolve" in text) == (
-        rows[1]["energy_l1"] > 0.05
-    )
+    assert "**Noise floor:**" in text and ("cannot tell" in text) == (rows[1]["energy_l1"] > 0.05)
 
 
 def test_noise_floor_sets_the_span_that_resolves_a_limit():
@@ -139,3 +138,64 @@ def test_a_time_step_capped_by_stability_is_flagged(tmp_path):
     assert capped.dt == pytest.approx(0.9 * report.stable_limit)
     assert capped.dt < 0.5 * report.contact_time
     assert capped.dt_capped and not free.dt_capped
+
+
+def test_runs_in_worker_processes_equal_runs_in_turn(tmp_path):
+    """``--jobs 2`` runs each variant in a process of its own: on the CPU the runs repeat bit
+    for bit, so their maps and summaries equal those run one after another."""
+    path = ROOT / "tests" / "ros" / "wet_plate.yaml"
+    variants = [se.Variant("as shipped"), se.Variant("dt x2", {"factor": 0.1})]
+    runs = {}
+    for jobs in (1, 2):
+        args = se.argparse.Namespace(
+            jobs=jobs, device="cpu", duration=0.4, steady_after=0.1, report_every=0.1
+        )
+        runs[jobs] = se.run_all(path, variants, args, tmp_path / str(jobs), "wet_plate")
+    for a, b in zip(runs[1], runs[2], strict=True):
+        assert a.variant == b.variant and a.steps == b.steps
+        assert a.summary["total_impact_energy_J"] > 0
+        assert a.summary["total_impact_energy_J"] == b.summary["total_impact_energy_J"]
+        assert se.compare(b, a)["energy_l1"] == 0.0
+    # A report without seed noise, rebuilt beside the runs' folders: each row's seed noise
+    # from their frames, as the runs' own rows give it.
+    rows = [se.result_row(r, runs[2][0], 0.1, 0.1) for r in runs[2]]
+    expected = [r.pop("noise_l1") for r in rows]
+    meta = {"command": "test", "device": "cpu", "date": "-", "duration": 0.4}
+    meta.update(steady_after=0.1, block_s=0.1)
+    block = {"rows": rows, "runs": str(tmp_path / "2" / "wet_plate")}
+    (tmp_path / "speed_error.json").write_text(json.dumps({"meta": meta, "wet_plate": block}))
+    se.rebuild(tmp_path)
+    rebuilt = json.loads((tmp_path / "speed_error.json").read_text())["wet_plate"]["rows"]
+    assert [r["noise_l1"] for r in rebuilt] == expected and expected[1] > 0
+
+
+def _stationary_run(folder: Path, rng, rates, frames=61, every=0.5) -> se.RunResult:
+    """A run whose frames record a steady flow: in each frame, Poisson-many impacts per cell
+    (``rates``) of log-normal energies (heavy-tailed, as hard lumps are), independent frame
+    to frame."""
+    folder.mkdir(parents=True)
+    hits = rng.poisson(rates, size=(frames, len(rates)))
+    energies = rng.lognormal(0.0, 1.0, size=(*hits.shape, hits.max()))
+    increments = np.where(np.arange(hits.max()) < hits[..., None], energies, 0.0).sum(axis=2)
+    cumulative = np.cumsum(increments, axis=0)
+    np.savez(folder / se.FRAMES_FILE, time=every * np.arange(1, frames + 1), energy=cumulative)
+    span = cumulative[-1] - cumulative[0]  # the span starts at the first frame (0.5 s)
+    np.savez(folder / "grids.npz", impact_energy=span)
+    return se.RunResult(se.Variant("x"), folder, {}, 1.0, 1, 1e-4, 1.0)
+
+
+def test_noise_estimate_from_one_pair_matches_independent_realisations(tmp_path):
+    """The block bootstrap of one pair of runs predicts the energy-map L1 between
+    independent runs of the same steady flow: brute force over 100 independent pairs."""
+    rng = np.random.default_rng(7)
+    rates = rng.choice([0.05, 0.5, 5.0], size=300)  # sparse, middling and busy cells
+    a = _stationary_run(tmp_path / "a", rng, rates)
+    b = _stationary_run(tmp_path / "b", rng, rates)
+    predicted = se.noise_l1(a, b, steady_after=0.5, block_s=1.0)
+    pairs = [
+        [se._energy(_stationary_run(tmp_path / f"{k}{n}", rng, rates)) for n in "pq"]
+        for k in range(100)
+    ]
+    brute = np.mean([np.abs(p - q).sum() / q.sum() for p, q in pairs])
+    assert predicted == pytest.approx(brute, rel=0.1)
+    assert math.isnan(se.noise_l1(a, b, steady_after=0.5, block_s=30.0))  # one block

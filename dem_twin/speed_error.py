@@ -519,13 +519,29 @@ def run_all(path: Path, variants: list[Variant], args, out: Path, name: str) -> 
 
     if args.jobs <= 1:
         return [done(_run_job(*job)) for job in jobs]
+    with worker_pool(args.jobs) as pool:
+        futures = [pool.submit(_run_job, *job) for job in jobs]
+        return [done(f.result()) for f in futures]
+
+
+def _end_with_parent() -> None:
+    """In a worker: be sent SIGTERM when the parent process ends (Linux), so that a report
+    killed mid-run leaves no runs going on."""
+    import ctypes
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
+def worker_pool(jobs: int):
+    """``jobs`` fresh (spawned) worker processes, each ended with its parent."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(args.jobs, mp_context=context) as pool:
-        futures = [pool.submit(_run_job, *job) for job in jobs]
-        return [done(f.result()) for f in futures]
+    return ProcessPoolExecutor(jobs, mp_context=context, initializer=_end_with_parent)
 
 
 def run_scene(path: Path, args, out: Path) -> dict:

@@ -199,3 +199,37 @@ def test_noise_estimate_from_one_pair_matches_independent_realisations(tmp_path)
     brute = np.mean([np.abs(p - q).sum() / q.sum() for p, q in pairs])
     assert predicted == pytest.approx(brute, rel=0.1)
     assert math.isnan(se.noise_l1(a, b, steady_after=0.5, block_s=30.0))  # one block
+
+
+_ORPHAN = """
+import os, sys, time
+from dem_twin import speed_error as se
+pool = se.worker_pool(1)
+print(pool.submit(os.getpid).result(), flush=True)
+pool.submit(time.sleep, 60)
+time.sleep(60)
+"""
+
+
+def test_workers_end_with_a_killed_report():
+    """A report killed mid-run (SIGKILL: no clean-up runs in it) takes its worker processes
+    with it instead of leaving their runs going."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    parent = subprocess.Popen([sys.executable, "-c", _ORPHAN], stdout=subprocess.PIPE, text=True)
+    worker = int(parent.stdout.readline())
+    os.kill(worker, 0)  # running
+    parent.kill()
+    parent.wait()
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        try:
+            os.kill(worker, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.1)
+    os.kill(worker, 9)
+    pytest.fail("the worker outlived its parent")

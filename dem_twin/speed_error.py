@@ -30,6 +30,7 @@ import argparse
 import copy
 import json
 import math
+import shlex
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -649,7 +650,7 @@ def main(argv=None) -> int:
     dev = wp.get_device(args.device)
     meta = {
         "command": "dem-twin bench speed-error "
-        + " ".join(sys.argv[1:] if argv is None else argv),
+        + shlex.join(sys.argv[1:] if argv is None else argv),
         "device": dev.name if dev.is_cuda else "cpu (1 thread a run)",
         "jobs": args.jobs,
         "date": datetime.date.today().isoformat(),

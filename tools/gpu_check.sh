@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # On a CUDA machine, from the repository root: the live loop's real-time factor on the 633
-# chute with the fused and the split step, and at a coarser time step, with each kernel's
-# device time per step; the dense-bed benchmark at 100k and 1M particles, fused and split,
-# and split with entry-major storage at 1M (the ratios are their gains, measured in one call
-# on one card); then the core tests on the GPU (TESTS: other test paths).
+# chute with the fused and the split step, at a coarser time step and at the live preset
+# (chute_633_live.yaml), with each kernel's device time per step; the dense-bed benchmark
+# at 100k and 1M particles, fused and split, and split with entry-major storage at 1M (the
+# ratios are their gains, measured in one call on one card); then the core tests on the GPU
+# (TESTS: other test paths).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run.
 set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
 live() {  # the 633 chute's live loop, each kernel's device time per step
-    timeout 60 python3 -m dem_twin.bench_live config/scenes/chute_633.yaml --device cuda \
-        --fill 2 --wall 5 --profile "$@" >> "$OUT/live.jsonl" 2>> "$OUT/live.err"
+    timeout 60 python3 -m dem_twin.bench_live ${SCENE:-config/scenes/chute_633.yaml} \
+        --device cuda --fill 2 --wall 5 --profile "$@" >> "$OUT/live.jsonl" 2>> "$OUT/live.err"
 }
 bench() {
     timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 --skin 0.6 \
@@ -20,6 +21,7 @@ bench() {
 live --set solver.split_step=false
 live  # the default: split on CUDA at this size
 live --set solver.time_step_factor=0.1
+SCENE=config/scenes/chute_633_live.yaml live  # the speed-error report's live preset
 bench -n 100000 --split off --profile
 bench -n 100000 --split on --profile
 bench -n 1000000 --profile

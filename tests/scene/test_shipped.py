@@ -100,3 +100,21 @@ def test_variant_extends_its_base(tmp_path):
     (variant_dir / "loop.yaml").write_text("extends: loop.yaml\nname: loop\n")
     with pytest.raises(SceneError, match="extends itself"):
         dem_twin.load_scene(variant_dir / "loop.yaml")
+
+
+def test_live_preset_is_the_reports_knobs_on_its_base():
+    """chute_633_live.yaml is chute_633.yaml with the speed-against-error report's live
+    knobs (E / 10, time-step factor 0.1): if the base or the library lime changes, the
+    preset says so here instead of drifting from what the report measured."""
+    from dem_twin import speed_error as se
+    from dem_twin.scene.scene import scene_dict
+
+    path = ROOT / "config" / "scenes" / "chute_633.yaml"
+    base = dem_twin.load_scene(path)
+    knobs = {"stiffness": 0.1, "factor": 0.1}
+    expected = dem_twin.load_scene(se.apply_knobs(scene_dict(path), knobs, base))
+    live = dem_twin.load_scene(ROOT / "config" / "scenes" / "chute_633_live.yaml")
+    assert live.solver.time_step_factor == expected.solver.time_step_factor
+    for a, b in zip(live.materials, expected.materials, strict=True):
+        assert a.name == b.name and a.youngs_modulus == pytest.approx(b.youngs_modulus)
+    assert len(live.walls) == len(expected.walls) and live.feeders == expected.feeders

@@ -174,12 +174,12 @@ def _energy(run: RunResult) -> np.ndarray:
     return np.load(run.out / "grids.npz")["impact_energy"].astype(float)
 
 
-def span_blocks(run: RunResult, steady_after: float, block_s: float = 1.0) -> np.ndarray | None:
-    """The run's energy map over its steady span cut into consecutive blocks of about
-    ``block_s`` [s] (whole frames): [blocks, cells] [J], scaled so that they sum to the whole
-    span's map where the blocks leave its last frames out. None when the run kept no frames
-    or its span holds fewer than two blocks."""
-    path = run.out / FRAMES_FILE
+def span_blocks(folder: Path, steady_after: float, block_s: float = 1.0) -> np.ndarray | None:
+    """The energy map of the run in ``folder`` over its steady span, cut into consecutive
+    blocks of about ``block_s`` [s] (whole frames): [blocks, cells] [J], scaled so that they
+    sum to the whole span's map where the blocks leave its last frames out. None when the run
+    kept no frames or its span holds fewer than two blocks."""
+    path = Path(folder) / FRAMES_FILE
     if not path.exists():
         return None
     f = np.load(path)
@@ -198,21 +198,21 @@ def span_blocks(run: RunResult, steady_after: float, block_s: float = 1.0) -> np
 
 
 def noise_l1(
-    run: RunResult,
-    ref: RunResult,
+    folder: Path,
+    ref_folder: Path,
     steady_after: float,
     block_s: float = 1.0,
     draws: int = 200,
     seed: int = 0,
 ) -> float:
-    """The energy-map L1 that seed noise alone would give between ``run`` and ``ref``, by a
-    block bootstrap: each run's span blocks drawn again with replacement stand for another
-    realisation of its flow, whose map differs from its own by the noise (with the small-sample
-    correction); the mean over ``draws`` of the two noises' L1 difference, over the
-    reference's total. Blocks must be
-    longer than the flow's memory (a lump's path) and the flow steady over the span. NaN
-    when either run has no blocks."""
-    a, r = span_blocks(run, steady_after, block_s), span_blocks(ref, steady_after, block_s)
+    """The energy-map L1 that seed noise alone would give between the runs in ``folder`` and
+    ``ref_folder``, by a block bootstrap: each run's span blocks drawn again with replacement
+    stand for another realisation of its flow, whose map differs from its own by the noise
+    (with the small-sample correction); the mean over ``draws`` of the two noises' L1
+    difference, over the reference's total. Blocks must be longer than the flow's memory (a
+    lump's path) and the flow steady over the span. NaN when either run has no blocks."""
+    a = span_blocks(folder, steady_after, block_s)
+    r = span_blocks(ref_folder, steady_after, block_s)
     if a is None or r is None or r.sum() <= 0:
         return math.nan
     rng = np.random.default_rng(seed)
@@ -248,7 +248,7 @@ def compare(
         "energy_l1": float(np.abs(e - e_ref).sum() / total) if total > 0 else math.nan,
         "noise_l1": math.nan
         if steady_after is None
-        else noise_l1(run, ref, steady_after, block_s),
+        else noise_l1(run.out, ref.out, steady_after, block_s),
         "peak_shift_m": shift,
         "sound_db": max(diffs) if diffs else math.nan,
         "mass_flow": abs(flow - flow_ref) / flow_ref if flow_ref > 0 else math.nan,
@@ -585,14 +585,11 @@ def rebuild(out: Path) -> None:
     for scene, block in data.items():
         rows = block["rows"]
         runs = Path(block.get("runs", out / scene))
-        results = [
-            RunResult(Variant(r["name"]), run_folder(runs, k, r["name"]), {}, 0, 0, 0, 0)
-            for k, r in enumerate(rows)
-        ]
-        if all((r.out / FRAMES_FILE).exists() for r in results):
-            for r, row in zip(results, rows, strict=True):
+        folders = [run_folder(runs, k, r["name"]) for k, r in enumerate(rows)]
+        if all((f / FRAMES_FILE).exists() for f in folders):
+            for folder, row in zip(folders, rows, strict=True):
                 row["noise_l1"] = noise_l1(
-                    r, results[0], meta["steady_after"], meta.get("block_s", 1.0)
+                    folder, folders[0], meta["steady_after"], meta.get("block_s", 1.0)
                 )
         block["resolution"] = resolution(rows, span)
         block["live"] = preset(rows, LIVE_LIMITS)

@@ -191,14 +191,14 @@ def test_noise_estimate_from_one_pair_matches_independent_realisations(tmp_path)
     rates = rng.choice([0.05, 0.5, 5.0], size=300)  # sparse, middling and busy cells
     a = _stationary_run(tmp_path / "a", rng, rates)
     b = _stationary_run(tmp_path / "b", rng, rates)
-    predicted = se.noise_l1(a, b, steady_after=0.5, block_s=1.0)
+    predicted = se.noise_l1(a.out, b.out, steady_after=0.5, block_s=1.0)
     pairs = [
         [se._energy(_stationary_run(tmp_path / f"{k}{n}", rng, rates)) for n in "pq"]
         for k in range(100)
     ]
     brute = np.mean([np.abs(p - q).sum() / q.sum() for p, q in pairs])
     assert predicted == pytest.approx(brute, rel=0.1)
-    assert math.isnan(se.noise_l1(a, b, steady_after=0.5, block_s=30.0))  # one block
+    assert math.isnan(se.noise_l1(a.out, b.out, steady_after=0.5, block_s=30.0))  # one block
 
 
 _ORPHAN = """

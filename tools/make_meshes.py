@@ -32,18 +32,25 @@ def demo_chute() -> trimesh.Trimesh:
     centre 0.25 m below the belt surface at x = 0), onto a receiving belt 1.8 m below running
     along +y. Not a plant chute: a small, plausible one.
 
-    * hood: inclined impact plate from (x 1.10, z 0.35) down to (x 0.55, z -1.40), where a
+    * hood: inclined impact plate from (x 1.10, z 0.35) down to (x 0.50, z -1.55), where a
       3 m/s stream leaving the pulley strikes it about 0.5 m below the belt;
-    * back plate at x = -0.35 from z -0.55 (below the pulley) to -1.40;
-    * side plates at y = +-0.50 from z 0.35 to -1.40, cover plate at z = 0.35;
+    * back plate at x = -0.35 from z -0.55 (below the pulley) to -1.55;
+    * side plates at y = +-0.50 from z 0.35, the upstream one (y -0.5) to -1.55, the
+      downstream one, under which the flow leaves along the belt, to -1.40; cover plate at
+      z = 0.35;
     * skirts along the receiving belt at x = -0.40 and 0.55, 0.3 m high, y -0.5 to 2.5, and
       an end plate at y = -0.5.
+
+    The hood, back plate and upstream side plate reach 50 mm below the skirts' top edge
+    (z -1.5), inside them, so that no lump finds a gap between chute and skirts (with the
+    plates ending 0.1 m above the skirts, lumps fell out under the back plate).
     """
-    y0, y1, top, bottom = -0.5, 0.5, 0.35, -1.40
+    y0, y1, top, bottom, seal = -0.5, 0.5, 0.35, -1.40, -1.55
+    hood_x = 0.55 + (1.10 - 0.55) * (seal - bottom) / (top - bottom)  # the hood's line at seal
     parts = [
-        plate((1.10, y0, top), (1.10, y1, top), (0.55, y1, bottom), (0.55, y0, bottom)),
-        plate((-0.35, y0, -0.55), (-0.35, y1, -0.55), (-0.35, y1, bottom), (-0.35, y0, bottom)),
-        plate((-0.35, y0, top), (1.10, y0, top), (1.10, y0, bottom), (-0.35, y0, bottom)),
+        plate((1.10, y0, top), (1.10, y1, top), (hood_x, y1, seal), (hood_x, y0, seal)),
+        plate((-0.35, y0, -0.55), (-0.35, y1, -0.55), (-0.35, y1, seal), (-0.35, y0, seal)),
+        plate((-0.35, y0, top), (1.10, y0, top), (1.10, y0, seal), (-0.35, y0, seal)),
         plate((-0.35, y1, top), (1.10, y1, top), (1.10, y1, bottom), (-0.35, y1, bottom)),
         plate((-0.35, y0, top), (-0.35, y1, top), (1.10, y1, top), (1.10, y0, top)),
         plate((-0.40, -0.5, -1.8), (-0.40, 2.5, -1.8), (-0.40, 2.5, -1.5), (-0.40, -0.5, -1.5)),

@@ -19,7 +19,8 @@ def run_offline(
     progress: Callable[[str], None] | None = print,
 ) -> dict:
     """Run ``twin`` (loaded from ``scene_path``) for ``duration`` simulated seconds and return
-    the run's summary (with the file sink's summary under ``run`` when ``out`` is given).
+    the run's summary (with the file sink's summary under ``run`` when ``out`` is given). The
+    real-time factor leaves out the first step, which compiles the kernels (``first_step_s``).
 
     Args:
         report_every: simulated seconds per part (one frame, one progress line each).
@@ -45,8 +46,17 @@ def run_offline(
 
         view = RerunSink(rrd)
         view.open(twin.sink_meta())
+    # The first step compiles (or loads) every kernel: timed apart, so the real-time factor
+    # is the simulation's own. The parts end where they would without it.
+    total, first = twin.steps_for(duration), twin.solver.step_count
     start = time.perf_counter()
-    for begin in twin.run_in_parts(duration, reports):
+    twin.step(min(total, 1))
+    compile_s = time.perf_counter() - start
+    start = time.perf_counter()
+    simulated_from = twin.time
+    for k in range(reports):
+        begin = twin.time if k else first * twin.dt
+        twin.step(first + total * (k + 1) // reports - twin.solver.step_count)
         if sink is not None or recording is not None or view is not None:
             frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
             if sink is not None:
@@ -73,7 +83,8 @@ def run_offline(
         "device": device,
         "simulated_s": twin.time,
         "wall_s": wall,
-        "real_time_factor": twin.time / wall,
+        "first_step_s": compile_s,
+        "real_time_factor": (twin.time - simulated_from) / wall,
         "steps": twin.solver.step_count,
         "dt_s": twin.dt,
         "particles": d["particle_count"],
@@ -81,6 +92,7 @@ def run_offline(
         "outlet_kg": d["outlet_mass"],
         "lost_kg": d["lost_mass"],
         "rebuilds": d["rebuilds"],
+        "anomalies": d["anomalies"],
     }
     if sink is not None:
         summary["run"] = sink.close()

@@ -10,17 +10,22 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import warp as wp
 
-from .core import acoustics
+from .core import acoustics, init_device
 from .core.capillary import liquid_volume
 from .core.feeders import Feeder
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
 from .core.sensors import read_and_reset
 from .core.solver import GRAPH_STEPS, NonFiniteStateError, Solver, SolverOptions
-from .core.timestep import TimeStepReport, check_time_step, time_step_limits
+from .core.timestep import (
+    TimeStepReport,
+    UnstableTimeStepError,
+    check_time_step,
+    time_step_limits,
+)
 from .core.wear import triangle_areas, wear_depth_rate
-from .scene import Scene, load_scene
+from .health import AnomalyLog, speed_limit
+from .scene import Scene, SceneError, load_scene
 from .scene.scene import TONNES_PER_HOUR, bounded_points
 
 log = logging.getLogger(__name__)
@@ -97,8 +102,7 @@ class Twin:
     """
 
     def __init__(self, scene, device: str = "cpu"):
-        wp.config.quiet = True
-        wp.init()
+        init_device(device)
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         for wall in self.scene.walls:
             for line in wall.repairs:
@@ -113,7 +117,12 @@ class Twin:
         cfg = self.scene.solver
         self.time_step_report = self._time_step_report(radii)
         dt = cfg.time_step if cfg.time_step is not None else self.time_step_report.recommended
-        check_time_step(dt, self.time_step_report)
+        try:
+            check_time_step(dt, self.time_step_report)
+        except UnstableTimeStepError as exc:
+            key = "time_step" if cfg.time_step is not None else "time_step_factor"
+            where = self.scene.source or "<scene dict>"
+            raise UnstableTimeStepError(f"{where}: solver.{key}: {exc}") from None
         explicit = len(self.scene.particles["radius"])
         capacity = cfg.particle_capacity or max(
             explicit + (DEFAULT_FEED_CAPACITY if self.feeders else 0), 1
@@ -123,6 +132,7 @@ class Twin:
         options = SolverOptions(
             dt=dt,
             skin=skin,
+            wall_skin=min(skin, 0.5 * r_min),
             bridge_reach=reach,
             max_radius=r_max,
             neighbour_capacity=cfg.neighbour_capacity,
@@ -132,8 +142,13 @@ class Twin:
             outlets=tuple((self._local(lo), self._local(hi)) for _, lo, hi in self.scene.outlets),
             grid=self._local_grid(self.scene.grid),
             split_step=cfg.split_step,
+            crease_angle=cfg.crease_angle,
+            overlap_limit=cfg.overlap_limit,
         )
         self.solver = Solver(self.model, capacity, options)
+        self.anomalies = AnomalyLog([w.name for w in self.scene.walls], self.origin)
+        """Lost mass, dropped contacts, deep overlaps, implausible impacts (``health``)."""
+        self._health_read_at = 0.0
         self.insertion_shortfall = 0
         self._cumulative = None
         self._window_start = 0.0
@@ -152,6 +167,7 @@ class Twin:
         for w in self.scene.walls:
             if w.follow_belt is not None:
                 self._follow(w)
+        self._update_speed_limit()
 
     # ----------------------------------------------------------------------------- set-up
     def _local(self, point) -> tuple:
@@ -244,13 +260,31 @@ class Twin:
         follow it). Negative speeds run the belt backwards."""
         if not math.isfinite(speed):
             raise ValueError(f"belt speed must be finite, got {speed}")
-        for k, w in enumerate(self.scene.walls):
-            if w.kind == "belt" and belt in (None, w.name):
-                w.belt_speed = float(speed)
-                self.model.set_belt_speed(k, speed)
+        driven = [k for k, w in enumerate(self.scene.walls) if w.kind == "belt"]
+        driven = [k for k in driven if belt in (None, self.scene.walls[k].name)]
+        if not driven:
+            what = f"no belt {belt!r}" if belt is not None else "no belt"
+            raise ValueError(f"scene {self.scene.name} has {what}: a belt speed drives nothing")
+        for k in driven:
+            self.scene.walls[k].belt_speed = float(speed)
+            self.model.set_belt_speed(k, speed)
         for w in self.scene.walls:
             if w.follow_belt is not None and belt in (None, w.follow_belt):
                 self._follow(w)
+        self._update_speed_limit()
+
+    def _update_speed_limit(self) -> None:
+        """The fastest a particle can move (``health.speed_limit``) at today's wall speeds."""
+        speeds = []
+        for k, w in enumerate(self.scene.walls):
+            body = self.model.spec.walls[k]
+            spin = float(np.linalg.norm(body.angular_velocity))
+            reach = w.radius
+            if w.triangles is not None:
+                reach = float(np.max(np.linalg.norm(w.triangles - np.asarray(w.origin), axis=2)))
+            speed = abs(w.belt_speed) + float(np.linalg.norm(body.velocity)) + spin * reach
+            speeds.append(speed)
+        self.solver.set_speed_limit(speed_limit(self.scene, speeds))
 
     def _follow(self, cylinder) -> None:
         speed = self.scene.wall(cylinder.follow_belt).belt_speed
@@ -275,18 +309,20 @@ class Twin:
         """Time step [s]."""
         return self.solver.options.dt
 
-    def run(self, duration: float) -> None:
-        """Advance ``duration`` simulated seconds (rounded to whole steps)."""
+    def steps_for(self, duration: float) -> int:
+        """Whole steps in ``duration`` simulated seconds."""
         if not (math.isfinite(duration) and duration >= 0):
             raise ValueError(f"duration must be a finite number of seconds >= 0, got {duration}")
-        self.step(int(round(duration / self.dt)))
+        return int(round(duration / self.dt))
+
+    def run(self, duration: float) -> None:
+        """Advance ``duration`` simulated seconds (rounded to whole steps)."""
+        self.step(self.steps_for(duration))
 
     def run_in_parts(self, duration: float, parts: int):
         """Advance ``duration`` simulated seconds (whole steps) in ``parts`` near-equal parts,
         yielding the simulated time [s] each began at (a run reporting as it goes)."""
-        if not (math.isfinite(duration) and duration >= 0):
-            raise ValueError(f"duration must be a finite number of seconds >= 0, got {duration}")
-        total, parts = int(round(duration / self.dt)), max(int(parts), 1)
+        total, parts = self.steps_for(duration), max(int(parts), 1)
         for k in range(parts):
             begin = self.time
             self.step(total * (k + 1) // parts - total * k // parts)
@@ -430,6 +466,8 @@ class Twin:
             "microphone_positions": [list(m.position) for m in self.scene.microphones],
             "acoustic_efficiency": self.scene.acoustic_efficiency,
             "triangle_walls": [spec.walls[w].name for w in spec.triangle_wall],
+            "wall_names": [w.name for w in spec.walls],
+            "overlap_limit": self.solver.options.overlap_limit,
             "wear_coefficients": self._wear_coefficients(),
         }
 
@@ -492,11 +530,17 @@ class Twin:
     def diagnostics(self) -> dict:
         """Solver health: particles (count, capacity, mass [kg]), mass fed so far [kg],
         kinetic energy [J], momentum [kg m/s], max overlap / radius since the last call,
-        counts."""
+        counts, and the run's anomalies so far (``anomalies``: ``AnomalyLog.summary``)."""
         p = self.particles()
         m = p["mass"]
         inertia = 0.4 * m * p["radius"] ** 2
         outlet_mass = self.solver.outlet_mass.numpy()
+        max_overlap = self.solver.max_overlap_ratio(reset=True)
+        self.anomalies.add(
+            self.solver.read_anomalies(), self._health_read_at, self.time, max_overlap
+        )
+        self._health_read_at = self.time
+        faults = sum(len(f["particle_ids"]) for f in self.faults)
         return {
             "time": self.time,
             "particle_count": int(len(m)),
@@ -507,7 +551,7 @@ class Twin:
                 + 0.5 * np.sum(inertia * np.sum(p["angular_velocity"] ** 2, axis=1))
             ),
             "momentum": (m[:, None] * p["velocity"]).sum(axis=0).tolist(),
-            "max_overlap_ratio": self.solver.max_overlap_ratio(reset=True),
+            "max_overlap_ratio": max_overlap,
             "rebuilds": self.solver.rebuild_count,
             "overflow_events": self.solver.overflow_events,
             "faults": list(self.faults),
@@ -518,6 +562,7 @@ class Twin:
             "inserted_mass": sum(f.mass_inserted for f in self.feeders),
             "feeder_mass_owed": {f.spec.name: f.mass_owed for f in self.feeders},
             "insertion_shortfall": self.insertion_shortfall,
+            "anomalies": self.anomalies.summary(self.solver.overflow_events, faults),
         }
 
 
@@ -545,3 +590,25 @@ def shipped_config(relative: str) -> Path:
 def shipped_scene(name: str) -> Path:
     """Path of a scene shipped in config/scenes."""
     return shipped_config(f"scenes/{name}")
+
+
+def find_scene(name) -> Path:
+    """A scene file: ``name`` as a path if it is a file, else a shipped scene of that file
+    name (``chute_633.yaml``, or ``chute_633``).
+
+    Raises:
+        SceneError: neither exists; the message lists the shipped scenes.
+    """
+    path = Path(name)
+    if path.is_file():
+        return path
+    for candidate in (path.name, f"{path.name}.yaml"):
+        try:
+            return shipped_scene(candidate)
+        except FileNotFoundError:
+            pass
+    try:
+        shipped = sorted(p.name for p in shipped_scene("demo_transfer.yaml").parent.glob("*.yaml"))
+    except FileNotFoundError:
+        shipped = []
+    raise SceneError(f"{name}: scene file not found (nor a shipped scene; shipped: {shipped})")

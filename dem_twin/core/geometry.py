@@ -7,6 +7,8 @@ told apart from face contacts (see ``kernels_step``).
 
 import warp as wp
 
+from .types import Walls
+
 FEATURE_FACE = wp.constant(0)
 FEATURE_EDGE = wp.constant(1)
 FEATURE_VERTEX = wp.constant(2)
@@ -93,3 +95,50 @@ def closest_point_cylinder(
     if radius - rho < half_length - ah:
         return centre + axis * h + u * radius, u, rho - radius, FEATURE_FACE
     return centre + axis * (s * half_length) + radial, axis * s, ah - half_length, FEATURE_FACE
+
+
+@wp.func
+def wall_element(walls: Walls, code: int, x: wp.vec3):
+    """Closest point, normal towards x, signed distance, feature, wall body, oriented flag.
+
+    ``oriented`` is 1 for planes and cylinders (they know their side) and 0 for triangles
+    (open shells: the side is decided from contact history).
+    """
+    if code < walls.triangle_count:
+        p, feature = closest_point_triangle(
+            x, walls.tri_a[code], walls.tri_b[code], walls.tri_c[code]
+        )
+        d = wp.length(x - p)
+        n = walls.tri_normal[code]
+        if d > 1.0e-12:
+            n = (x - p) * (1.0 / d)
+        return p, n, d, feature, walls.tri_wall[code], 0
+    k = code - walls.triangle_count
+    if k < walls.plane_count:
+        n = walls.plane_normal[k]
+        d = wp.dot(x - walls.plane_point[k], n)
+        return x - n * d, n, d, FEATURE_FACE, walls.plane_wall[k], 1
+    c = k - walls.plane_count
+    p, n, d, feature = closest_point_cylinder(
+        x,
+        walls.cyl_centre[c],
+        walls.cyl_axis[c],
+        walls.cyl_radius[c],
+        walls.cyl_half_length[c],
+        walls.cyl_inside[c],
+    )
+    return p, n, d, feature, walls.cyl_wall[c], 1
+
+
+@wp.func
+def candidate_element(walls: Walls, code: int, x: wp.vec3):
+    """``wall_element`` as a contact sees it: closest point, normal, distance, wall body and
+    oriented flag, with a face of an open shell taking its own normal (towards x; which side
+    the particle is on is decided from history)."""
+    p, n, d, feature, wb, ori = wall_element(walls, code, x)
+    if feature == FEATURE_FACE and ori == 0:
+        fn = walls.tri_normal[code]
+        if wp.dot(fn, n) < 0.0:
+            fn = -fn
+        n = fn
+    return p, n, d, wb, ori

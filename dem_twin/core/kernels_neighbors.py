@@ -3,7 +3,7 @@ candidates, history carried over between builds, and spatial sorting."""
 
 import warp as wp
 
-from .geometry import closest_point_triangle
+from .geometry import candidate_element
 from .types import (
     FLAG_HOLD,
     FLAG_NEIGHBOUR_OVERFLOW,
@@ -11,11 +11,15 @@ from .types import (
     FLAG_REBUILDS,
     FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
+    FLAG_WALL_REBUILD,
     HOLD_OVERFLOW,
     HOLD_SORT,
     PARTICLE_ACTIVE,
+    SIDE_MATCH,
+    TOUCH_BRIDGE,
     Contacts,
     Walls,
+    vec8f,
 )
 
 
@@ -161,7 +165,26 @@ def free_wall_slot(contacts: Contacts, h: int, i: int):
         contacts.wall_slot_wall[h, i] = -1
         contacts.wall_slot_spring_t[h, i] = wp.vec3(0.0)
         contacts.wall_slot_spring_r[h, i] = wp.vec3(0.0)
-        contacts.wall_slot_bridge[h, i] = 0
+        contacts.wall_slot_state[h, i] = 0
+
+
+@wp.func
+def add_wall_candidate(contacts: Contacts, i: int, n: int, code: int):
+    """Candidate ``n`` of particle i is element ``code`` (if it fits); returns n + 1."""
+    if n < contacts.wall_candidate.shape[0]:
+        contacts.wall_candidate[n, i] = code
+    return n + 1
+
+
+@wp.func
+def bridged_slot(contacts: Contacts, i: int, wall: int, normal: wp.vec3, bridged: int):
+    """The bridged history slot (bits of ``bridged``) of particle i on wall body ``wall``
+    whose normal the element's faces within 45 deg, or -1."""
+    for h in range(contacts.wall_slot_wall.shape[0]):
+        if (bridged & (int(1) << h)) != 0 and contacts.wall_slot_wall[h, i] == wall:
+            if wp.dot(normal, contacts.wall_slot_normal[h, i]) > SIDE_MATCH:
+                return h
+    return -1
 
 
 @wp.kernel(enable_backward=False)
@@ -170,62 +193,86 @@ def build_wall_candidates(
     radius: wp.array(dtype=float),
     flags: wp.array(dtype=int),
     walls: Walls,
-    skin: float,
+    half_skin: float,
+    bridge_reach: float,
     contacts: Contacts,
 ):
-    """Wall elements within a particle's radius plus the skin. A particle with none frees its
-    wall history slots here, so that until the next rebuild the step has nothing to do for
-    it (its candidates change only here)."""
+    """The wall elements particle i can touch, or stay bridged to, before the next build.
+
+    A particle moves at most ``half_skin`` (half the wall skin) between builds, so: every
+    element within its radius plus that (a contact, or a bridge formed at contact); and, for
+    each liquid bridge it holds now, the elements of that surface (same wall body, same side
+    within 45 deg) within the bridge's reach and within a wall skin of that surface's nearest
+    element (the one a bridge stretches to cannot change to one farther than that). On a finely
+    tessellated wall this lists a few triangles, not the hundreds within a bridge's reach.
+    Planes and cylinders (few, and cheap) are listed within the larger reach. A particle with
+    none frees its wall history slots here, so that until the next rebuild the step has
+    nothing to do for it (its candidates change only here)."""
     i = wp.tid()
     if contacts.flags[FLAG_HOLD] == HOLD_SORT:
         return  # the host sorts and builds
+    xi = x[i]
+    contacts.wall_position_at_build[i] = xi
     if flags[i] != PARTICLE_ACTIVE:
         contacts.wall_candidate_count[i] = 0
         return
-    xi = x[i]
-    reach = radius[i] + skin
-    capacity = contacts.wall_candidate.shape[0]
+    near = radius[i] + half_skin
+    bridged = int(0)
+    for s in range(contacts.wall_slot_wall.shape[0]):
+        if contacts.wall_slot_wall[s, i] >= 0:
+            if (contacts.wall_slot_state[s, i] & TOUCH_BRIDGE) != 0:
+                bridged = bridged | (int(1) << s)
+    reach = near
+    if bridged != 0:
+        reach = wp.max(near, radius[i] + bridge_reach)
     n = int(0)
     if walls.triangle_count > 0:
+        nearest = vec8f(1.0e30)
+        far = int(0)  # a bridged surface has elements beyond the contact reach
         ext = wp.vec3(reach)
         query = wp.mesh_query_aabb(walls.mesh, xi - ext, xi + ext)
         t = int(0)
         while wp.mesh_query_aabb_next(query, t):
-            a = walls.tri_a[t]
-            b = walls.tri_b[t]
-            c = walls.tri_c[t]
-            p, feature = closest_point_triangle(xi, a, b, c)
-            if wp.length(xi - p) < reach:
-                if n < capacity:
-                    contacts.wall_candidate[n, i] = t
-                n += 1
+            p, normal, d, wb, ori = candidate_element(walls, t, xi)
+            if d < near:
+                n = add_wall_candidate(contacts, i, n, t)
+            elif d < reach:
+                h = bridged_slot(contacts, i, wb, normal, bridged)
+                if h >= 0:
+                    nearest[h] = wp.min(nearest[h], d)
+                    far = 1
+        if far == 1:
+            skin = 2.0 * half_skin
+            query = wp.mesh_query_aabb(walls.mesh, xi - ext, xi + ext)
+            while wp.mesh_query_aabb_next(query, t):
+                p, normal, d, wb, ori = candidate_element(walls, t, xi)
+                if d >= near and d < reach:
+                    h = bridged_slot(contacts, i, wb, normal, bridged)
+                    if h >= 0:
+                        if d <= nearest[h] + skin:
+                            n = add_wall_candidate(contacts, i, n, t)
+    wide = wp.max(near, radius[i] + bridge_reach)
     for k in range(walls.plane_count):
-        if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < reach:
-            if n < capacity:
-                contacts.wall_candidate[n, i] = walls.triangle_count + k
-            n += 1
+        if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < wide:
+            n = add_wall_candidate(contacts, i, n, walls.triangle_count + k)
     for k in range(walls.cylinder_count):
         rel = xi - walls.cyl_centre[k]
-        h = wp.dot(rel, walls.cyl_axis[k])
-        rho = wp.length(rel - walls.cyl_axis[k] * h)
-        near = False
+        along = wp.dot(rel, walls.cyl_axis[k])
+        rho = wp.length(rel - walls.cyl_axis[k] * along)
+        close = False
         if walls.cyl_inside[k] == 1:
-            near = (
-                walls.cyl_radius[k] - rho < reach and wp.abs(h) < walls.cyl_half_length[k] + reach
-            )
+            close = walls.cyl_radius[k] - rho < wide
+            close = close and wp.abs(along) < walls.cyl_half_length[k] + wide
         else:
-            near = (
-                rho - walls.cyl_radius[k] < reach and wp.abs(h) - walls.cyl_half_length[k] < reach
-            )
-        if near:
-            if n < capacity:
-                contacts.wall_candidate[n, i] = walls.triangle_count + walls.plane_count + k
-            n += 1
+            close = rho - walls.cyl_radius[k] < wide
+            close = close and wp.abs(along) - walls.cyl_half_length[k] < wide
+        if close:
+            n = add_wall_candidate(contacts, i, n, walls.triangle_count + walls.plane_count + k)
     contacts.wall_candidate_count[i] = n
     if n == 0:
         for q in range(contacts.wall_slot_wall.shape[0]):
             free_wall_slot(contacts, q, i)
-    if n > capacity:
+    if n > contacts.wall_candidate.shape[0]:
         wp.atomic_max(contacts.flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
         contacts.flags[FLAG_HOLD] = HOLD_OVERFLOW
 
@@ -278,8 +325,17 @@ def hold_if_sort_due(flags: wp.array(dtype=int), sort_interval: int):
 
 @wp.kernel(enable_backward=False)
 def end_rebuild(flags: wp.array(dtype=int)):
-    """After a build (single thread): clear the rebuild request and count the build, unless
-    the build was left to the host."""
+    """After a build (single thread): clear the rebuild requests (its wall candidates are new
+    too) and count the build, unless the build was left to the host."""
     if flags[FLAG_HOLD] != HOLD_SORT:
         flags[FLAG_REBUILD] = 0
+        flags[FLAG_WALL_REBUILD] = 0
         flags[FLAG_REBUILDS] = flags[FLAG_REBUILDS] + 1
+
+
+@wp.kernel(enable_backward=False)
+def end_wall_rebuild(flags: wp.array(dtype=int)):
+    """After a wall-candidate build (single thread): clear its request, unless the build was
+    left to the host."""
+    if flags[FLAG_HOLD] != HOLD_SORT:
+        flags[FLAG_WALL_REBUILD] = 0

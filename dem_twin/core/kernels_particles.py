@@ -2,6 +2,7 @@
 
 import warp as wp
 
+from .anomalies import LOST, SUM_LOST_FACE, SUM_LOST_WALL, Anomalies, record_anomaly
 from .types import PARTICLE_ACTIVE
 
 
@@ -28,6 +29,7 @@ def scatter_particles(
     liquid: wp.array(dtype=float),
     bridges: wp.array(dtype=int),
     wall_slot_wall: wp.array2d(dtype=int),
+    last_wall: wp.array(dtype=int),
     neighbour_count: wp.array(dtype=int),
     wall_candidate_count: wp.array(dtype=int),
 ):
@@ -48,8 +50,25 @@ def scatter_particles(
     bridges[i] = 0
     neighbour_count[i] = 0
     wall_candidate_count[i] = 0
+    last_wall[i] = -1
     for h in range(wall_slot_wall.shape[0]):
         wall_slot_wall[h, i] = -1
+
+
+@wp.func
+def domain_face(p: wp.vec3, lower: wp.vec3, upper: wp.vec3):
+    """The face of the box [lower, upper] that point p is farthest beyond (index into
+    ``anomalies.DOMAIN_FACES``: x-, x+, y-, y+, z-, z+), or -1 inside."""
+    face = int(-1)
+    beyond = float(0.0)
+    for k in range(3):
+        if lower[k] - p[k] > beyond:
+            beyond = lower[k] - p[k]
+            face = 2 * k
+        if p[k] - upper[k] > beyond:
+            beyond = p[k] - upper[k]
+            face = 2 * k + 1
+    return face
 
 
 @wp.kernel(enable_backward=False)
@@ -57,6 +76,8 @@ def remove_at_outlets(
     x: wp.array(dtype=wp.vec3),
     mass: wp.array(dtype=float),
     flags: wp.array(dtype=int),
+    ids: wp.array(dtype=int),
+    last_wall: wp.array(dtype=int),
     outlet_lower: wp.array(dtype=wp.vec3),
     outlet_upper: wp.array(dtype=wp.vec3),
     outlet_count: int,
@@ -64,11 +85,13 @@ def remove_at_outlets(
     domain_upper: wp.vec3,
     outlet_mass: wp.array(dtype=float),
     outlet_number: wp.array(dtype=int),
+    anomalies: Anomalies,
 ):
     """Free the slots of particles inside an outlet box or outside the domain.
 
     ``outlet_mass[k]``/``outlet_number[k]`` accumulate the mass [kg] and count removed by
-    outlet k; index ``outlet_count`` counts particles that left the domain (lost).
+    outlet k; index ``outlet_count`` counts particles that left the domain (lost), which are
+    also anomalies: summed per domain face and per wall each last touched, and recorded.
     """
     i = wp.tid()
     if flags[i] != PARTICLE_ACTIVE:
@@ -83,12 +106,17 @@ def remove_at_outlets(
                 wp.atomic_add(outlet_mass, k, mass[i])
                 wp.atomic_add(outlet_number, k, 1)
                 return
-    inside = p[0] >= domain_lower[0] and p[1] >= domain_lower[1] and p[2] >= domain_lower[2]
-    inside = inside and p[0] <= domain_upper[0] and p[1] <= domain_upper[1]
-    if not (inside and p[2] <= domain_upper[2]):
+    face = domain_face(p, domain_lower, domain_upper)
+    if face >= 0:
         flags[i] = 0
-        wp.atomic_add(outlet_mass, outlet_count, mass[i])
+        m = mass[i]
+        wp.atomic_add(outlet_mass, outlet_count, m)
         wp.atomic_add(outlet_number, outlet_count, 1)
+        wall = last_wall[i]
+        wp.atomic_add(anomalies.sums, SUM_LOST_FACE + face, m)
+        none = anomalies.sums.shape[0] - 1
+        wp.atomic_add(anomalies.sums, wp.where(wall >= 0, SUM_LOST_WALL + wall, none), m)
+        record_anomaly(anomalies, LOST, ids[i], wall, p, m)
 
 
 @wp.kernel(enable_backward=False)

@@ -7,15 +7,19 @@ computes each pair once and adds it to both particles, and the step kernel integ
 State is double-buffered (read ``*_in``, write ``*_out``) so the step is race-free.
 
 Wall contacts of a particle are resolved in four passes:
-1. gather every wall element closer than the radius (closest point, feature, normal);
-2. match each contact to a history slot of the same wall body by normal direction; a face
-   contact whose centre crossed the (zero-thickness) wall keeps the side it had, so a fast
-   particle that overlaps past the mid-plane is pushed back, not through;
-3. drop contacts that duplicate a closer one: contact k goes if a closer contact m has
-   ``(p_k - p_m) . n_m < tol`` (k's point lies in or behind m's tangent plane). This removes
-   the shared edge or vertex of coplanar or convex neighbours (no double push, no bump when
-   rolling across an edge) and keeps both faces of a concave corner;
-4. forces (contact and liquid bridge), and history written back in place.
+1. reduce the wall candidates within reach to distinct surface features, nearest first: a
+   candidate is the same feature as a nearer one when its closest point lies in or behind the
+   nearer one's tangent plane (the shared edge or vertex of coplanar or convex neighbours) or
+   when their normals differ by less than the crease angle (a smooth surface, concave ones
+   included, cut into many triangles). A sphere on a smooth surface is then one contact
+   wherever the triangles' edges fall; a crease or corner keeps a contact per face;
+2. match each feature to a history slot of the same wall body by normal direction (history
+   follows the feature, not the triangle); a face contact whose centre crossed the
+   (zero-thickness) wall keeps the side it had, so a fast particle that overlaps past the
+   mid-plane is pushed back, not through;
+3. keep features in contact or joined by a live bridge; mark impacts (contact onsets);
+4. forces (contact and liquid bridge), anomalies (deep overlaps, implausible impacts), and
+   history written back in place.
 
 With a capillary model, a wall element within the largest rupture distance is gathered too, so
 that a bridge formed at contact can stretch; a bridge persists in its history slot.
@@ -26,9 +30,17 @@ from typing import NamedTuple
 
 import warp as wp
 
+from .anomalies import (
+    DEEP_OVERLAP,
+    DROPPED_WALL_CONTACT,
+    IMPLAUSIBLE_IMPACT,
+    SUM_IMPLAUSIBLE,
+    Anomalies,
+    record_anomaly,
+)
 from .capillary import CAPILLARY_NONE, make_capillary, rupture_distance
 from .contact_laws import make_contact
-from .geometry import FEATURE_FACE, closest_point_cylinder, closest_point_triangle
+from .geometry import candidate_element
 from .kernels_neighbors import free_wall_slot
 from .sensors import Sensors, record_pair_impact, record_wall_impact, record_wall_shear
 from .types import (
@@ -37,11 +49,13 @@ from .types import (
     FLAG_HELD_STEPS,
     FLAG_HOLD,
     FLAG_REBUILD,
-    FLAG_WALL_CONTACT_OVERFLOW,
+    FLAG_WALL_REBUILD,
     MAX_WALL_CONTACTS,
     PARTICLE_ACTIVE,
+    SIDE_MATCH,
     TOUCH_BRIDGE,
     TOUCH_CONTACT,
+    TOUCH_DEEP,
     Contacts,
     EntryScratch,
     PairParams,
@@ -52,57 +66,19 @@ from .types import (
     vec8i,
 )
 
-_SIDE_MATCH = 0.7
-"""|cos| above which a wall contact continues a history slot (about 45 deg)."""
 _DEDUP_TOL = 1.0e-3
 """Tangent-plane tolerance for duplicate wall contacts, as a fraction of the radius."""
 
 
 @wp.func
-def wall_element(walls: Walls, code: int, x: wp.vec3):
-    """Closest point, normal towards x, signed distance, feature, wall body, oriented flag.
-
-    ``oriented`` is 1 for planes and cylinders (they know their side) and 0 for triangles
-    (open shells: the side is decided from contact history).
-    """
-    if code < walls.triangle_count:
-        p, feature = closest_point_triangle(
-            x, walls.tri_a[code], walls.tri_b[code], walls.tri_c[code]
-        )
-        d = wp.length(x - p)
-        n = walls.tri_normal[code]
-        if d > 1.0e-12:
-            n = (x - p) * (1.0 / d)
-        return p, n, d, feature, walls.tri_wall[code], 0
-    k = code - walls.triangle_count
-    if k < walls.plane_count:
-        n = walls.plane_normal[k]
-        d = wp.dot(x - walls.plane_point[k], n)
-        return x - n * d, n, d, FEATURE_FACE, walls.plane_wall[k], 1
-    c = k - walls.plane_count
-    p, n, d, feature = closest_point_cylinder(
-        x,
-        walls.cyl_centre[c],
-        walls.cyl_axis[c],
-        walls.cyl_radius[c],
-        walls.cyl_half_length[c],
-        walls.cyl_inside[c],
-    )
-    return p, n, d, feature, walls.cyl_wall[c], 1
-
-
-@wp.func
-def candidate_element(walls: Walls, code: int, x: wp.vec3):
-    """``wall_element`` as a contact sees it: closest point, normal, distance, wall body and
-    oriented flag, with a face of an open shell taking its own normal (towards x; which side
-    the particle is on is decided from history)."""
-    p, n, d, feature, wb, ori = wall_element(walls, code, x)
-    if feature == FEATURE_FACE and ori == 0:
-        fn = walls.tri_normal[code]
-        if wp.dot(fn, n) < 0.0:
-            fn = -fn
-        n = fn
-    return p, n, d, wb, ori
+def same_feature(
+    p_near: wp.vec3, n_near: wp.vec3, p: wp.vec3, n: wp.vec3, tol: float, crease_cos: float
+):
+    """Whether a wall contact at p (normal n) is the same surface feature as a nearer one:
+    its point lies in or behind the nearer one's tangent plane (a shared edge or vertex of
+    coplanar or convex neighbours), or the normals differ by less than the crease angle (one
+    smooth surface, also a concave one). Two faces of a concave crease or corner stay apart."""
+    return wp.dot(p - p_near, n_near) < tol or wp.dot(n, n_near) > crease_cos
 
 
 @wp.func
@@ -148,6 +124,17 @@ def wall_surface_velocity(walls: Walls, w: int, p: wp.vec3, n: wp.vec3):
         if lt > 1.0e-6:
             v += t * (speed / lt)
     return v
+
+
+@wp.func
+def implausible_impact(
+    anomalies: Anomalies, p: wp.vec3, wall: int, m: float, v_n: float, particle_id: int
+):
+    """An impact faster than any motion in the scene allows (``Anomalies.speed_limit``):
+    counted and recorded, its energy kept out of the grid."""
+    energy = 0.5 * m * v_n * v_n
+    wp.atomic_add(anomalies.sums, SUM_IMPLAUSIBLE, energy)
+    record_anomaly(anomalies, IMPLAUSIBLE_IMPACT, particle_id, wall, p, energy)
 
 
 class StepKernels(NamedTuple):
@@ -212,6 +199,102 @@ def make_step_kernel(
         return p, n, d, wb, ori, code
 
     @wp.func
+    def gather_features(
+        params: StepParams,
+        walls: Walls,
+        contacts: Contacts,
+        scratch: EntryScratch,
+        anomalies: Anomalies,
+        i: int,
+        x: wp.vec3,
+        r: float,
+        particle_id: int,
+    ):
+        """Pass 1: the distinct surface features within reach (the radius, plus the bridge
+        reach when wet), nearest first in each: a candidate that is the same feature as a
+        nearer one (``same_feature``) is dropped, and one nearer than features it duplicates
+        replaces them. So a smooth surface is one contact however finely it is tessellated,
+        and a crease or corner keeps a contact per face. Beyond ``MAX_WALL_CONTACTS`` distinct
+        features the nearest are kept and each one dropped is an anomaly."""
+        dist = vec8f()
+        px = vec8f()
+        py = vec8f()
+        pz = vec8f()
+        nx = vec8f()
+        ny = vec8f()
+        nz = vec8f()
+        body = vec8i()
+        oriented = vec8i()
+        element = vec8i()
+        nc = int(0)
+        reach = r
+        if wp.static(wet):
+            reach = r + params.bridge_reach
+        tol = _DEDUP_TOL * r
+        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
+        for q in range(n_cand):
+            p, n, d, wb, ori, code = candidate(walls, contacts, scratch, q, i, x)
+            if d < reach:
+                covered = int(0)
+                evict = int(0)
+                for k in range(nc):
+                    pk = wp.vec3(px[k], py[k], pz[k])
+                    nk = wp.vec3(nx[k], ny[k], nz[k])
+                    if d < dist[k] or (d == dist[k] and code < element[k]):
+                        if same_feature(p, n, pk, nk, tol, params.crease_cos):
+                            evict = evict | (int(1) << k)
+                    elif same_feature(pk, nk, p, n, tol, params.crease_cos):
+                        covered = 1
+                if covered == 0:
+                    if evict != 0:  # this one is nearer on the same features: they go
+                        kept = int(0)
+                        for k in range(nc):
+                            if (evict & (int(1) << k)) == 0:
+                                dist[kept] = dist[k]
+                                px[kept] = px[k]
+                                py[kept] = py[k]
+                                pz[kept] = pz[k]
+                                nx[kept] = nx[k]
+                                ny[kept] = ny[k]
+                                nz[kept] = nz[k]
+                                body[kept] = body[k]
+                                oriented[kept] = oriented[k]
+                                element[kept] = element[k]
+                                kept += 1
+                        nc = kept
+                    put = nc
+                    if nc < MAX_WALL_CONTACTS:
+                        nc += 1
+                    else:  # full: the farthest goes if this one is nearer
+                        put = int(0)
+                        for k in range(nc):
+                            if dist[k] > dist[put]:
+                                put = k
+                        dropped = d
+                        if d < dist[put]:
+                            dropped = dist[put]
+                        else:
+                            put = -1
+                        record_anomaly(
+                            anomalies, DROPPED_WALL_CONTACT, particle_id, wb, x, dropped
+                        )
+                    if put >= 0:
+                        dist[put] = d
+                        px[put] = p[0]
+                        py[put] = p[1]
+                        pz[put] = p[2]
+                        nx[put] = n[0]
+                        ny[put] = n[1]
+                        nz[put] = n[2]
+                        body[put] = wb
+                        oriented[put] = ori
+                        element[put] = code
+        return dist, px, py, pz, nx, ny, nz, body, oriented, element, nc
+
+    # Inlined: on the CPU a kernel copies every struct it passes by value to a call that is
+    # not inlined, at its entry, for every thread (idle slots too): this function's size once
+    # tipped the compiler's choice and the step took twice as long (BENCHMARKS.md).
+    @wp.func(inline=True)
     def wall_contacts(
         params: StepParams,
         pairs: PairParams,
@@ -226,104 +309,84 @@ def make_step_kernel(
         inertia: float,
         mat: int,
         liquid_share: float,
+        particle_id: int,
         sensors: Sensors,
+        anomalies: Anomalies,
         scratch: EntryScratch,
     ):
         n_slots = contacts.wall_slot_wall.shape[0]
-        n_cand = wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0])
-        if n_cand == 0:  # no wall near (most particles; the rebuild freed their slots)
+        if contacts.wall_candidate_count[i] == 0:  # no wall near (most particles)
             return wp.vec3(0.0), wp.vec3(0.0), float(0.0), int(0)
-        # Pass 1: gather elements within reach (the radius, plus the bridge reach when wet).
-        dist = vec8f()
-        px = vec8f()
-        py = vec8f()
-        pz = vec8f()
-        nx = vec8f()
-        ny = vec8f()
-        nz = vec8f()
-        body = vec8i()
-        oriented = vec8i()
-        slot = vec8i()
-        keep = vec8i()
-        element = vec8i()
-        nc = int(0)
-        reach = r
-        if wp.static(wet):
-            reach = r + params.bridge_reach
-        for q in range(n_cand):
-            p, n, d, wb, ori, code = candidate(walls, contacts, scratch, q, i, x)
-            if d < reach:
-                if nc < MAX_WALL_CONTACTS:
-                    dist[nc] = d
-                    px[nc] = p[0]
-                    py[nc] = p[1]
-                    pz[nc] = p[2]
-                    nx[nc] = n[0]
-                    ny[nc] = n[1]
-                    nz[nc] = n[2]
-                    body[nc] = wb
-                    oriented[nc] = ori
-                    element[nc] = code
-                    nc += 1
-                else:
-                    wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
+        dist, px, py, pz, nx, ny, nz, body, oriented, element, nc = gather_features(
+            params, walls, contacts, scratch, anomalies, i, x, r, particle_id
+        )
 
-        # Pass 2: match history slots; keep the side of thin walls. A slot is one contact's
-        # history: only the contact that continues it best may inherit its side, so a new
-        # contact on another element of the same wall is never taken for a crossing.
+        # Pass 2: match history slots (same wall body, same side within 45 deg). A thin
+        # wall's face whose contact was touching and whose centre is now past its mid-surface
+        # (normal reversed, still within the radius) is a crossing: it continues the slot,
+        # pushed back to the side it came from. A crossing ranks below any same-side match,
+        # so a feature on the far side (a pinch between two edges) is never taken for one.
+        slot = vec8i()
         match = vec8f()
+        fresh = vec8i()
+        keep = vec8i()
         for c in range(nc):
             n = wp.vec3(nx[c], ny[c], nz[c])
             best = int(-1)
-            best_dot = float(_SIDE_MATCH)
+            best_score = float(-2.0)
             for h in range(n_slots):
                 if contacts.wall_slot_wall[h, i] == body[c]:
-                    dd = wp.abs(wp.dot(n, contacts.wall_slot_normal[h, i]))
-                    if dd > best_dot:
-                        best_dot = dd
+                    dd = wp.dot(n, contacts.wall_slot_normal[h, i])
+                    score = float(-2.0)
+                    if dd > SIDE_MATCH:
+                        score = dd
+                    elif oriented[c] == 0 and dd < -SIDE_MATCH and dist[c] < r:
+                        if (contacts.wall_slot_state[h, i] & TOUCH_CONTACT) != 0:
+                            score = -dd - 1.0
+                    if score > best_score:
+                        best_score = score
                         best = h
             slot[c] = best
-            match[c] = best_dot
+            match[c] = best_score
         for c in range(nc):
-            n = wp.vec3(nx[c], ny[c], nz[c])
             best = slot[c]
-            if best >= 0 and oriented[c] == 0 and best_match(slot, match, keep, nc, c, 0):
-                if wp.dot(n, contacts.wall_slot_normal[best, i]) < 0.0:
-                    # Centre crossed the wall's mid-surface: push back to the original side.
-                    nx[c] = -n[0]
-                    ny[c] = -n[1]
-                    nz[c] = -n[2]
-                    dist[c] = -dist[c]
+            if best >= 0 and match[c] <= 0.0 and best_match(slot, match, keep, nc, c, 0):
+                nx[c] = -nx[c]
+                ny[c] = -ny[c]
+                nz[c] = -nz[c]
+                dist[c] = -dist[c]
 
-        # Pass 3: drop duplicates of closer contacts (shared edges and vertices), and keep
-        # only elements in contact or joined by a live bridge.
-        tol = _DEDUP_TOL * r
+        # Pass 3: keep the elements in contact or joined by a live bridge; an impact is the
+        # onset of contact with a surface no touching slot faced (rolling from one triangle,
+        # or one wall body, onto a flush neighbour is not one).
         for c in range(nc):
             keep[c] = 1
-            pc = wp.vec3(px[c], py[c], pz[c])
-            for o in range(nc):
-                closer = dist[o] < dist[c] or (dist[o] == dist[c] and o < c)
-                if o != c and closer:
-                    no = wp.vec3(nx[o], ny[o], nz[o])
-                    if wp.dot(pc - wp.vec3(px[o], py[o], pz[o]), no) < tol:
-                        keep[c] = 0
-            if dist[c] >= r:
-                held = int(0)
-                if wp.static(wet):
-                    if slot[c] >= 0:
-                        held = contacts.wall_slot_bridge[slot[c], i]
-                if held == 0:
-                    keep[c] = 0
+            state = int(0)
+            if slot[c] >= 0:
+                state = contacts.wall_slot_state[slot[c], i]
+            if dist[c] >= r and (state & TOUCH_BRIDGE) == 0:
+                keep[c] = 0
+            fresh[c] = int((state & TOUCH_CONTACT) == 0)
+            if fresh[c] == 1:
+                n = wp.vec3(nx[c], ny[c], nz[c])
+                for h in range(n_slots):
+                    wh = contacts.wall_slot_wall[h, i]
+                    if wh >= 0 and wh != body[c]:
+                        if (contacts.wall_slot_state[h, i] & TOUCH_CONTACT) != 0:
+                            if wp.dot(n, contacts.wall_slot_normal[h, i]) > params.crease_cos:
+                                fresh[c] = 0
 
-        # Pass 4: forces and history.
+        # Pass 4: forces and history. Of the kept contacts matching a slot, the best continues
+        # it; the others take free slots (there are as many slots as kept contacts can be).
         force = wp.vec3(0.0)
         torque = wp.vec3(0.0)
         max_ratio = float(0.0)
         bridges = int(0)
         claimed = int(0)
+        nearest = float(1.0e30)
+        touched = int(-1)
         for c in range(nc):
             if keep[c] == 1 and slot[c] >= 0:
-                # Of the kept contacts matching a slot, the best continues it; others are new.
                 if best_match(slot, match, keep, nc, c, 1):
                     claimed = claimed | (int(1) << slot[c])
                 else:
@@ -337,20 +400,17 @@ def make_step_kernel(
                 h = slot[c]
                 st = wp.vec3(0.0)
                 sr = wp.vec3(0.0)
-                bridged = int(0)
-                fresh = h < 0  # no history: this contact starts now (an impact)
+                state = int(0)
                 if h >= 0:
                     st = contacts.wall_slot_spring_t[h, i]
                     sr = contacts.wall_slot_spring_r[h, i]
-                    bridged = contacts.wall_slot_bridge[h, i]
+                    state = contacts.wall_slot_state[h, i]
                 else:
                     for hh in range(n_slots):
                         if h < 0 and (claimed & (int(1) << hh)) == 0:
                             h = hh
-                    if h >= 0:
-                        claimed = claimed | (int(1) << h)
-                    else:
-                        wp.atomic_add(contacts.flags, FLAG_WALL_CONTACT_OVERFLOW, 1)
+                    claimed = claimed | (int(1) << h)
+                bridged = int((state & TOUCH_BRIDGE) != 0)
                 f_cap = float(0.0)
                 if wp.static(wet):
                     if overlap > 0.0 and liquid_share > 0.0:
@@ -370,9 +430,11 @@ def make_step_kernel(
                             )
                             force -= n * f_cap
                             bridges += 1
+                new_state = bridged * TOUCH_BRIDGE
                 if overlap > 0.0:
                     lever = r - 0.5 * overlap
-                    v_rel = v - wp.cross(w, n) * lever - wall_surface_velocity(walls, wb, p, n)
+                    v_wall = wall_surface_velocity(walls, wb, p, n)
+                    v_rel = v - wp.cross(w, n) * lever - v_wall
                     k = mat * pairs.material_count + walls.material[wb]
                     f, tq, st, sr, f_normal = contact(
                         n,
@@ -397,24 +459,40 @@ def make_step_kernel(
                     )
                     force += f
                     torque += tq
-                    max_ratio = wp.max(max_ratio, overlap / r)
+                    ratio = overlap / r
+                    max_ratio = wp.max(max_ratio, ratio)
+                    new_state = new_state | TOUCH_CONTACT
+                    if ratio > params.overlap_limit:
+                        new_state = new_state | TOUCH_DEEP
+                        if (state & TOUCH_DEEP) == 0:
+                            record_anomaly(anomalies, DEEP_OVERLAP, particle_id, wb, p, ratio)
+                    if dist[c] < nearest:
+                        nearest = dist[c]
+                        touched = wb
                     if wp.static(sensing):
                         tris = walls.triangle_count
-                        if fresh:
-                            record_wall_impact(sensors, p, element[c], tris, m, v_rel, n)
-                        record_wall_shear(sensors, p, element[c], tris, f, v_rel, n, params.dt)
+                        if fresh[c] == 1:
+                            # An impact no faster than a particle can move plus the wall's
+                            # own speed there is recorded; a faster one is an anomaly.
+                            v_n = wp.dot(v_rel, n)
+                            if -v_n > anomalies.speed_limit[0] + wp.length(v_wall):
+                                implausible_impact(anomalies, p, wb, m, v_n, particle_id)
+                            else:
+                                record_wall_impact(sensors, p, element[c], tris, wb, m, v_rel, n)
+                        record_wall_shear(sensors, p, element[c], tris, wb, f, v_rel, n, params.dt)
                 else:
                     st = wp.vec3(0.0)
                     sr = wp.vec3(0.0)
-                if h >= 0:
-                    contacts.wall_slot_wall[h, i] = wb
-                    contacts.wall_slot_normal[h, i] = n
-                    contacts.wall_slot_spring_t[h, i] = st
-                    contacts.wall_slot_spring_r[h, i] = sr
-                    contacts.wall_slot_bridge[h, i] = bridged
+                contacts.wall_slot_wall[h, i] = wb
+                contacts.wall_slot_normal[h, i] = n
+                contacts.wall_slot_spring_t[h, i] = st
+                contacts.wall_slot_spring_r[h, i] = sr
+                contacts.wall_slot_state[h, i] = new_state
         for h in range(n_slots):
             if (claimed & (int(1) << h)) == 0:
                 free_wall_slot(contacts, h, i)
+        if touched >= 0 and contacts.last_wall[i] != touched:
+            contacts.last_wall[i] = touched
         return force, torque, max_ratio, bridges
 
     @wp.func
@@ -453,6 +531,7 @@ def make_step_kernel(
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
+        anomalies: Anomalies,
         i: int,
         s: int,
         j: int,
@@ -564,13 +643,24 @@ def make_step_kernel(
                 m_roll = tq - wp.cross(n * (-lever_i), f_t)
                 tq_j = wp.cross(n * (-lever_j), f_t) - m_roll
                 ratio = overlap / wp.min(r, rj)
-            if wp.static(sensing):
-                onset = (live & TOUCH_CONTACT) == 0
-                if wp.static(not half):
-                    onset = onset and i < j  # once per pair
-                if onset:
+            once = True  # events of the pair are counted from one side
+            if wp.static(not half):
+                once = i < j
+            deep = overlap / wp.min(r, rj)
+            if deep > params.overlap_limit:
+                state = state | TOUCH_DEEP
+                if (live & TOUCH_DEEP) == 0 and once:
                     p_c = x - n * lever_i
-                    record_pair_impact(sensors, p_c, m_eff, wp.dot(v_rel, n))
+                    record_anomaly(anomalies, DEEP_OVERLAP, particles.id[i], -1, p_c, deep)
+            if wp.static(sensing):
+                if (live & TOUCH_CONTACT) == 0 and once:  # an impact: recorded, unless the
+                    # two approach faster than twice the fastest a particle can move
+                    v_n = wp.dot(v_rel, n)
+                    p_c = x - n * lever_i
+                    if -v_n > 2.0 * anomalies.speed_limit[0]:
+                        implausible_impact(anomalies, p_c, -1, m_eff, v_n, particles.id[i])
+                    else:
+                        record_pair_impact(sensors, p_c, m_eff, v_n)
         if state != 0 and not all_finite(f_pair, tq, tq_j):
             state = 0
             f_pair = wp.vec3(0.0)
@@ -600,6 +690,7 @@ def make_step_kernel(
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
+        anomalies: Anomalies,
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
         pair_bridges: wp.array(dtype=int),
@@ -624,7 +715,7 @@ def make_step_kernel(
             j = contacts.neighbour[s, i]
             f_pair, tq, tq_j, ratio, state = pair_contact(
                 params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
-                i, s, j, x, v, w, r, m, inertia, mat, share_i,
+                anomalies, i, s, j, x, v, w, r, m, inertia, mat, share_i,
             )  # fmt: skip
             if state != 0:
                 force += f_pair
@@ -650,6 +741,7 @@ def make_step_kernel(
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
+        anomalies: Anomalies,
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
         pair_bridges: wp.array(dtype=int),
@@ -662,7 +754,7 @@ def make_step_kernel(
             particles, x_in, v_in, w_in, bridges_in, i
         )
         force, torque, bridges, max_ratio = pair_sum(
-            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors, anomalies,
             pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat, share_i,
         )  # fmt: skip
         if contacts.neighbour_count[i] > 0:
@@ -684,6 +776,7 @@ def make_step_kernel(
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
+        anomalies: Anomalies,
         scratch: EntryScratch,
     ):
         """Split step: entry s of particle i's list, its force and torque on i kept for the
@@ -697,7 +790,7 @@ def make_step_kernel(
             particles, x_in, v_in, w_in, bridges_in, i
         )
         f_pair, tq, tq_j, ratio, state = pair_contact(
-            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
+            params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors, anomalies,
             i, s, contacts.neighbour[s, i], x, v, w, r, m, inertia, mat, share_i,
         )  # fmt: skip
         if state != 0:  # the step kernel reads only the entries that touch
@@ -744,8 +837,9 @@ def make_step_kernel(
         v_out: wp.array(dtype=wp.vec3),
         w_out: wp.array(dtype=wp.vec3),
         bridges_out: wp.array(dtype=int),
-        # Sensors (accumulated):
+        # Sensors and anomalies (accumulated):
         sensors: Sensors,
+        anomalies: Anomalies,
         # Half lists: pair sums from ``pairs_once``, read and cleared here (else unused):
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
@@ -803,15 +897,16 @@ def make_step_kernel(
         else:
             f, tq, bridges, max_ratio = pair_sum(
                 params, pairs, particles, x_in, v_in, w_in, bridges_in, contacts, sensors,
-                pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat, share_i,
+                anomalies, pair_force, pair_torque, pair_bridges, i, x, v, w, r, m, inertia, mat,
+                share_i,
             )  # fmt: skip
             force += f
             torque += tq
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(
-                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i, sensors,
-                scratch,
+                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i,
+                particles.id[i], sensors, anomalies, scratch,
             )  # fmt: skip
             force += f
             torque += tq
@@ -837,6 +932,10 @@ def make_step_kernel(
         moved = x_new - contacts.position_at_build[i]
         if wp.dot(moved, moved) > params.half_skin * params.half_skin:
             contacts.flags[FLAG_REBUILD] = 1
+        if wp.static(has_walls):
+            moved = x_new - contacts.wall_position_at_build[i]
+            if wp.dot(moved, moved) > params.wall_half_skin * params.wall_half_skin:
+                contacts.flags[FLAG_WALL_REBUILD] = 1
         if max_ratio > 0.0:
             wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
 

@@ -1,7 +1,8 @@
-"""Virtual sensors accumulated inside the step kernel: the impact-energy grid and per-triangle
-wall loading (the wear map's inputs).
+"""Virtual sensors accumulated inside the step kernel: the impact-energy grid, per-triangle
+wall loading (the wear map's inputs) and per-wall-body totals.
 
-Per cubic cell of a scene-defined box (cells x fastest), and per wall triangle:
+Per cubic cell of a scene-defined box (cells x fastest), per wall triangle and per wall body
+(meshes, belts, planes and cylinders alike):
 * normal impact energy ``1/2 m v_n^2`` [J] at the onset of each particle-wall contact (the
   seed's measure, section 4.9), with the impact count;
 * tangential (shear) work [J] dissipated by friction while particles slide or stick on walls,
@@ -46,6 +47,11 @@ class Sensors:
     tri_shear_work: wp.array(dtype=float)
     tri_erosion: wp.array(dtype=float)
     """Finnie sum 1/2 m |v|^2 f(alpha) per triangle [J]."""
+    wall_impact_energy: wp.array(dtype=float)
+    """Normal impact energy per wall body [J], shape [W]."""
+    wall_impact_count: wp.array(dtype=int)
+    wall_shear_work: wp.array(dtype=float)
+    """Tangential work dissipated per wall body [J], shape [W]."""
     outside_count: wp.array(dtype=int)
     """Impacts outside the grid, shape [1]."""
 
@@ -78,6 +84,7 @@ def record_wall_impact(
     p: wp.vec3,
     element: int,
     triangles: int,
+    wall: int,
     m: float,
     v_rel: wp.vec3,
     n: wp.vec3,
@@ -86,6 +93,8 @@ def record_wall_impact(
     if v_n >= 0.0:
         return
     energy = 0.5 * m * v_n * v_n
+    wp.atomic_add(sensors.wall_impact_energy, wall, energy)
+    wp.atomic_add(sensors.wall_impact_count, wall, 1)
     k = cell_index(sensors, p)
     if k >= 0:
         wp.atomic_add(sensors.impact_energy, k, energy)
@@ -106,6 +115,7 @@ def record_wall_shear(
     p: wp.vec3,
     element: int,
     triangles: int,
+    wall: int,
     f: wp.vec3,
     v_rel: wp.vec3,
     n: wp.vec3,
@@ -116,6 +126,7 @@ def record_wall_shear(
     work = -wp.dot(f_t, v_t) * dt
     if work <= 0.0:
         return
+    wp.atomic_add(sensors.wall_shear_work, wall, work)
     k = cell_index(sensors, p)
     if k >= 0:
         wp.atomic_add(sensors.shear_work, k, work)
@@ -160,21 +171,25 @@ FIELDS = {
     "tri_impact_count": int,
     "tri_shear_work": float,
     "tri_erosion": float,
+    "wall_impact_energy": float,
+    "wall_impact_count": int,
+    "wall_shear_work": float,
     "outside_count": int,
 }
 
 
-def make_sensors(grid: GridSpec | None, triangles: int, device) -> Sensors:
-    """Zeroed accumulators (one-element arrays when there is no grid)."""
+def make_sensors(grid: GridSpec | None, triangles: int, walls: int, device) -> Sensors:
+    """Zeroed accumulators for ``triangles`` wall triangles and ``walls`` wall bodies
+    (one-element arrays when there is no grid)."""
     s = Sensors()
     nx, ny, nz = grid.shape if grid else (1, 1, 1)
     s.origin = wp.vec3(*(grid.lower if grid else (0.0, 0.0, 0.0)))
     s.cell_size = grid.cell_size if grid else 1.0
     s.nx, s.ny, s.nz = nx, ny, nz
     s.pp_threshold = grid.pp_threshold if grid else float("inf")
-    cells, tris = nx * ny * nz, max(triangles, 1)
+    sizes = {"tri": max(triangles, 1), "wall": max(walls, 1), "outside": 1}
     for name, dtype in FIELDS.items():
-        size = tris if name.startswith("tri_") else (1 if name == "outside_count" else cells)
+        size = sizes.get(name.split("_")[0], nx * ny * nz)
         setattr(s, name, wp.zeros(size, dtype=dtype, device=device))
     return s
 

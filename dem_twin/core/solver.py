@@ -10,6 +10,7 @@ times faster on small scenes, BENCHMARKS.md).
 """
 
 import logging
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ import warp as wp
 
 from . import kernels_neighbors as kn
 from . import kernels_particles as kp
+from .anomalies import AnomalyWindow, make_anomalies, read_and_reset
 from .kernels_step import make_step_kernel
 from .model import Model
 from .sensors import GridSpec, make_sensors
@@ -31,8 +33,9 @@ from .types import (
     FLAG_REBUILDS,
     FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
-    FLAG_WALL_CONTACT_OVERFLOW,
+    FLAG_WALL_REBUILD,
     HOLD_OVERFLOW,
+    MAX_WALL_CONTACTS,
     TOUCH_CONTACT,
     Contacts,
     EntryScratch,
@@ -70,9 +73,11 @@ class SolverOptions:
     """Neighbour-list skin [m]: pairs closer than r_i + r_j + skin are listed."""
     max_radius: float
     """Largest particle radius the scene can hold [m] (sets the cell size)."""
+    wall_skin: float | None = None
+    """Wall-candidate skin [m] (None: the pairs' skin): wall elements within r + half of it
+    are listed, rebuilt when a particle has moved half of it."""
     neighbour_capacity: int = 24
     wall_candidate_capacity: int = 16
-    wall_slots: int = 6
     sort_interval: int = 50
     """Spatially sort particles every this many neighbour rebuilds (0: never)."""
     domain_lower: tuple = (-1e3, -1e3, -1e3)
@@ -84,6 +89,12 @@ class SolverOptions:
     """Impact-energy grid; None records nothing."""
     bridge_reach: float = 0.0
     """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
+    crease_angle: float = 20.0
+    """Wall contacts whose normals differ by less than this [deg] are one smooth surface
+    feature (see ``kernels_step``): above the facet angles of a CAD export of a curved liner,
+    below the bends of a chute's plates."""
+    overlap_limit: float = 0.5
+    """Overlap over radius beyond which a contact is counted as an anomaly [-]."""
     entry_major: bool = False
     """Store per-contact arrays entry-major instead of particle-major (see
     ``Solver._entries``); off until a GPU measurement shows it pays."""
@@ -133,7 +144,11 @@ class Solver:
         """Times graph steps held their state for the host to sort or grow the lists."""
         self.held_steps = 0
         """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
-        self.sensors = make_sensors(options.grid, model.walls.triangle_count, self.device)
+        self.sensors = make_sensors(
+            options.grid, model.walls.triangle_count, len(model.spec.walls), self.device
+        )
+        self.anomalies = make_anomalies(len(model.spec.walls), self.device)
+        """Deep overlaps, implausible impacts, dropped wall contacts, lost particles."""
         """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
@@ -164,17 +179,20 @@ class Solver:
         self.params.dt = options.dt
         self.params.gravity = wp.vec3(*model.spec.gravity)
         self.params.half_skin = 0.5 * options.skin
+        self.params.wall_half_skin = 0.5 * (options.wall_skin or options.skin)
         self.params.v_char = model.spec.characteristic_velocity
         self.params.eta_r = model.spec.rolling_damping
         self.params.surface_tension = model.spec.surface_tension
         self.params.contact_angle = model.spec.contact_angle
         self.params.bridge_reach = options.bridge_reach
+        self.params.crease_cos = math.cos(math.radians(options.crease_angle))
+        self.params.overlap_limit = options.overlap_limit
         self._graphs: dict[int, object] = {}
         """Graphs by the (even, power-of-two) number of steps each replays."""
         self._graphs_failed = False
         self._graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
         self.overflow_events = 0
-        """Builds that overflowed a contact buffer (grown since) or wall-slot overflows."""
+        """Builds that overflowed a contact list (grown since)."""
 
     # ----------------------------------------------------------------------------- allocation
     def _zeros(self, shape, dtype):
@@ -212,11 +230,12 @@ class Solver:
         self.particles.material = self._zeros(n, int)
         self.particles.flags = self._zeros(n, int)
         self.particles.liquid = self._zeros(n, float)
-        self.ids = self._zeros(n, int)
+        self.particles.id = self._zeros(n, int)
+        self.ids = self.particles.id
         self._density = wp.array(self.model.material_density, dtype=float, device=self.device)
 
     def _allocate_contacts(self, m: int, q: int) -> None:
-        n, h = self.capacity, self.options.wall_slots
+        n, h = self.capacity, MAX_WALL_CONTACTS  # a slot for every feature a particle keeps
         rolling_c = self.model.rolling_model == 2
         c = Contacts()
         c.neighbour = self._entries(m, int)
@@ -230,8 +249,10 @@ class Solver:
         c.wall_slot_normal = self._entries(h, wp.vec3)
         c.wall_slot_spring_t = self._entries(h, wp.vec3)
         c.wall_slot_spring_r = self._entries(h, wp.vec3)
-        c.wall_slot_bridge = self._entries(h, int)
+        c.wall_slot_state = self._entries(h, int)
+        c.last_wall = wp.full(n, -1, dtype=int, device=self.device)
         c.position_at_build = self._zeros(n, wp.vec3)
+        c.wall_position_at_build = self._zeros(n, wp.vec3)
         c.flags = self._zeros(FLAG_COUNT, int)
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
         c.max_overlap_ratio = self._zeros(1, float)
@@ -255,6 +276,7 @@ class Solver:
         self._row_of = self._row_identity
         self._id_before_sort = self.ids
         self._rebuild_flag = c.flags[FLAG_REBUILD : FLAG_REBUILD + 1]
+        self._wall_rebuild_flag = c.flags[FLAG_WALL_REBUILD : FLAG_WALL_REBUILD + 1]
 
     def _allocate_grid(self) -> None:
         n = self.capacity
@@ -350,6 +372,7 @@ class Solver:
                 self.particles.liquid,
                 self.bridges[0],
                 self.contacts.wall_slot_wall,
+                self.contacts.last_wall,
                 self.contacts.neighbour_count,
                 self.contacts.wall_candidate_count,
             ],
@@ -450,20 +473,29 @@ class Solver:
             device=self.device,
         )
         if self.model.has_walls:
-            wp.launch(
-                kn.build_wall_candidates,
-                dim=n,
-                inputs=[
-                    self.x[0],
-                    self.particles.radius,
-                    self.particles.flags,
-                    self.model.walls,
-                    self.options.skin,
-                    c,
-                ],
-                device=self.device,
-            )
+            self._build_wall_candidates()
         wp.launch(kn.end_rebuild, dim=1, inputs=[c.flags], device=self.device)
+
+    def _build_wall_candidates(self) -> None:
+        wp.launch(
+            kn.build_wall_candidates,
+            dim=self.capacity,
+            inputs=[
+                self.x[0],
+                self.particles.radius,
+                self.particles.flags,
+                self.model.walls,
+                self.params.wall_half_skin,
+                self.options.bridge_reach,
+                self.contacts,
+            ],
+            device=self.device,
+        )
+
+    def _rebuild_walls(self) -> None:
+        """Wall candidates alone (a particle moved half the wall skin), history kept."""
+        self._build_wall_candidates()
+        wp.launch(kn.end_wall_rebuild, dim=1, inputs=[self.contacts.flags], device=self.device)
 
     def _rebuild_in_graph(self) -> None:
         """A rebuild captured in a graph: held for the host if the spatial sort is due."""
@@ -501,12 +533,14 @@ class Solver:
         ids_before = wp.clone(self.ids)
         wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
         c = self.contacts
+        last_wall = wp.clone(c.last_wall)
+        wp.launch(kn.gather_int, dim=n, inputs=[last_wall, order, c.last_wall], device=d)
         for name, kernel in (
             ("wall_slot_wall", kn.gather_columns_int),
             ("wall_slot_normal", kn.gather_columns_vec3),
             ("wall_slot_spring_t", kn.gather_columns_vec3),
             ("wall_slot_spring_r", kn.gather_columns_vec3),
-            ("wall_slot_bridge", kn.gather_columns_int),
+            ("wall_slot_state", kn.gather_columns_int),
         ):
             dst = getattr(c, name)
             before = self._entries(dst.shape[0], dst.dtype)
@@ -545,6 +579,10 @@ class Solver:
         return bool(interval) and f[FLAG_REBUILDS] - f[FLAG_REBUILDS_AT_SORT] >= interval
 
     def _maybe_rebuild(self) -> None:
+        if self.model.has_walls and self._wall_rebuild_flag.numpy()[0] != 0:
+            if self._rebuild_flag.numpy()[0] == 0:
+                self._rebuild_walls()
+                self._grow_if_overflowed()
         if self._rebuild_flag.numpy()[0] != 0:
             # The sort rides on a displacement rebuild: it happens at the same step however
             # the steps are batched (the contact sums' order, and so the last bits, follow it).
@@ -558,7 +596,9 @@ class Solver:
     def _launch_step(self) -> None:
         k, c, n, d = self._kernels, self.contacts, self.capacity, self.device
         state = [self.x[0], self.v[0], self.w[0], self.bridges[0]]
-        common = [self.params, self.model.pairs, self.particles, *state, c, self.sensors]
+        common = [
+            self.params, self.model.pairs, self.particles, *state, c, self.sensors, self.anomalies
+        ]  # fmt: skip
         if k.pairs_once is not None:
             wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
         if k.pair_entries is not None:
@@ -589,6 +629,7 @@ class Solver:
                 self.w[1],
                 self.bridges[1],
                 self.sensors,
+                self.anomalies,
                 *self._pair_sums,
                 self.scratch,
             ],
@@ -631,6 +672,8 @@ class Solver:
                 self.x[0],
                 self.particles.mass,
                 self.particles.flags,
+                self.ids,
+                self.contacts.last_wall,
                 self._outlet_lower,
                 self._outlet_upper,
                 len(o.outlets),
@@ -638,6 +681,7 @@ class Solver:
                 wp.vec3(*o.domain_upper),
                 self.outlet_mass,
                 self.outlet_number,
+                self.anomalies,
             ],
             device=self.device,
         )
@@ -736,6 +780,8 @@ class Solver:
             with wp.ScopedCapture(device=self.device) as capture:
                 for _ in range(size):
                     wp.capture_if(self._rebuild_flag, on_true=self._rebuild_in_graph)
+                    if self.model.has_walls:  # a full rebuild above cleared this one
+                        wp.capture_if(self._wall_rebuild_flag, on_true=self._rebuild_walls)
                     self._launch_step()
                     self._remove_outside()
         except Exception as exc:  # capture is unsupported by this driver or build
@@ -753,7 +799,6 @@ class Solver:
         return {
             "neighbour_overflow": int(f[FLAG_NEIGHBOUR_OVERFLOW]),
             "wall_candidate_overflow": int(f[FLAG_WALL_CANDIDATE_OVERFLOW]),
-            "wall_contact_overflow": int(f[FLAG_WALL_CONTACT_OVERFLOW]),
             "faults": int(f[FLAG_FAULT_COUNT]),
         }
 
@@ -779,11 +824,6 @@ class Solver:
         """
         self._grow_if_overflowed()
         f = self.flags()
-        if f["wall_contact_overflow"]:
-            self.overflow_events += 1
-            self.contacts.flags[
-                FLAG_WALL_CONTACT_OVERFLOW : FLAG_WALL_CONTACT_OVERFLOW + 1
-            ].zero_()
         if f["faults"]:
             ids_slots = self.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
             self.remove_particles(ids_slots)
@@ -804,9 +844,10 @@ class Solver:
         counters[[FLAG_NEIGHBOUR_OVERFLOW, FLAG_WALL_CANDIDATE_OVERFLOW, FLAG_HOLD]] = 0
         c.flags.assign(counters)
         c.fault_ids, c.max_overlap_ratio = old.fault_ids, old.max_overlap_ratio
+        c.last_wall = old.last_wall
         c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
         c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
-        c.wall_slot_bridge = old.wall_slot_bridge
+        c.wall_slot_state = old.wall_slot_state
         # Old entries become a prefix of the wider history the rebuild reads.
         for key, src in (
             ("neighbour", old.neighbour),
@@ -837,6 +878,15 @@ class Solver:
             "material": self.particles.material.numpy()[active].astype(np.int64),
             "id": self.ids.numpy()[active].astype(np.int64),
         }
+
+    def set_speed_limit(self, speed: float) -> None:
+        """Fastest a particle can move in the scene [m/s] (``core.anomalies``; inf: no
+        check). A device value, so captured graphs read the new one."""
+        self.anomalies.speed_limit.fill_(float(speed))
+
+    def read_anomalies(self) -> AnomalyWindow:
+        """The anomalies since the last read (then zeroed; see ``core.anomalies``)."""
+        return read_and_reset(self.anomalies)
 
     def max_overlap_ratio(self, reset: bool = True) -> float:
         """Largest overlap / radius since the last reset."""

@@ -13,9 +13,15 @@ TOUCH_CONTACT = wp.constant(1)
 """Bit of ``Contacts.touching``: the surfaces overlapped at the last step (springs live)."""
 TOUCH_BRIDGE = wp.constant(2)
 """Bit of ``Contacts.touching``: a liquid bridge joins the pair."""
+TOUCH_DEEP = wp.constant(4)
+"""Bit of ``Contacts.touching``: the overlap is beyond ``StepParams.overlap_limit`` (an anomaly,
+counted once when the contact goes that deep)."""
 
+SIDE_MATCH = wp.constant(0.7)
+"""cos above which a wall contact continues a history slot on the same side (about 45 deg)."""
 MAX_WALL_CONTACTS = 8
-"""Wall contacts one particle can carry in one step (more raises the overflow flag)."""
+"""Distinct wall features one particle can touch in one step (a corner of three faces takes
+three; more is an anomaly: the nearest are kept and the rest counted as dropped)."""
 vec8f = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.float32)
 vec8i = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.int32)
 
@@ -26,20 +32,21 @@ FLAG_NEIGHBOUR_OVERFLOW = 1
 """Largest neighbour count seen above capacity M (0 when none overflowed)."""
 FLAG_WALL_CANDIDATE_OVERFLOW = 2
 """Largest wall-candidate count seen above capacity Q."""
-FLAG_WALL_CONTACT_OVERFLOW = 3
-"""Count of wall contacts that found no history slot or exceeded MAX_WALL_CONTACTS."""
-FLAG_FAULT_COUNT = 4
+FLAG_FAULT_COUNT = 3
 """Particles whose new state was non-finite (state not written, id logged)."""
-FLAG_REBUILDS = 5
+FLAG_REBUILDS = 4
 """Neighbour rebuilds so far (counted on the device, so graphs count them too)."""
-FLAG_HOLD = 6
+FLAG_HOLD = 5
 """Nonzero: the steps hold their state until the host acts (``HOLD_SORT``, ``HOLD_OVERFLOW``).
 Inside a graph batch, where the host cannot act between steps, this keeps every step exactly
 as stepping without a graph would run it."""
-FLAG_HELD_STEPS = 7
+FLAG_HELD_STEPS = 6
 """Steps that held their state (the host runs them again)."""
-FLAG_REBUILDS_AT_SORT = 8
+FLAG_REBUILDS_AT_SORT = 7
 """``FLAG_REBUILDS`` at the last spatial sort."""
+FLAG_WALL_REBUILD = 8
+"""1 when some particle moved more than half the wall skin since the last wall-candidate
+build (walls are listed with a skin of their own: see ``StepParams.wall_half_skin``)."""
 FLAG_COUNT = 9
 HOLD_SORT = 1
 """A rebuild found the spatial sort due: the build is left to the host, which sorts."""
@@ -83,6 +90,8 @@ class Particles:
     """PARTICLE_ACTIVE for live slots, 0 for free slots, shape [N]."""
     liquid: wp.array(dtype=float)
     """Liquid volume carried by the particle [m^3] (moisture), shape [N]."""
+    id: wp.array(dtype=int)
+    """Particle id (unique over a run, kept through spatial sorts), shape [N]."""
 
 
 @wp.struct
@@ -155,10 +164,16 @@ class Contacts:
     """Contact normal at the last step (keeps the side of thin walls), shape [H, N]."""
     wall_slot_spring_t: wp.array2d(dtype=wp.vec3)
     wall_slot_spring_r: wp.array2d(dtype=wp.vec3)
-    wall_slot_bridge: wp.array2d(dtype=int)
-    """1 when a liquid bridge joins the particle to the slot's wall, shape [H, N]."""
+    wall_slot_state: wp.array2d(dtype=int)
+    """TOUCH_CONTACT | TOUCH_BRIDGE | TOUCH_DEEP bits of the slot's contact at the last step,
+    shape [H, N]."""
+    last_wall: wp.array(dtype=int)
+    """Wall body each particle last touched (-1: none yet), shape [N]: where a lost particle
+    left from."""
     position_at_build: wp.array(dtype=wp.vec3)
     """Positions [m] at the last neighbour build (for the displacement trigger)."""
+    wall_position_at_build: wp.array(dtype=wp.vec3)
+    """Positions [m] at the last wall-candidate build (for its displacement trigger)."""
     flags: wp.array(dtype=int)
     """Error and event counters, indexed by the FLAG_* constants."""
     fault_ids: wp.array(dtype=int)
@@ -197,6 +212,10 @@ class StepParams:
     """Gravitational acceleration [m/s^2]."""
     half_skin: float
     """Half the neighbour-list skin [m]: the displacement that triggers a rebuild."""
+    wall_half_skin: float
+    """Half the wall-candidate skin [m]: the displacement that triggers a wall-candidate
+    build. Smaller than the pairs' where a bridge's reach widens theirs, so that a fine wall
+    mesh lists a few triangles a particle, not every one within a bridge's reach."""
     v_char: float
     """Characteristic impact speed for the linear stiffness [m/s]."""
     eta_r: float
@@ -207,3 +226,8 @@ class StepParams:
     """Liquid contact angle theta [rad]."""
     bridge_reach: float
     """Largest rupture distance of any bridge [m] (how far wall bridges are looked for)."""
+    crease_cos: float
+    """Cosine of the crease angle: wall contacts whose normals differ by less are one smooth
+    surface feature, however the surface is tessellated."""
+    overlap_limit: float
+    """Overlap over radius beyond which a contact is an anomaly (``TOUCH_DEEP``)."""

@@ -46,6 +46,10 @@ class SolverConfig:
     split_step: bool | None = None
     """Pair entries and wall candidates in threads of their own; None (``auto``): the
     solver's choice for the device and size (``SolverOptions.split_step``)."""
+    crease_angle: float = 20.0
+    """[deg] Wall facets meeting at less than this are one smooth surface for contacts."""
+    overlap_limit: float = 0.5
+    """Overlap over radius beyond which a contact is reported as an anomaly [-]."""
 
 
 @dataclass
@@ -87,6 +91,10 @@ class WallEntry:
     follow_belt: str | None = None
     """Cylinder whose surface speed follows this belt's speed (a head pulley)."""
     repairs: list[str] = field(default_factory=list)
+    key: str = ""
+    """Where the scene file defines it (``meshes[0]``), for messages."""
+    units: str | None = None
+    """Units its mesh file was read in (None: not from a file)."""
 
 
 @dataclass
@@ -200,6 +208,7 @@ def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
     )
     if not (len(lengths) <= 1):
         raise SceneError(f"{label}: particles: inconsistent array lengths")
+    _check_units(scene, label)
     if domain is None:
         scene.domain = _default_domain(scene)
     scene.liquid = liquid
@@ -326,9 +335,16 @@ def _liquid(sec: Section, materials: list[Material]) -> LiquidConfig:
         surface_tension=sec.number("surface_tension", 0.0728, 0.0, what=" [N/m]"),
         contact_angle=math.radians(sec.number("contact_angle_deg", 0.0, 0.0, 90.0)),
         density=sec.number("density", 1000.0, 0.0, low_open=True, what=" [kg/m^3]"),
-        max_moisture=sec.number("max_moisture", wettest, wettest, 99.0, what=" [wt %]"),
+        max_moisture=sec.number("max_moisture", wettest, 0.0, 99.0, what=" [wt %]"),
     )
     sec.finish()
+    for m in materials:
+        if m.moisture > cfg.max_moisture:
+            raise SceneError(
+                f"{sec.source}: materials.{m.name}.moisture: {m.moisture:g} wt % is above "
+                f"liquid.max_moisture, {cfg.max_moisture:g} wt % (the wettest feed the scene "
+                "is sized for): lower it, or raise liquid.max_moisture"
+            )
     return cfg
 
 
@@ -369,6 +385,8 @@ def _solver(sec: Section, wet: bool) -> SolverConfig:
         sort_interval=sec.integer("sort_interval", 50, low=0),
         rolling_damping=sec.number("rolling_damping", 0.3, 0.0),
         neighbour_capacity=sec.integer("neighbour_capacity", 24, low=4),
+        crease_angle=sec.number("crease_angle_deg", 20.0, 0.0, 89.0, what=" [deg]"),
+        overlap_limit=sec.number("overlap_limit", 0.5, 0.0, 2.0, low_open=True),
     )
     step = sec.raw("time_step", "auto")
     if step != "auto":
@@ -400,29 +418,37 @@ def _motion(sec: Section, entry: WallEntry) -> None:
 
 
 def _mesh_triangles(sec: Section, base: Path, files: list[Path]) -> tuple[np.ndarray, list]:
-    path = base / sec.string("file")
+    name = sec.string("file")
+    path = base / name
     files.append(path)
     units = sec.string("units", "mm", tuple(UNITS))
-    mesh = load_mesh(
-        path, units, sec.vector("translate", [0, 0, 0]), sec.vector("rotate_deg", [0, 0, 0])
-    )
+    if not path.is_file():
+        raise sec.error("file", f"mesh file not found: {path.resolve()}")
+    try:
+        mesh = load_mesh(
+            path, units, sec.vector("translate", [0, 0, 0]), sec.vector("rotate_deg", [0, 0, 0])
+        )
+    except SceneError as exc:
+        raise sec.error("file", str(exc)) from None
     return mesh.triangles, mesh.repairs
 
 
 def _walls(root: Section, names: list[str], base: Path, files: list[Path]) -> list[WallEntry]:
     walls: list[WallEntry] = []
     for sec in root.sections("meshes"):
-        e = WallEntry(sec.string("name"), "mesh", _material(sec, names))
+        e = WallEntry(sec.string("name"), "mesh", _material(sec, names), key=sec.path)
         e.triangles, e.repairs = _mesh_triangles(sec, base, files)
+        e.units = sec.string("units", "mm", tuple(UNITS))
         _motion(sec, e)
         walls.append(e)
         sec.finish()
     for sec in root.sections("belts"):
-        e = WallEntry(sec.string("name"), "belt", _material(sec, names))
+        e = WallEntry(sec.string("name"), "belt", _material(sec, names), key=sec.path)
         e.belt_direction = sec.vector("direction", unit=True)
         e.belt_speed = sec.number("speed", 0.0, what=" [m/s]")
         if sec.has("file"):
             e.triangles, e.repairs = _mesh_triangles(sec, base, files)
+            e.units = sec.string("units", "mm", tuple(UNITS))
         else:
             e.triangles = rectangle(
                 sec.vector("centre"),
@@ -592,6 +618,42 @@ def bounded_points(scene: Scene) -> list[np.ndarray]:
     if len(scene.particles["position"]):
         pts.append(np.asarray(scene.particles["position"], float).reshape(-1, 3))
     return pts
+
+
+PLANT_EXTENT = 500.0
+"""Largest mesh extent [m] a transfer point's scene plausibly has."""
+
+
+def _check_units(scene: Scene, label: str) -> None:
+    """Refuse a mesh whose size is implausible in its declared units: smaller across than
+    the largest particle, or larger than a plant (``PLANT_EXTENT``), saying how large it
+    reads in its units and in the units that would make it plausible."""
+    largest = max([f.sizes.largest for f in scene.feeders], default=0.0)
+    if len(scene.particles["radius"]):
+        largest = max(largest, 2.0 * float(np.max(scene.particles["radius"])))
+    for w in scene.walls:
+        if w.units is None:
+            continue
+        extent = float(np.ptp(w.triangles.reshape(-1, 3), axis=0).max())
+        raw = extent / UNITS[w.units]  # the file's own numbers
+        small = extent < largest
+        if not (small or extent > PLANT_EXTENT):
+            continue
+        plausible = [u for u, f in UNITS.items() if max(largest, 1e-9) <= raw * f <= PLANT_EXTENT]
+        other = (
+            f"; in {plausible[0]} it would be {raw * UNITS[plausible[0]]:.4g} m"
+            if (plausible)
+            else ""
+        )
+        why = (
+            f"smaller than the largest particle ({largest:.4g} m)"
+            if small
+            else f"larger than a plant ({PLANT_EXTENT:g} m)"
+        )
+        raise SceneError(
+            f"{label}: {w.key}.units: {w.name!r} read in {w.units} is {extent:.4g} m across, "
+            f"{why}{other}: check the file's units"
+        )
 
 
 def _default_domain(scene: Scene) -> tuple[tuple, tuple]:

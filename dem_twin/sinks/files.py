@@ -82,6 +82,7 @@ class FileSink:
             "files": {},
         }
         self._flows(summary)
+        self._anomalies(summary)
         if "sensors" in self.last:
             self._grids(summary)
             self._wear(summary)
@@ -126,6 +127,16 @@ class FileSink:
         }
         summary["files"]["flows"] = path.name
 
+    def _anomalies(self, summary) -> None:
+        """The run's anomalies (``health.AnomalyLog.summary``) and a line for each kind."""
+        from ..health import anomaly_lines
+
+        anomalies = self.last["diagnostics"].get("anomalies")
+        if anomalies is not None:
+            summary["anomalies"] = anomalies
+            limit = self.meta.get("overlap_limit", 0.5)
+            summary["anomaly_warnings"] = anomaly_lines(anomalies, limit)
+
     def _grids(self, summary) -> None:
         g = self.meta["grid"]
         nx, ny, nz = g["shape"]
@@ -133,7 +144,7 @@ class FileSink:
         grids = {
             k: v.reshape(nz, ny, nx)
             for k, v in cum.items()
-            if not k.startswith("tri_") and k != "outside_count"
+            if not k.startswith(("tri_", "wall_")) and k != "outside_count"
         }
         path = self.out / "grids.npz"
         np.savez_compressed(path, lower=np.asarray(g["lower"]), cell_size=g["cell_size"], **grids)
@@ -183,19 +194,30 @@ class FileSink:
         )
         summary["walls"] = {
             str(name): {
-                "impact_energy_J": float(cum["tri_impact_energy"][:count][walls == name].sum()),
-                "shear_work_J": float(cum["tri_shear_work"][:count][walls == name].sum()),
+                "impact_energy_J": float(cum["wall_impact_energy"][k]),
+                "impacts": int(cum["wall_impact_count"][k]),
+                "shear_work_J": float(cum["wall_shear_work"][k]),
             }
-            for name in dict.fromkeys(walls)
+            for k, name in enumerate(self.meta["wall_names"])
         }
         total = wear["archard"] + wear["finnie"]
-        if count:
+        if count and self._has_wear_coefficients():
             hot = int(np.argmax(total))
             summary.update(
                 wear_hot_spot_mm_per_year=float(total[hot]),
                 wear_hot_spot_centre_m=self.meta["triangles"][hot].mean(axis=0).tolist(),
             )
+        elif count:
+            summary["wear_note"] = (
+                "no wear rates: no wall material has wear coefficients (set hardness with "
+                "archard_coefficient or finnie_coefficient on the wall materials)"
+            )
         summary["files"]["wear"] = path.name
+
+    def _has_wear_coefficients(self) -> bool:
+        """Whether any triangle's material can wear (hardness and a wear coefficient)."""
+        c = self.meta["wear_coefficients"]
+        return bool(np.any((c["hardness"] > 0) & ((c["archard"] > 0) | (c["finnie"] > 0))))
 
     def _microphones(self, summary) -> None:
         names = list(self.meta["microphones"])
@@ -247,10 +269,10 @@ class FileSink:
         density = cum["tri_impact_energy"][:count] / self.meta["areas"]
         rates = self._run_wear()
         wear = rates["archard"] + rates["finnie"]
-        for name, values, label in (
-            ("energy_map.png", density, "impact energy [J/m^2]"),
-            ("wear_map.png", wear, "wear rate [mm/year]"),
-        ):
+        maps = [("energy_map.png", density, "impact energy [J/m^2]")]
+        if self._has_wear_coefficients():
+            maps.append(("wear_map.png", wear, "wear rate [mm/year]"))
+        for name, values, label in maps:
             wall_map(
                 self.meta["triangles"],
                 values,

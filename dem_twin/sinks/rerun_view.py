@@ -71,6 +71,7 @@ class RerunSink:
         self.max_particles = int(max_particles)
         self.rec = rr.RecordingStream("dem_twin", recording_id=recording_id)
         self.meta: dict = {}
+        self._anomaly_counts: tuple = ()
 
     def open(self, meta: dict) -> None:
         """``meta``: ``Twin.sink_meta()`` (triangles, areas, microphones and their positions)."""
@@ -132,6 +133,21 @@ class RerunSink:
             rec.log(f"/inputs/{name}", rr.Scalars(float(value)))
         for name, value in frame.get("rates", {}).items():
             rec.log(f"/twin/{name}", rr.Scalars(float(value)))
+        anomalies = frame.get("diagnostics", {}).get("anomalies")
+        if anomalies is not None:
+            self._log_anomalies(anomalies)
+
+    def _log_anomalies(self, anomalies: dict) -> None:
+        """The run's anomalies (``health.AnomalyLog.summary``) to the log, as warnings, each
+        time a count grows."""
+        from ..health import anomaly_lines
+
+        counts = tuple(v for k, v in sorted(anomalies.items()) if isinstance(v, int | float))
+        if counts == self._anomaly_counts:
+            return
+        self._anomaly_counts = counts
+        for line in anomaly_lines(anomalies, self.meta.get("overlap_limit", 0.5)):
+            self.log_text(f"anomaly: {line.strip()}", "WARN")
 
     def _log_particles(self, particles: dict) -> None:
         position, radius = particles["position"], particles["radius"]

@@ -20,6 +20,7 @@ from .core.materials import Material
 from .core.model import Model, ModelSpec, WallBody
 from .core.solver import GRAPH_STEPS, Solver, SolverOptions
 from .core.timestep import time_step_limits
+from .helptext import first_paragraph
 
 RADIUS = 0.005
 """Largest particle radius [m]."""
@@ -288,7 +289,7 @@ def run(
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="dem-twin bench", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin bench", description=first_paragraph(__doc__))
     parser.add_argument("--particles", "-n", type=int, nargs="+", default=[10000])
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--steps", type=int, default=500)

@@ -33,6 +33,7 @@ import trimesh
 
 from .bench import LIME, RADIUS, STEEL, bed_particles, granular_solver
 from .calibration.fit import fit_heap
+from .helptext import first_paragraph
 
 LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+)")
 
@@ -264,7 +265,7 @@ def heap_case(exe: str, count: int, seconds: float, skin: float, work: Path) -> 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
-        prog="dem-twin bench liggghts", description=__doc__.split("\n")[0]
+        prog="dem-twin bench liggghts", description=first_paragraph(__doc__)
     )
     parser.add_argument("--particles", "-n", type=int, nargs="+", default=[10000, 50000])
     parser.add_argument("--settle", type=int, default=1000, help="steps before timing")

@@ -20,6 +20,7 @@ import warp as wp
 
 from .bench import kernel_profile
 from .core.solver import GRAPH_STEPS
+from .helptext import first_paragraph
 from .live import TICK_PERIOD, LiveTwin
 from .scene.scene import load_scene, parse_overrides
 from .twin import Twin, shipped_scene
@@ -94,7 +95,7 @@ def run(
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
-        prog="dem-twin bench live", description=__doc__.split("\n")[0]
+        prog="dem-twin bench live", description=first_paragraph(__doc__)
     )
     parser.add_argument("scene", help="scene file, or a shipped scene's file name")
     parser.add_argument("--device", default="cpu")

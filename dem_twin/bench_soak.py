@@ -14,6 +14,7 @@ import resource
 import time
 from pathlib import Path
 
+from .helptext import first_paragraph
 from .twin import Twin, shipped_scene
 
 
@@ -67,7 +68,7 @@ def run(scene, device: str, steps: int, every: int) -> dict:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
-        prog="dem-twin bench soak", description=__doc__.split("\n")[0]
+        prog="dem-twin bench soak", description=first_paragraph(__doc__)
     )
     parser.add_argument("scene", help="scene file, or a shipped scene's file name")
     parser.add_argument("--device", default="cpu")

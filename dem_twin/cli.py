@@ -4,6 +4,59 @@ import argparse
 import json
 import logging
 import sys
+from importlib import import_module
+
+COMMANDS = {
+    # name: (module, entry point, one line of help)
+    "node": (
+        "dem_twin.ros.node",
+        "main",
+        "the live twin as a ROS 2 node (dem-twin node --ros-args -p scene:=...)",
+    ),
+    "replay": (
+        "dem_twin.ros.replay",
+        "main",
+        "re-simulate a recording offline, writing a new recording and the run's files",
+    ),
+    "play": ("dem_twin.ros.play", "main", "publish a recording's messages to ROS on time"),
+    "compare": (
+        "dem_twin.sinks.compare",
+        "compare_main",
+        "designs side by side from their run folders (run --out, replay)",
+    ),
+    "sweep": (
+        "dem_twin.sweep",
+        "main",
+        "a design study: every combination of a spec's variants, each a Ray task",
+    ),
+    "sound-calibrate": (
+        "dem_twin.sinks.sound",
+        "main",
+        "the microphones' acoustic efficiency from one measured level",
+    ),
+    "calibrate": (
+        "dem_twin.calibration.calibrate",
+        "calibrate_main",
+        "fit a material's friction to a measured angle of repose",
+    ),
+    "repose": (
+        "dem_twin.calibration.cli",
+        "repose_main",
+        "the angle of repose of a material (one heap)",
+    ),
+    "repose-report": (
+        "dem_twin.calibration.report",
+        "report_main",
+        "the seed's repose validation against Zhou et al., measured automatically",
+    ),
+    "bench": (
+        "dem_twin.cli_bench",
+        "main",
+        "throughput on a dense bed; bench live|liggghts|speed-error|soak SCENE: the live "
+        "loop's real-time factor, against LIGGGHTS, speed against error, a long run",
+    ),
+}
+"""Commands whose module parses its own arguments (``dem-twin NAME -h``)."""
 
 
 def _demo(args) -> int:
@@ -14,8 +67,24 @@ def _demo(args) -> int:
 
 
 def _run(args) -> int:
-    return _run_scene(
-        args.scene,
+    from . import SceneError, Twin
+    from .offline import run_offline
+    from .twin import find_scene
+
+    try:
+        path = find_scene(args.scene)
+        twin = Twin(path, device=args.device)
+    except (SceneError, ValueError) as exc:
+        print(f"dem-twin run: {exc}", file=sys.stderr)
+        return 2
+    r = twin.time_step_report
+    print(
+        f"scene {twin.scene.name} ({path}) on {args.device}: dt {twin.dt:.3e} s "
+        f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
+    )
+    summary = run_offline(
+        twin,
+        path,
         args.duration,
         args.device,
         args.report_every,
@@ -23,70 +92,51 @@ def _run(args) -> int:
         args.steady_after,
         args.record,
         args.rrd,
-    )
-
-
-def _run_scene(
-    path,
-    duration: float,
-    device: str,
-    report_every: float,
-    out=None,
-    steady_after=0.0,
-    record=None,
-    rrd=None,
-) -> int:
-    from . import SceneError, Twin
-    from .offline import run_offline
-
-    try:
-        twin = Twin(path, device=device)
-    except (SceneError, ValueError) as exc:
-        print(f"dem-twin: {exc}", file=sys.stderr)
-        return 2
-    r = twin.time_step_report
-    print(
-        f"scene {twin.scene.name} ({path}) on {device}: dt {twin.dt:.3e} s "
-        f"(contact time {r.contact_time:.3e} s, stable limit {r.stable_limit:.3e} s)"
-    )
-    summary = run_offline(
-        twin,
-        path,
-        duration,
-        device,
-        report_every,
-        out,
-        steady_after,
-        record,
-        rrd,
         progress=lambda line: print(line, flush=True),
     )
     summary.pop("run", None)
     print(json.dumps(summary, indent=2))
+    print_anomalies(summary["anomalies"], twin.solver.options.overlap_limit)
     return 0
 
 
-def main(argv=None) -> int:
-    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
-    parser = argparse.ArgumentParser(prog="dem-twin", description="DEM digital twin of chutes")
-    sub = parser.add_subparsers(dest="command", required=True)
+def print_anomalies(anomalies: dict, overlap_limit: float, stream=None) -> None:
+    """The closing lines of a run: a warning per kind of anomaly, or that there was none."""
+    from .health import anomaly_lines
+
+    stream = sys.stdout if stream is None else stream
+    lines = anomaly_lines(anomalies, overlap_limit)
+    if not lines:
+        print("anomalies: none (no lost mass, dropped contacts, deep overlaps, implausible "
+              "impacts, overflows or non-finite states)", file=stream)  # fmt: skip
+    for line in lines:
+        print(f"WARNING: {line}" if not line.startswith(" ") else line, file=stream)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="dem-twin",
+        description="DEM digital twin of conveyor transfer chutes",
+        epilog="Each command has its own help: dem-twin COMMAND -h.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     demo = sub.add_parser(
         "demo", help="the live twin: the node on the demo transfer point, driven by a bag"
     )
     demo.add_argument(
-        "--duration", type=float, default=5.0, help="simulated seconds (the bag lasts 5)"
+        "--duration", type=float, default=5.0, help="simulated seconds (default 5: the bag)"
     )
-    demo.add_argument("--device", default="cpu", help="cpu or cuda")
+    demo.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     demo.add_argument("--out", default=None, help="folder for the files (bags/demo_<time>/)")
     demo.set_defaults(func=_demo)
     p = sub.add_parser("run", help="run a scene offline for a simulated duration")
-    p.add_argument("scene", help="scene YAML file")
+    p.add_argument("scene", help="scene YAML file, or a shipped scene's name (chute_633)")
     p.add_argument("--out", default=None, help="write grids, wear, flows, maps here")
     p.add_argument(
         "--steady-after",
         type=float,
         default=0.0,
-        help="summary figures cover only the time after this [s] (steady flow)",
+        help="summary figures cover only the time after this [s] (default 0)",
     )
     p.add_argument(
         "--record",
@@ -96,100 +146,24 @@ def main(argv=None) -> int:
         help="record an MCAP (default bags/dem_twin_<UTC time>.mcap), replayable",
     )
     p.add_argument("--rrd", default=None, help="save a rerun recording to this .rrd file")
-    p.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
-    p.add_argument("--device", default="cpu", help="cpu or cuda")
-    p.add_argument("--report-every", type=float, default=0.5, help="simulated seconds")
+    p.add_argument("--duration", type=float, default=4.0, help="simulated seconds (default 4)")
+    p.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
+    p.add_argument(
+        "--report-every", type=float, default=0.5, help="simulated seconds (default 0.5)"
+    )
     p.set_defaults(func=_run)
-    sub.add_parser(
-        "bench",
-        help="throughput on a dense bed; 'bench live SCENE': the live loop's real-time "
-        "factor; 'bench liggghts': against LIGGGHTS; 'bench speed-error SCENE...': speed "
-        "against error; 'bench soak SCENE': a long run with memory sampled "
-        "(dem-twin bench [live|liggghts|speed-error|soak] -h)",
-        add_help=False,
-    )
-    sub.add_parser(
-        "sound-calibrate",
-        help="microphone efficiency from one measured level (dem-twin sound-calibrate -h)",
-        add_help=False,
-    )
-    sub.add_parser(
-        "repose", help="angle of repose of a material (dem-twin repose -h)", add_help=False
-    )
-    sub.add_parser(
-        "node", help="the live twin as a ROS 2 node (dem-twin node --ros-args ...)", add_help=False
-    )
-    sub.add_parser(
-        "play", help="publish a bag's messages to ROS (dem-twin play -h)", add_help=False
-    )
-    sub.add_parser(
-        "sweep",
-        help="a design study: every combination of a spec's variants as a Ray task "
-        "(dem-twin sweep -h)",
-        add_help=False,
-    )
+    for name, (_, _, text) in COMMANDS.items():
+        sub.add_parser(name, help=text, add_help=False)
+    return parser
+
+
+def main(argv=None) -> int:
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["node"]:
-        from .ros.node import main as node_main
-
-        return node_main(argv[1:])
-    if argv[:1] == ["replay"]:
-        from .ros.replay import main as replay_main
-
-        return replay_main(argv[1:])
-    if argv[:1] == ["play"]:
-        from .ros.play import main as play_main
-
-        return play_main(argv[1:])
-    if argv[:2] == ["bench", "live"]:
-        from . import bench_live
-
-        bench_live.main(argv[2:])
-        return 0
-    if argv[:2] == ["bench", "liggghts"]:
-        from . import bench_liggghts
-
-        bench_liggghts.main(argv[2:])
-        return 0
-    if argv[:2] == ["bench", "soak"]:
-        from . import bench_soak
-
-        bench_soak.main(argv[2:])
-        return 0
-    if argv[:2] == ["bench", "speed-error"]:
-        from . import speed_error
-
-        return speed_error.main(argv[2:])
-    if argv[:1] == ["bench"]:
-        from . import bench
-
-        bench.main(argv[1:])
-        return 0
-    if argv[:1] == ["sweep"]:
-        from .sweep import main as sweep_main
-
-        return sweep_main(argv[1:])
-    if argv[:1] == ["compare"]:
-        from .sinks.compare import compare_main
-
-        return compare_main(argv[1:])
-    if argv[:1] == ["sound-calibrate"]:
-        from .sinks import sound
-
-        return sound.main(argv[1:])
-    if argv[:1] == ["calibrate"]:
-        from .calibration.calibrate import calibrate_main
-
-        return calibrate_main(argv[1:])
-    if argv[:1] == ["repose-report"]:
-        from .calibration.report import report_main
-
-        return report_main(argv[1:])
-    if argv[:1] == ["repose"]:
-        from .calibration.cli import repose_main
-
-        return repose_main(argv[1:])
-    args = parser.parse_args(argv)
+    if argv[:1] and argv[0] in COMMANDS:
+        module, entry, _ = COMMANDS[argv[0]]
+        return getattr(import_module(module), entry)(argv[1:])
+    args = _parser().parse_args(argv)
     return args.func(args)
 
 

@@ -37,6 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .helptext import first_paragraph
+
 LIVE_LIMITS = {"energy_l1": 0.10, "sound_db": 1.0, "mass_flow": 0.05}
 ANALYSIS_LIMITS = {"energy_l1": 0.05, "sound_db": 0.5, "mass_flow": 0.02}
 
@@ -609,7 +611,7 @@ def main(argv=None) -> int:
     import sys
 
     parser = argparse.ArgumentParser(
-        prog="dem-twin bench speed-error", description=__doc__.split("\n")[0]
+        prog="dem-twin bench speed-error", description=first_paragraph(__doc__)
     )
     parser.add_argument("scenes", nargs="*", help="scene files")
     parser.add_argument("--device", default="cpu")

@@ -50,6 +50,8 @@ from pathlib import Path
 
 import yaml
 
+from .helptext import first_paragraph
+
 AXES = ("design", "material", "moisture", "belt_speed", "feed_rate")
 """Variant axes, in the order a case's name lists them."""
 NAMED_AXES = ("design", "material")
@@ -358,7 +360,7 @@ def _progress(record: dict, done: int, total: int) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin sweep", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin sweep", description=first_paragraph(__doc__))
     parser.add_argument("spec", help="sweep spec (YAML)")
     parser.add_argument("--out", default=None, help="output folder (default sweeps/<name>)")
     parser.add_argument("--address", default=None, help="join this Ray cluster (ray://...)")

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import pytest
+import yaml
 
 from dem_twin import cli
 
@@ -14,6 +15,15 @@ from .ros.test_msgs_roundtrip import next_domain_id, ros_env
 
 def _last_json(text: str) -> dict:
     return json.loads(text[text.index("{") :])
+
+
+def _cuda_available() -> bool:
+    import warp as wp
+
+    from dem_twin.core import init_device
+
+    init_device("cpu")
+    return wp.is_cuda_available()
 
 
 def test_demo_runs_the_node_from_the_bag(tmp_path):
@@ -78,3 +88,80 @@ def test_bench_live_paces_the_live_loop(capsys):
         assert r["live_wall_s"] >= 0.5 and r["live_real_time_factor"] > 0
         # Simulated time the loop advanced is what it could do, or what the clock allowed.
         assert r["live_real_time_factor"] <= 1.05
+
+
+def test_help_lists_every_command_and_each_says_what_it_does(capsys):
+    """``dem-twin --help`` lists every command; each command's own help gives its whole first
+    paragraph, ending where its sentence ends (a first line alone stopped mid-sentence)."""
+    with pytest.raises(SystemExit):
+        cli.main(["--help"])
+    listing = capsys.readouterr().out
+    for name in ("demo", "run", *cli.COMMANDS):
+        assert f"    {name} " in listing or f"    {name}\n" in listing, name
+    for name in ("replay", "play", "compare", "sweep", "sound-calibrate", "calibrate"):
+        with pytest.raises(SystemExit):
+            cli.main([name, "-h"])
+        text = capsys.readouterr().out
+        description = " ".join(text.split("\n\n")[1].split())
+        assert description.endswith((".", ":")), (name, description)
+    with pytest.raises(SystemExit):
+        cli.main(["run", "-h"])
+    assert "simulated seconds (default 4)" in " ".join(capsys.readouterr().out.split())
+
+
+def test_node_help_prints_help_and_does_not_start_the_node(capsys):
+    assert cli.main(["node", "--help"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("usage: dem-twin node") and "belt_speed_range" in text
+
+
+def _scene_file(tmp_path, **changes) -> str:
+    data = {
+        "materials": {"rock": {"density": 2600, "youngs_modulus": 5e7, "poisson_ratio": 0.25,
+                               "restitution": 0.5, "friction": 0.5}},
+        "planes": [{"name": "floor", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "rock"}],
+        "particles": [{"position": [0, 0, 0.01], "radius": 0.01, "material": "rock"}],
+        "domain": {"lower": [-0.5, -0.5, -0.5], "upper": [0.5, 0.5, 0.5]},
+        **changes,
+    }  # fmt: skip
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def _run(*args) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "dem_twin.cli", "run", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_run_is_quiet_times_the_simulation_alone_and_closes_with_its_anomalies(tmp_path):
+    """A run by a shipped scene's name prints no Warp module lines or CUDA driver warning,
+    its real-time factor leaves out the first (compiling) step, and its closing line says
+    there was no anomaly; a particle shot out of the domain is a warning naming the face."""
+    run = _run("demo_transfer", "--duration", "0.02", "--report-every", "0.01")
+    assert run.returncode == 0, run.stderr
+    assert "Module " not in run.stdout and "Warp CUDA warning" not in run.stdout + run.stderr
+    summary = _last_json(run.stdout[: run.stdout.rindex("}") + 1])
+    simulated = summary["simulated_s"] - summary["dt_s"]
+    assert summary["real_time_factor"] == pytest.approx(simulated / summary["wall_s"])
+    assert summary["first_step_s"] > 0
+    assert run.stdout.rstrip().splitlines()[-1].startswith("anomalies: none")
+    fast = [
+        {"position": [0, 0, 0.1], "velocity": [20.0, 0, 0], "radius": 0.01, "material": "rock"}
+    ]
+    run = _run(_scene_file(tmp_path, particles=fast), "--duration", "0.05")
+    assert run.returncode == 0, run.stderr
+    assert "WARNING: 1 particle(s), 0.0109 kg, left the domain (through x+ 0.0109 kg; last " \
+        "touched (no wall touched) 0.0109 kg)" in run.stdout  # fmt: skip
+
+
+@pytest.mark.skipif(_cuda_available(), reason="the machine has a GPU")
+def test_cuda_without_a_gpu_is_a_clear_error(tmp_path):
+    run = _run(_scene_file(tmp_path), "--duration", "0.01", "--device", "cuda")
+    assert run.returncode == 2
+    assert "device 'cuda' is not available here (no CUDA device; devices: ['cpu'])" in run.stderr
+    assert "Traceback" not in run.stderr

@@ -61,3 +61,11 @@ float32 input_age
 # example "real-time factor 0.62 < 0.95" or "particle capacity reached".
 uint8 level
 string message
+
+# Anomalies since the twin started (each kind is an entry of /diagnostics "dem_twin:
+# anomalies"): mass of the particles that left the domain [kg], and the count of every
+# anomalous event (particles lost, wall contacts dropped, contacts deeper than the overlap
+# limit, impacts faster than the scene allows, non-finite states, contact lists grown) [1].
+# Zero in a sound run of a sound scene.
+float64 lost_mass
+uint32 anomaly_count

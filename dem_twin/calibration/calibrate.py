@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..helptext import first_paragraph
 from .heap import HeapSpec, build_heap
 
 SLIDING = (0.1, 0.9)
@@ -128,7 +129,9 @@ def calibrate(
 
 
 def calibrate_main(argv) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin calibrate", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="dem-twin calibrate", description=first_paragraph(__doc__)
+    )
     parser.add_argument("--material", required=True)
     parser.add_argument("--angle", type=float, required=True, help="target angle [deg]")
     parser.add_argument("--library", default="config/materials.yaml")

@@ -4,12 +4,13 @@ import argparse
 import json
 from pathlib import Path
 
+from ..helptext import first_paragraph
 from .heap import build_heap, load_heap_spec
 from .plot import plot_heap
 
 
 def repose_main(argv) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin repose", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin repose", description=first_paragraph(__doc__))
     parser.add_argument("spec", help="repose spec YAML (see config/repose/)")
     parser.add_argument("--out", default="repose_out", help="output folder")
     parser.add_argument("--device", default="cpu")

@@ -9,6 +9,7 @@ from rclpy.serialization import serialize_message
 
 from dem_msgs.msg import TwinStatus
 
+from ..health import anomaly_lines, event_count
 from ..scene.scene import bundle
 from ..sinks.mcap_record import McapRecorder, qos_profile
 from . import messages
@@ -129,9 +130,16 @@ class WindowWriter:
             "moisture": inputs.get("moisture", 0.0),
             "feed_rate": inputs.get("feed_rate", 0.0),
             "input_age": float("inf"),
-            "level": "ERROR" if d["faults"] else "OK",
+            "level": "OK",
             "message": "offline" if self.mode == TwinStatus.MODE_OFFLINE else "replay",
+            "lost_mass": d["anomalies"]["lost_kg"],
+            "anomaly_count": event_count(d["anomalies"]),
         }
+        lines = anomaly_lines(d["anomalies"], self.twin.solver.options.overlap_limit)
+        if lines:
+            status.update(level="WARN", message=f"{status['message']}: anomaly: {lines[0]}")
+        if d["faults"]:
+            status["level"] = "ERROR"
         self._write("status", messages.status(status, end), end)
 
 

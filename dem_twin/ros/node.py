@@ -30,11 +30,14 @@ from std_msgs.msg import Float32
 
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
+from ..health import anomaly_lines, event_count
 from ..live import TICK_PERIOD, LiveTwin
 from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import INPUTS, PARAMETERS, declare, validate
 
+ANOMALY_HOLD_S = 60.0
+"""Wall seconds an anomaly keeps the twin's level at WARN."""
 LATCHED = {"grid", "cloud", "sound", "status"}
 """Outputs published with transient-local durability (see ``TwinNode.__init__``)."""
 
@@ -54,6 +57,8 @@ class TwinNode(LifecycleNode):
         self._input_subscriptions = []
         self._reported = {name: 0 for name in INPUTS}
         self.errors = 0
+        self._anomaly_total = 0
+        self._anomaly_at = -math.inf
         self.last_error = ""
         out = QoSProfile(depth=10)
         # Window outputs and status are latched (transient local, the last 10 kept): a viewer
@@ -108,12 +113,10 @@ class TwinNode(LifecycleNode):
 
     # ------------------------------------------------------------------------- lifecycle
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
-        from ..twin import Twin, shipped_scene
+        from ..twin import Twin, find_scene
 
-        scene = self.p("scene")
-        path = Path(scene) if Path(scene).is_file() else None
         try:
-            path = path or shipped_scene(scene)
+            path = find_scene(self.p("scene"))
             twin = Twin(path, device=self.p("device"))
             self.get_logger().info(
                 f"scene {twin.scene.name} ({path}) on {self.p('device')}: dt {twin.dt:.3e} s, "
@@ -327,6 +330,7 @@ class TwinNode(LifecycleNode):
         status = messages.status(self._status(rates, d, level, message), seconds)
         self._publish("status", status, seconds)
         entries = [("dem_twin: solver", level, message, self._solver_values(rates, d))]
+        entries.append(self._anomaly_entry(d["anomalies"]))
         entries += [self._input_entry(name) for name in INPUTS]
         self._publish("diagnostics", messages.diagnostics(entries, seconds), seconds)
 
@@ -337,9 +341,34 @@ class TwinNode(LifecycleNode):
             return "WARN", f"real-time factor {rates.real_time_factor:.2f} < 0.95"
         if d["insertion_shortfall"]:
             return "WARN", f"particle capacity reached ({d['insertion_shortfall']} not inserted)"
-        if d["overflow_events"]:
-            return "WARN", f"{d['overflow_events']} contact buffer overflow(s), grown"
+        fresh = self._fresh_anomalies(d["anomalies"])
+        if fresh:
+            return "WARN", f"anomaly: {fresh[0]}"
         return "OK", "running" if self._run_timers else "paused"
+
+    def _fresh_anomalies(self, anomalies: dict) -> list[str]:
+        """The anomaly lines (``health.anomaly_lines``) while any count grew within the last
+        ``ANOMALY_HOLD_S`` wall seconds, else none: an anomaly turns the twin WARN for a
+        while; its totals stay in the anomalies entry of /diagnostics."""
+        total = event_count(anomalies)
+        now = self.live.clock()
+        limit = self.live.twin.solver.options.overlap_limit
+        if total > self._anomaly_total:
+            self._anomaly_total, self._anomaly_at = total, now
+            for line in anomaly_lines(anomalies, limit):
+                self.get_logger().warning(f"anomaly: {line.strip()}")
+        if now - self._anomaly_at > ANOMALY_HOLD_S:
+            return []
+        return anomaly_lines(anomalies, limit)
+
+    def _anomaly_entry(self, anomalies: dict) -> tuple:
+        fresh = self._fresh_anomalies(anomalies)
+        level, message = ("WARN", fresh[0]) if fresh else ("OK", "none recently")
+        values = {k: v for k, v in anomalies.items() if k != "first_events"}
+        for key in ("lost_kg_by_domain_face", "lost_kg_by_last_wall"):
+            values.update({f"{key}.{name}": m for name, m in values.pop(key).items()})
+        values["total_events"] = self._anomaly_total
+        return "dem_twin: anomalies", level, message, values
 
     def _status(self, rates, d, level: str, message: str) -> dict:
         live = self.live
@@ -359,6 +388,8 @@ class TwinNode(LifecycleNode):
             "input_age": live.input_age(),
             "level": level,
             "message": message,
+            "lost_mass": d["anomalies"]["lost_kg"],
+            "anomaly_count": event_count(d["anomalies"]),
         }
 
     def _solver_values(self, rates, d) -> dict:
@@ -408,6 +439,27 @@ class TwinNode(LifecycleNode):
         return f"dem_twin: input {name}", level, message, values
 
 
+def help_text() -> str:
+    """``dem-twin node --help``: what the node does, its topics and every parameter."""
+    lines = [
+        "usage: dem-twin node [--ros-args -p NAME:=VALUE ... -r FROM:=TO ...]",
+        "",
+        " ".join(__doc__.split("\n\n")[0].split()),
+        "",
+        "Subscribes (std_msgs/Float32, remappable): belt_speed [m/s], moisture [wt %], "
+        "feed_rate [t/h].",
+        "Publishes: ~/impact_energy (dem_msgs/ImpactEnergyGrid), ~/impact_energy/cloud "
+        "(PointCloud2), ~/sound_levels (dem_msgs/SoundLevels), ~/status (dem_msgs/TwinStatus), "
+        "/diagnostics; ~/particles when particles_rate > 0.",
+        "",
+        "parameters (config/dem_twin.params.yaml lists them with their defaults):",
+    ]
+    for name, (_, default, bounds, text) in PARAMETERS.items():
+        span = f", range {bounds[0]}..{bounds[1]}" if bounds else ""
+        lines.append(f"  {name} (default {default!r}{span}): {text}")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``dem-twin node`` and ``python -m dem_twin.ros.node``.
 
@@ -415,6 +467,10 @@ def main(argv: list[str] | None = None) -> int:
     the node deactivates, shuts down and is destroyed before the context goes.
     """
     args = sys.argv if argv is None else ["dem-twin-node", *argv]
+    ours = args[1 : args.index("--ros-args")] if "--ros-args" in args else args[1:]
+    if "-h" in ours or "--help" in ours:
+        print(help_text())
+        return 0
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):

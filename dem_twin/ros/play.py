@@ -21,6 +21,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 
+from ..helptext import first_paragraph
+
 MATCH_SETTLE = 0.5
 """Seconds to wait after every topic has a subscriber, for the subscribers' side to match."""
 
@@ -121,7 +123,7 @@ class Player(Node):
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin play", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin play", description=first_paragraph(__doc__))
     parser.add_argument("bag", help="MCAP file")
     parser.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
     parser.add_argument("--topics", nargs="+", default=None, help="play only these topics")

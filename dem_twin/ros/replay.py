@@ -6,6 +6,10 @@ simulated time. Each input is applied at the simulated instant it took effect in
 run; the new recording holds the same inputs and the replay's outputs (stamped in simulated
 time). On the CPU two replays of one bag are identical. ``--scene`` replays the same plant
 inputs through another design.
+
+The replay's folder (``--out``; default ``BAG_replay/`` in the working directory) holds the new
+recording, ``replay.mcap``, and the files ``dem-twin run --out`` writes (summary.json, grids,
+wear, flows, maps), so ``dem-twin compare`` takes replays as it takes runs.
 """
 
 import argparse
@@ -20,6 +24,7 @@ from mcap_ros2.decoder import DecoderFactory
 
 from dem_msgs.msg import TwinStatus
 
+from ..helptext import first_paragraph
 from ..live import LiveTwin
 from ..twin import Twin
 from .bag import APPLIED, WindowWriter
@@ -80,6 +85,7 @@ def to_sim_time(stamps, status) -> np.ndarray:
 
 
 def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu") -> dict:
+    """Replay ``bag`` into the folder ``out`` (see the module's docstring)."""
     data = read_bag(bag)
     params = data["parameters"]
     with tempfile.TemporaryDirectory() as tmp:
@@ -99,9 +105,12 @@ def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu")
 
 
 def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> dict:
+    from ..sinks.files import FileSink
     from .bag import NodeBag
 
     twin = live.twin
+    files = FileSink(out)
+    files.open(twin.sink_meta())
     inputs = data["inputs"]
     applied = to_sim_time([i[0] for i in inputs], data["status"]) if inputs else []
     # Windows end where the recorded run's did (the live loop's, or an offline run's reports);
@@ -110,9 +119,11 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
     if not ends:
         last = max(s for _, s in data["status"])
         ends = list(np.arange(1, int(last / params["window"] + 1e-9) + 1) * params["window"])
-    bag = NodeBag(str(out), scene, params, {"replay_of": data["source"], "mode": "replay"})
+    recording = out / "replay.mcap"
+    bag = NodeBag(str(recording), scene, params, {"replay_of": data["source"], "mode": "replay"})
     writer = WindowWriter(bag, twin, params["frame_id"], TwinStatus.MODE_REPLAY)
-    windows, rejected, start = 0, 0, twin.time
+    windows, start = 0, twin.time
+    rejections: dict[str, int] = {}
     # Where a window ends on the step an input took effect at, the window goes first, as in
     # the node (windows close inside a tick, inputs apply at the next one).
     events = sorted(
@@ -123,33 +134,46 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
         if target > twin.solver.step_count:
             twin.step(target - twin.solver.step_count)
         if kind == 0:
-            writer.write(twin.frame(), start, twin.time, live)
+            frame = twin.frame()
+            writer.write(frame, start, twin.time, live)
+            files.write(frame)
             windows, start = windows + 1, twin.time
             continue
         _, name, value, raw, log_ns = inputs[k]
-        rejected += bool(live.offer(name, value))
+        reason = live.offer(name, value)
+        if reason:
+            rejections[reason] = rejections.get(reason, 0) + 1
         topic = f"/{params[f'{name}_topic'].lstrip('/')}"
         now = int(round(twin.time * 1e9))  # the replay runs on simulated time
         bag.input(name, topic, raw, now, log_ns, now)
     bag.close()
+    summary = files.close() if windows else {}
     return {
-        "recording": str(out),
+        "recording": str(recording),
+        "files": str(out),
         "scene": twin.scene.name,
         "simulated_s": float(twin.time),
         "windows": windows,
         "inputs": len(inputs),
-        "rejected": rejected,
+        "rejected": sum(rejections.values()),
+        "rejections": rejections,
+        "anomaly_warnings": summary.get("anomaly_warnings", []),
     }
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin replay", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin replay", description=first_paragraph(__doc__))
     parser.add_argument("bag", type=Path, help="a dem_twin MCAP recording")
-    parser.add_argument("--out", type=Path, default=None, help="new recording (BAG_replay.mcap)")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder for replay.mcap and the run's files (default BAG_replay/ here)",
+    )
     parser.add_argument("--scene", type=Path, default=None, help="replay through this scene")
-    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     args = parser.parse_args(argv)
-    out = args.out or args.bag.with_name(f"{args.bag.stem}_replay.mcap")
+    out = args.out or Path.cwd() / f"{args.bag.stem}_replay"
     try:
         result = replay(args.bag, out, args.scene, args.device)
     except (OSError, ValueError) as exc:

@@ -1,5 +1,6 @@
 """Typed, validated reading of YAML mappings with errors that name the file and the key."""
 
+import difflib
 import math
 from collections.abc import Callable
 from typing import Any
@@ -33,7 +34,7 @@ class Section:
         self._read.add(key)
         if key not in self.data:
             if default is REQUIRED:
-                raise self.error(key, "required key is missing")
+                raise self.error(key, "required key is missing" + self._near(key))
             return default
         return self.data[key]
 
@@ -116,11 +117,21 @@ class Section:
         if not ok:
             raise self.error(key, message)
 
+    def _near(self, key: str) -> str:
+        """ ", found X: a misspelling?" for an unread key of this mapping close to ``key``."""
+        others = [k for k in self.data if isinstance(k, str) and k not in self._read]
+        close = difflib.get_close_matches(key, others, n=1, cutoff=0.75)
+        return f" (found {close[0]!r}: a misspelling of {key!r}?)" if close else ""
+
     def finish(self) -> None:
-        unknown = sorted(set(self.data) - self._read)
+        unknown = sorted(set(self.data) - self._read, key=str)
         if unknown:
             known = sorted(self._read)
-            raise self.error(unknown[0], f"unknown key (known keys here: {', '.join(known)})")
+            close = difflib.get_close_matches(str(unknown[0]), known, n=1, cutoff=0.75)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise self.error(
+                unknown[0], f"unknown key ({hint}known keys here: {', '.join(known)})"
+            )
 
 
 def _yaml11_float(value: Any) -> Any:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..helptext import first_paragraph
 from .plots import ke_profile_plot, wall_map
 
 
@@ -112,7 +113,7 @@ def compare(runs: list[Path], out: Path) -> Path:
 
 
 def compare_main(argv) -> int:
-    parser = argparse.ArgumentParser(prog="dem-twin compare", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="dem-twin compare", description=first_paragraph(__doc__))
     parser.add_argument("runs", nargs="+", type=Path, help="run folders (dem-twin run --out)")
     parser.add_argument("--out", type=Path, default=Path("comparison"))
     args = parser.parse_args(argv)

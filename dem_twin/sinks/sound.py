@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 
 from ..core.acoustics import calibrate_efficiency
+from ..helptext import first_paragraph
 
 
 def _level(run: Path, microphone: str | None) -> tuple[float, float, str]:
@@ -63,7 +64,7 @@ def _parse(item: str) -> tuple[Path, float | None]:
 
 def main(argv) -> int:
     parser = argparse.ArgumentParser(
-        prog="dem-twin sound-calibrate", description=__doc__.split("\n")[0]
+        prog="dem-twin sound-calibrate", description=first_paragraph(__doc__)
     )
     parser.add_argument("reference", help="RUN=DB: the run folder and its measured level")
     parser.add_argument("others", nargs="*", help="RUN or RUN=DB (measured, to compare)")

@@ -105,6 +105,8 @@ def status_payload() -> dict:
         "input_age": np.float32(0.15),
         "level": 1,  # WARN
         "message": "real-time factor 0.62 < 0.95 (solver cannot keep up)",
+        "lost_mass": 8.6927,
+        "anomaly_count": 193,
     }
 
 

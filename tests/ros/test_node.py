@@ -398,3 +398,44 @@ def test_input_fuzz_bursts_and_wrong_types_leave_the_node_running(twin):
     assert process.poll() is None
     seen = len(probe.got["status"])
     probe.spin_until(lambda: len(probe.got["status"]) > seen)  # still publishing
+
+
+def test_lost_particles_turn_the_twin_warn_where_a_user_looks(tmp_path):
+    """A plate whose fines slide off the end of the domain: the anomalies entry of
+    /diagnostics and the twin's status turn WARN, saying how much left and through which face
+    of the domain, and the rerun log carries the same warning."""
+    domain = next_domain_id()
+    rrd = tmp_path / "view.rrd"
+    scene = Path(__file__).parent / "leaky_plate.yaml"
+    process = start_node(
+        domain, tmp_path, f"scene:={scene}", "realtime:=false", "window:=0.05",
+        "publish_rate:=5.0", f"view_rrd:={rrd}",
+    )  # fmt: skip
+    probe = Probe(domain)
+
+    def anomalies():
+        for d in reversed(probe.got["diagnostics"]):
+            for s in d.status:
+                if s.name == "dem_twin: anomalies":
+                    return s
+        return None
+
+    try:
+        probe.spin_until(lambda: anomalies() is not None and anomalies().level[0] == 1)
+        entry = anomalies()
+        values = {kv.key: kv.value for kv in entry.values}
+        assert "left the domain (through x-" in entry.message
+        assert float(values["lost_kg"]) > 0 and int(values["lost_particles"]) > 0
+        assert float(values["lost_kg_by_domain_face.x-"]) == pytest.approx(
+            float(values["lost_kg"])
+        )
+        probe.spin_until(lambda: probe.got["status"][-1].level == TwinStatus.WARN)
+        assert "left the domain" in probe.got["status"][-1].message
+    finally:
+        probe.close()
+    process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=60)
+    assert process.returncode == 0, output
+    assert "anomaly: " in output and "left the domain" in output  # the node's own log
+    printed = rerun_cli("rrd", "print", "-vvv", str(rrd)).stdout
+    assert "anomaly: " in printed and "left the domain" in printed

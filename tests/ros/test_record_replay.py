@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
@@ -123,21 +124,24 @@ def test_recording_opens_in_both_readers_with_scene_inputs_and_outputs(recording
         np.testing.assert_array_equal(recorded[key], np.frombuffer(g.energy, np.float32))
 
 
-def _replay(bag, out, *extra) -> subprocess.CompletedProcess:
+def _replay(bag, out, *extra, cwd=None) -> subprocess.CompletedProcess:
+    where = ["--out", str(out)] if out is not None else []
     return subprocess.run(
-        [sys.executable, "-m", "dem_twin.cli", "replay", str(bag), "--out", str(out), *extra],
+        [sys.executable, "-m", "dem_twin.cli", "replay", str(bag), *where, *extra],
         capture_output=True,
         text=True,
         timeout=300,
+        cwd=cwd,
     )
 
 
 def test_replays_are_identical_and_reproduce_the_recorded_run(recording, tmp_path):
     bag, _ = recording
-    for name in ("a.mcap", "b.mcap"):
+    for name in ("a", "b"):
         run = _replay(bag, tmp_path / name)
         assert run.returncode == 0, run.stderr
-    a, b, original = grids(tmp_path / "a.mcap"), grids(tmp_path / "b.mcap"), grids(bag)
+    a, b = grids(tmp_path / "a" / "replay.mcap"), grids(tmp_path / "b" / "replay.mcap")
+    original = grids(bag)
     assert list(a) == list(b) and len(a) >= 8
     for key in a:
         np.testing.assert_array_equal(a[key], b[key])
@@ -146,18 +150,33 @@ def test_replays_are_identical_and_reproduce_the_recorded_run(recording, tmp_pat
     assert list(a) == list(original)
     for key in a:
         np.testing.assert_array_equal(a[key], original[key])
+    # A replay's folder holds the run's files too, so replays compare as runs do.
+    report = subprocess.run(
+        [sys.executable, "-m", "dem_twin.cli", "compare", str(tmp_path / "a"),
+         str(tmp_path / "b"), "--out", str(tmp_path / "comparison")],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert report.returncode == 0, report.stderr
+    text = (tmp_path / "comparison" / "comparison.md").read_text()
+    assert "| a |" in text and "| b |" in text
 
 
 def test_replay_through_another_scene(recording, tmp_path):
+    """The same inputs through another design, into the working directory's BAG_replay/ (no
+    --out): the belt speeds are rejected there (a plate has no belt), each reason counted."""
     bag, _ = recording
-    run = _replay(bag, tmp_path / "other.mcap", "--scene", str(HERE / "wet_plate.yaml"))
+    run = _replay(bag, None, "--scene", str(HERE / "wet_plate.yaml"), cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert "scene: wet_plate" in run.stdout
-    with open(tmp_path / "other.mcap", "rb") as f:
+    result = yaml.safe_load(run.stdout)
+    assert result["files"] == str(tmp_path / "run_replay")
+    assert result["rejected"] == sum(result["rejections"].values())
+    with open(tmp_path / "run_replay" / "replay.mcap", "rb") as f:
         reader = make_reader(f, validate_crcs=True)
         scene = next(a.data for a in reader.iter_attachments() if a.name == "scene.yaml")
     assert b"wet_plate" in scene
-    assert len(grids(tmp_path / "other.mcap")) >= 8
+    assert len(grids(tmp_path / "run_replay" / "replay.mcap")) >= 8
+    assert (tmp_path / "run_replay" / "summary.json").is_file()
 
 
 def test_sigkill_leaves_a_recording_missing_at_most_the_last_second(tmp_path):
@@ -194,8 +213,8 @@ def test_offline_run_records_a_replayable_mcap_and_an_rrd(tmp_path):
     )
     assert run.returncode == 0, run.stderr
     assert rerun_cli("rrd", "verify", str(rrd)).returncode == 0
-    assert _replay(bag, tmp_path / "again.mcap").returncode == 0
-    original, again = grids(bag), grids(tmp_path / "again.mcap")
+    assert _replay(bag, tmp_path / "again").returncode == 0
+    original, again = grids(bag), grids(tmp_path / "again" / "replay.mcap")
     assert len(original) == 3 and list(original) == list(again)
     for key in original:
         np.testing.assert_array_equal(original[key], again[key])

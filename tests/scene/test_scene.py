@@ -100,7 +100,9 @@ def test_mesh_units_converted(tmp_path):
 
 
 def test_broken_meshes(tmp_path):
-    with pytest.raises(SceneError, match="missing.stl: mesh file not found"):
+    # The scene (a dict here), the key and the path it resolved to.
+    where = r"<scene dict>: meshes\[0\]\.file: mesh file not found: "
+    with pytest.raises(SceneError, match=where + f"{tmp_path}/missing.stl"):
         dem_twin.load_scene(_mesh_scene(tmp_path / "missing.stl"))
     junk = tmp_path / "junk.stl"
     junk.write_bytes(b"solid x\nfacet normal 0 0 1\n outer loop\n vertex 0 0\nendsolid")
@@ -170,3 +172,76 @@ def test_overrides_merge_and_are_validated():
         dem_twin.load_scene(path, parse_overrides(["solver.skinn=0.01"]))
     with pytest.raises(SceneError, match="KEY.PATH=VALUE"):
         parse_overrides(["solver.time_step_factor"])
+
+
+def _feeder(**changes):
+    feeder = {
+        "name": "feed",
+        "material": "rock",
+        "mass_flow": 10.0,
+        "region": {"lower": [0, 0, 0.2], "upper": [0.1, 0.1, 0.3]},
+        "size": {"distribution": "fixed", "diameter": 0.02},
+    }
+    feeder.update(changes)
+    return feeder
+
+
+def test_misspelt_key_says_what_it_might_be():
+    """``mass_flwo`` for ``mass_flow``: the message names the key that is missing and the one
+    that is probably it; an unknown key alone gets the nearest known one."""
+    feeder = _feeder()
+    feeder["mass_flwo"] = feeder.pop("mass_flow")
+    with pytest.raises(SceneError, match=r"feeders\[0\].mass_flow: required key is missing "
+                       r"\(found 'mass_flwo': a misspelling of 'mass_flow'\?\)"):  # fmt: skip
+        dem_twin.load_scene(_with(feeders=[feeder]))
+    with pytest.raises(SceneError, match=r"materials.rock.fricton: unknown key \(did you mean "
+                       r"'friction'\?"):  # fmt: skip
+        rock = dict(BASE["materials"]["rock"], fricton=0.4)
+        dem_twin.load_scene(_with(materials={"rock": rock}))
+
+
+def test_moisture_above_the_scene_maximum_names_the_material():
+    """A material at 15 wt % in a scene sized for 10: the error is the material's moisture."""
+    rock = dict(BASE["materials"]["rock"], moisture=15.0)
+    with pytest.raises(SceneError, match=r"materials.rock.moisture: 15 wt % is above "
+                       r"liquid.max_moisture, 10 wt %"):  # fmt: skip
+        dem_twin.load_scene(_with(materials={"rock": rock}, liquid={"max_moisture": 10.0}))
+
+
+@pytest.mark.parametrize(
+    "size_m, declared, message",
+    [
+        # A 1.5 m chute written in metres but declared in mm: 1.5 mm, smaller than a lump.
+        (
+            1.5,
+            "mm",
+            r"read in mm is 0.0015 m across, smaller than the largest particle "
+            r"\(0.02 m\); in m it would be 1.5 m",
+        ),  # fmt: skip
+        # The same chute written in mm (1500) but declared in m: 1.5 km.
+        (
+            1500.0,
+            "m",
+            r"read in m is 1500 m across, larger than a plant \(500 m\); in mm it "
+            r"would be 1.5 m",
+        ),  # fmt: skip
+    ],
+)
+def test_mesh_units_that_make_no_sense_are_refused(tmp_path, size_m, declared, message):
+    """A mesh whose size is implausible for its declared units names the scene, the key
+    and the extent in both readings."""
+    box = trimesh.creation.box(extents=[size_m, 0.5 * size_m, 0.2 * size_m])
+    box.export(tmp_path / "chute.stl")
+    scene = _mesh_scene(tmp_path / "chute.stl", declared)
+    scene["feeders"] = [_feeder()]
+    with pytest.raises(SceneError, match=r"<scene dict>: meshes\[0\].units: 'm' " + message):
+        dem_twin.load_scene(scene)
+
+
+def test_time_step_refusal_names_file_and_key(tmp_path):
+    """A time step above the stability limit: the scene file and ``solver.time_step``."""
+    path = tmp_path / "coarse.yaml"
+    path.write_text(yaml.safe_dump(_with(solver={"time_step": 0.01})))
+    with pytest.raises(ValueError, match=rf"{path}: solver.time_step: time step 1.000e-02 s is "
+                       "above the stability limit"):  # fmt: skip
+        dem_twin.Twin(path)

@@ -1,0 +1,24 @@
+"""``dem-twin bench``: the benchmarks, each its own command.
+
+``bench`` alone times a dense bed; ``bench live SCENE`` the live loop's real-time factor;
+``bench liggghts`` the CPU path against LIGGGHTS; ``bench speed-error SCENE...`` speed against
+error; ``bench soak SCENE`` a long run with memory sampled.
+"""
+
+from importlib import import_module
+
+BENCHES = {
+    "live": "dem_twin.bench_live",
+    "liggghts": "dem_twin.bench_liggghts",
+    "soak": "dem_twin.bench_soak",
+    "speed-error": "dem_twin.speed_error",
+}
+
+
+def main(argv: list[str]) -> int:
+    """Run the benchmark ``argv`` names (the dense bed when it names none)."""
+    if argv[:1] and argv[0] in BENCHES:
+        result = import_module(BENCHES[argv[0]]).main(argv[1:])
+    else:
+        result = import_module("dem_twin.bench").main(argv)
+    return result if isinstance(result, int) else 0

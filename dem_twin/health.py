@@ -34,9 +34,10 @@ def event_count(summary: dict) -> int:
 
 def speed_limit(scene, wall_speeds: list[float]) -> float:
     """Fastest a particle can move in ``scene`` [m/s], from energy conservation: its fastest
-    entry speed with the whole height of the scene fallen, plus twice the fastest wall surface
-    (a moving wall gives a particle at most twice its speed). An impact faster than this plus
-    the struck wall's own speed is an anomaly (``core.anomalies``)."""
+    entry speed with the whole height of the domain fallen (particles leave it lower down),
+    plus twice the fastest wall surface (a moving wall gives a particle at most twice its
+    speed). An impact faster than this plus the struck wall's own speed is an anomaly
+    (``core.anomalies``)."""
     entry = [0.0]
     for f in scene.feeders:
         v = np.asarray(f.velocity, float)
@@ -50,12 +51,10 @@ def speed_limit(scene, wall_speeds: list[float]) -> float:
     g_norm = float(np.linalg.norm(g))
     height = 0.0
     if g_norm > 0.0:
-        from .scene.scene import bounded_points
-
-        points = bounded_points(scene)
-        if points:
-            along = np.concatenate(points) @ (g / g_norm)
-            height = float(along.max() - along.min())
+        lower, upper = (np.asarray(b, float) for b in scene.domain)
+        corners = np.array(np.meshgrid(*zip(lower, upper, strict=True))).reshape(3, -1).T
+        along = corners @ (g / g_norm)
+        height = float(along.max() - along.min())
     fall = math.sqrt(max(entry) ** 2 + 2.0 * g_norm * height)
     return fall + 2.0 * max(wall_speeds, default=0.0)
 

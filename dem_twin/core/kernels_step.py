@@ -270,13 +270,15 @@ def make_step_kernel(
                         for k in range(nc):
                             if dist[k] > dist[put]:
                                 put = k
-                        dropped = d
+                        dropped = d  # the one that goes: its distance and wall
+                        dropped_wall = wb
                         if d < dist[put]:
                             dropped = dist[put]
+                            dropped_wall = body[put]
                         else:
                             put = -1
                         record_anomaly(
-                            anomalies, DROPPED_WALL_CONTACT, particle_id, wb, x, dropped
+                            anomalies, DROPPED_WALL_CONTACT, particle_id, dropped_wall, x, dropped
                         )
                     if put >= 0:
                         dist[put] = d

@@ -9,6 +9,7 @@ circle leaves along its tangent, and no faster than its fall allows).
 """
 
 import itertools
+import time
 from pathlib import Path
 
 import numpy as np
@@ -71,7 +72,7 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
     maps from different seeds (within 30 %)."""
     source = trimesh.load_mesh(DEMO_MESH, process=False)
     levels = {16: 0, 256: 2, 4096: 4, 16384: 5}
-    figures, maps = [], {}
+    figures, maps, walls_s = [], {}, {}
     for triangles, subdivisions in levels.items():
         mesh = source.copy()
         for _ in range(subdivisions):
@@ -82,7 +83,9 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
         row = []
         for seed in (1, 2):
             twin = make(_demo(path, seed))
+            start = time.perf_counter()
             twin.run(1.4)
+            walls_s[triangles] = walls_s.get(triangles, 0.0) + time.perf_counter() - start
             d = _anomalies_none(twin)
             cumulative = twin.sensor_window()["cumulative"]
             walls = [w.name for w in twin.scene.walls]
@@ -108,7 +111,8 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
                         for j, t in enumerate(levels))  # fmt: skip
         print(f"RELIABILITY tessellation: {name} (seed 1/2) {row}; F {ratios[k]:.2f}")
     print(f"RELIABILITY tessellation: map L1 across tessellations {np.mean(across):.3f}, "
-          f"between seeds {np.mean(within):.3f}")  # fmt: skip
+          f"between seeds {np.mean(within):.3f}; wall time of a run (mean of two) "
+          + ", ".join(f"{t}: {w / 2:.1f} s" for t, w in walls_s.items()))  # fmt: skip
     assert np.all(figures[:, :, 2] > 1.0)  # the chute delivers within the run
     for k, name in enumerate(names):
         assert ratios[k] < F_CRITICAL_3_4, (name, figures[:, :, k])

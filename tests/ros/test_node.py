@@ -402,8 +402,8 @@ def test_input_fuzz_bursts_and_wrong_types_leave_the_node_running(twin):
 
 def test_lost_particles_turn_the_twin_warn_where_a_user_looks(tmp_path):
     """A plate whose fines slide off the end of the domain: the anomalies entry of
-    /diagnostics and the twin's status turn WARN, saying how much left and through which face
-    of the domain, and the rerun log carries the same warning."""
+    /diagnostics and the twin's status turn WARN, saying how much left, through which face of
+    the domain and from which wall, and the node's log and the rerun log carry the warning."""
     domain = next_domain_id()
     rrd = tmp_path / "view.rrd"
     scene = Path(__file__).parent / "leaky_plate.yaml"
@@ -426,11 +426,16 @@ def test_lost_particles_turn_the_twin_warn_where_a_user_looks(tmp_path):
         values = {kv.key: kv.value for kv in entry.values}
         assert "left the domain (through x-" in entry.message
         assert float(values["lost_kg"]) > 0 and int(values["lost_particles"]) > 0
-        assert float(values["lost_kg_by_domain_face.x-"]) == pytest.approx(
-            float(values["lost_kg"])
-        )
+        lost = float(values["lost_kg"])  # values are printed to 6 significant digits
+        assert float(values["lost_kg_by_domain_face.x-"]) == pytest.approx(lost, rel=1e-4)
+        by_wall = {k: float(v) for k, v in values.items() if k.startswith("lost_kg_by_last_wall.")}
+        assert sum(by_wall.values()) == pytest.approx(lost, rel=1e-4)
+        assert by_wall["lost_kg_by_last_wall.plate"] > 0.5 * lost  # most slid off the plate
         probe.spin_until(lambda: probe.got["status"][-1].level == TwinStatus.WARN)
         assert "left the domain" in probe.got["status"][-1].message
+    except BaseException:
+        process.kill()  # a failed check leaves no node running
+        raise
     finally:
         probe.close()
     process.send_signal(signal.SIGINT)

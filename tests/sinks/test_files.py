@@ -163,3 +163,34 @@ def test_frame_kinetic_energy_profile_by_height(tmp_path):
     assert prof["count"][k] == 20 and prof["count"].sum() == 20
     lo, hi = prof["centres"][k] - 0.025, prof["centres"][k] + 0.025  # bins of a 0.05 m cell
     assert lo - 1e-9 <= 0.05 <= hi + 1e-9
+
+
+def test_summary_holds_the_anomalies_and_says_when_wear_needs_coefficients(tmp_path):
+    """A run on a liner without wear coefficients (the demo's steel) writes no wear map and
+    no hot spot, and says why; every impact is on the plate, so the plate's total is the
+    grid's; a particle shot out of the domain is in the summary's anomalies, by domain face."""
+    scene = yaml.safe_load(
+        (_plate_run(tmp_path, "with") / ".." / "scene.yaml").resolve().read_text()
+    )
+    for key in ("hardness", "archard_coefficient", "finnie_coefficient"):
+        scene["materials"]["liner"].pop(key)
+    scene["particles"].append(
+        {"position": [0, 0, 0.3], "velocity": [0, 30.0, 0], "radius": 0.01, "material": "rock"}
+    )
+    path = tmp_path / "bare.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    out = tmp_path / "bare"
+    assert cli.main(["run", str(path), "--duration", "0.1", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert "wear_hot_spot_mm_per_year" not in summary and "hardness" in summary["wear_note"]
+    assert not (out / "wear_map.png").exists() and (out / "energy_map.png").is_file()
+    assert summary["walls"]["plate"]["impacts"] == summary["impacts"] == 20
+    np.testing.assert_allclose(
+        summary["walls"]["plate"]["impact_energy_J"], summary["total_impact_energy_J"], rtol=1e-6
+    )
+    anomalies = summary["anomalies"]
+    mass = 4 / 3 * np.pi * 0.01**3 * 2600
+    assert anomalies["lost_particles"] == 1
+    np.testing.assert_allclose(anomalies["lost_kg_by_domain_face"]["y+"], mass, rtol=1e-6)
+    assert anomalies["first_events"][0]["kind"] == "lost"
+    assert any("left the domain (through y+" in line for line in summary["anomaly_warnings"])

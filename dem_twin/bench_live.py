@@ -13,7 +13,6 @@ Prints JSON.
 import argparse
 import json
 import time
-from pathlib import Path
 
 import numpy as np
 import warp as wp
@@ -22,8 +21,9 @@ from .bench import kernel_profile
 from .core.solver import GRAPH_STEPS
 from .helptext import first_paragraph
 from .live import TICK_PERIOD, LiveTwin
+from .scene import find_scene
 from .scene.scene import load_scene, parse_overrides
-from .twin import Twin, shipped_scene
+from .twin import Twin
 
 
 def _synced(twin: Twin) -> float:
@@ -113,7 +113,7 @@ def main(argv=None) -> None:
         "--profile", action="store_true", help="add each kernel's device time per step (CUDA only)"
     )
     args = parser.parse_args(argv)
-    scene = Path(args.scene) if Path(args.scene).is_file() else shipped_scene(args.scene)
+    scene = find_scene(args.scene)
     result = run(
         scene,
         args.device,

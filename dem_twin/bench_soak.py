@@ -15,7 +15,8 @@ import time
 from pathlib import Path
 
 from .helptext import first_paragraph
-from .twin import Twin, shipped_scene
+from .scene import find_scene
+from .twin import Twin
 
 
 def resident_mib() -> float:
@@ -75,7 +76,7 @@ def main(argv=None) -> None:
     parser.add_argument("--steps", type=int, default=1_000_000)
     parser.add_argument("--every", type=int, default=50_000, help="steps between samples")
     args = parser.parse_args(argv)
-    scene = Path(args.scene) if Path(args.scene).is_file() else shipped_scene(args.scene)
+    scene = find_scene(args.scene)
     print(json.dumps({"summary": run(scene, args.device, args.steps, args.every)}), flush=True)
 
 

@@ -69,7 +69,7 @@ def _demo(args) -> int:
 def _run(args) -> int:
     from . import SceneError, Twin
     from .offline import run_offline
-    from .twin import find_scene
+    from .scene import find_scene
 
     try:
         path = find_scene(args.scene)

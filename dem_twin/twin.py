@@ -6,8 +6,6 @@ No ROS here. The ROS node, the CLI and the offline tools all drive this class.
 import dataclasses
 import logging
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -25,7 +23,7 @@ from .core.timestep import (
 )
 from .core.wear import triangle_areas, wear_depth_rate
 from .health import AnomalyLog, speed_limit
-from .scene import Scene, SceneError, load_scene
+from .scene import Scene, load_scene
 from .scene.scene import TONNES_PER_HOUR, bounded_points
 
 log = logging.getLogger(__name__)
@@ -564,51 +562,3 @@ class Twin:
             "insertion_shortfall": self.insertion_shortfall,
             "anomalies": self.anomalies.summary(self.solver.overflow_events, faults),
         }
-
-
-def shipped_file(relative: str) -> Path:
-    """Path of a file shipped with the package (``config/...``, ``meshes/...``,
-    ``bags/demo_inputs.mcap``): the source tree (editable installs and checkouts) or
-    ``<prefix>/share/dem_twin/<relative>`` (installed package)."""
-    candidates = [
-        Path(__file__).resolve().parent.parent / relative,
-        Path(sys.prefix) / "share" / "dem_twin" / relative,
-    ]
-    for path in candidates:
-        if path.is_file():
-            return path
-    raise FileNotFoundError(
-        f"shipped file {relative!r} not found in {[str(c) for c in candidates]}"
-    )
-
-
-def shipped_config(relative: str) -> Path:
-    """Path of a file shipped in config/."""
-    return shipped_file(f"config/{relative}")
-
-
-def shipped_scene(name: str) -> Path:
-    """Path of a scene shipped in config/scenes."""
-    return shipped_config(f"scenes/{name}")
-
-
-def find_scene(name) -> Path:
-    """A scene file: ``name`` as a path if it is a file, else a shipped scene of that file
-    name (``chute_633.yaml``, or ``chute_633``).
-
-    Raises:
-        SceneError: neither exists; the message lists the shipped scenes.
-    """
-    path = Path(name)
-    if path.is_file():
-        return path
-    for candidate in (path.name, f"{path.name}.yaml"):
-        try:
-            return shipped_scene(candidate)
-        except FileNotFoundError:
-            pass
-    try:
-        shipped = sorted(p.name for p in shipped_scene("demo_transfer.yaml").parent.glob("*.yaml"))
-    except FileNotFoundError:
-        shipped = []
-    raise SceneError(f"{name}: scene file not found (nor a shipped scene; shipped: {shipped})")

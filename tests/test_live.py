@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from dem_twin.live import LiveTwin
-from dem_twin.twin import Twin, shipped_scene
+from dem_twin.resources import shipped_scene
+from dem_twin.twin import Twin
 
 
 class FakeClock:

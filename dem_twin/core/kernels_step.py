@@ -330,7 +330,6 @@ def make_step_kernel(
         # so a feature on the far side (a pinch between two edges) is never taken for one.
         slot = vec8i()
         match = vec8f()
-        fresh = vec8i()
         keep = vec8i()
         for c in range(nc):
             n = wp.vec3(nx[c], ny[c], nz[c])
@@ -358,25 +357,15 @@ def make_step_kernel(
                 nz[c] = -nz[c]
                 dist[c] = -dist[c]
 
-        # Pass 3: keep the elements in contact or joined by a live bridge; an impact is the
-        # onset of contact with a surface no touching slot faced (rolling from one triangle,
-        # or one wall body, onto a flush neighbour is not one).
+        # Pass 3: keep the elements in contact or joined by a live bridge.
         for c in range(nc):
             keep[c] = 1
-            state = int(0)
-            if slot[c] >= 0:
-                state = contacts.wall_slot_state[slot[c], i]
-            if dist[c] >= r and (state & TOUCH_BRIDGE) == 0:
-                keep[c] = 0
-            fresh[c] = int((state & TOUCH_CONTACT) == 0)
-            if fresh[c] == 1:
-                n = wp.vec3(nx[c], ny[c], nz[c])
-                for h in range(n_slots):
-                    wh = contacts.wall_slot_wall[h, i]
-                    if wh >= 0 and wh != body[c]:
-                        if (contacts.wall_slot_state[h, i] & TOUCH_CONTACT) != 0:
-                            if wp.dot(n, contacts.wall_slot_normal[h, i]) > params.crease_cos:
-                                fresh[c] = 0
+            if dist[c] >= r:
+                state = int(0)
+                if slot[c] >= 0:
+                    state = contacts.wall_slot_state[slot[c], i]
+                if (state & TOUCH_BRIDGE) == 0:
+                    keep[c] = 0
 
         # Pass 4: forces and history. Of the kept contacts matching a slot, the best continues
         # it; the others take free slots (there are as many slots as kept contacts can be).
@@ -412,6 +401,16 @@ def make_step_kernel(
                         if h < 0 and (claimed & (int(1) << hh)) == 0:
                             h = hh
                     claimed = claimed | (int(1) << h)
+                # An impact is the onset of contact with a surface no touching slot faced:
+                # rolling from one triangle, or one wall body, onto a flush one is not one.
+                fresh = (state & TOUCH_CONTACT) == 0
+                if fresh:
+                    for hh in range(n_slots):
+                        wh = contacts.wall_slot_wall[hh, i]
+                        if wh >= 0 and wh != wb:
+                            if (contacts.wall_slot_state[hh, i] & TOUCH_CONTACT) != 0:
+                                if wp.dot(n, contacts.wall_slot_normal[hh, i]) > params.crease_cos:
+                                    fresh = False
                 bridged = int((state & TOUCH_BRIDGE) != 0)
                 f_cap = float(0.0)
                 if wp.static(wet):
@@ -473,7 +472,7 @@ def make_step_kernel(
                         touched = wb
                     if wp.static(sensing):
                         tris = walls.triangle_count
-                        if fresh[c] == 1:
+                        if fresh:
                             # An impact no faster than a particle can move plus the wall's
                             # own speed there is recorded; a faster one is an anomaly.
                             v_n = wp.dot(v_rel, n)

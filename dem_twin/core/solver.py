@@ -147,9 +147,9 @@ class Solver:
         self.sensors = make_sensors(
             options.grid, model.walls.triangle_count, len(model.spec.walls), self.device
         )
+        """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         self.anomalies = make_anomalies(len(model.spec.walls), self.device)
         """Deep overlaps, implausible impacts, dropped wall contacts, lost particles."""
-        """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
         """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""

@@ -26,7 +26,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
 from ..core import acoustics
-from ..twin import shipped_file
+from ..resources import shipped_file
 from .bag import utc_stamp
 from .messages import seconds_of
 from .play import Player

@@ -113,7 +113,8 @@ class TwinNode(LifecycleNode):
 
     # ------------------------------------------------------------------------- lifecycle
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
-        from ..twin import Twin, find_scene
+        from ..scene import find_scene
+        from ..twin import Twin
 
         try:
             path = find_scene(self.p("scene"))

@@ -84,6 +84,39 @@ def _finish(tris: np.ndarray, path, translate, rotate_deg) -> LoadedMesh:
     return LoadedMesh(tris, repairs)
 
 
+PLANT_EXTENT = 500.0
+"""Largest mesh extent [m] a transfer point's scene plausibly has."""
+
+
+def check_units(walls, largest: float, label: str) -> None:
+    """Refuse a mesh whose size is implausible in its declared units: smaller across than
+    ``largest`` (the largest particle's diameter [m]), or larger than a plant
+    (``PLANT_EXTENT``), saying how large it reads in its units and in the units that would
+    make it plausible. ``walls``: entries with ``name``, ``key`` (where the scene defines
+    them), ``units`` and ``triangles`` [m]."""
+    for w in walls:
+        extent = float(np.ptp(w.triangles.reshape(-1, 3), axis=0).max())
+        small = extent < largest
+        if not (small or extent > PLANT_EXTENT):
+            continue
+        raw = extent / UNITS[w.units]  # the file's own numbers
+        plausible = [u for u, f in UNITS.items() if max(largest, 1e-9) <= raw * f <= PLANT_EXTENT]
+        other = (
+            f"; in {plausible[0]} it would be {raw * UNITS[plausible[0]]:.4g} m"
+            if (plausible)
+            else ""
+        )
+        why = (
+            f"smaller than the largest particle ({largest:.4g} m)"
+            if small
+            else f"larger than a plant ({PLANT_EXTENT:g} m)"
+        )
+        raise SceneError(
+            f"{label}: {w.key}.units: {w.name!r} read in {w.units} is {extent:.4g} m across, "
+            f"{why}{other}: check the file's units"
+        )
+
+
 def rectangle(centre, length_axis, width_axis, length: float, width: float) -> np.ndarray:
     """Two triangles of a rectangle [m] (a flat belt strip or a plate)."""
     c = np.asarray(centre, float)

@@ -1,9 +1,13 @@
-"""Typed, validated reading of YAML mappings with errors that name the file and the key."""
+"""Typed, validated reading of YAML mappings with errors that name the file and the key; and
+finding a scene file by path or by a shipped scene's name."""
 
 import difflib
 import math
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
+
+from ..resources import shipped_scene
 
 REQUIRED = object()
 
@@ -151,3 +155,25 @@ def each(items: list[Section], read: Callable[[Section], Any]) -> list[Any]:
         out.append(read(item))
         item.finish()
     return out
+
+
+def find_scene(name) -> Path:
+    """A scene file: ``name`` as a path if it is a file, else a shipped scene of that file
+    name (``chute_633.yaml``, or ``chute_633``).
+
+    Raises:
+        SceneError: neither exists; the message lists the shipped scenes.
+    """
+    path = Path(name)
+    if path.is_file():
+        return path
+    for candidate in (path.name, f"{path.name}.yaml"):
+        try:
+            return shipped_scene(candidate)
+        except FileNotFoundError:
+            pass
+    try:
+        shipped = sorted(p.name for p in shipped_scene("demo_transfer.yaml").parent.glob("*.yaml"))
+    except FileNotFoundError:
+        shipped = []
+    raise SceneError(f"{name}: scene file not found (nor a shipped scene; shipped: {shipped})")

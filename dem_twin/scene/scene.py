@@ -18,7 +18,8 @@ from ..core.distributions import SizeDistribution
 from ..core.feeders import FeederSpec
 from ..core.materials import Material, PairOverride
 from ..core.sensors import GridSpec
-from .meshes import UNITS, load_mesh, rectangle
+from ..resources import shipped_config
+from .meshes import UNITS, check_units, load_mesh, rectangle
 from .reader import SceneError, Section, _yaml11_float, each
 
 TONNES_PER_HOUR = 1000.0 / 3600.0
@@ -208,7 +209,10 @@ def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
     )
     if not (len(lengths) <= 1):
         raise SceneError(f"{label}: particles: inconsistent array lengths")
-    _check_units(scene, label)
+    largest = max([f.sizes.largest for f in feeders], default=0.0)
+    if len(particles["radius"]):
+        largest = max(largest, 2.0 * float(np.max(particles["radius"])))
+    check_units([w for w in walls if w.units is not None], largest, label)
     if domain is None:
         scene.domain = _default_domain(scene)
     scene.liquid = liquid
@@ -363,8 +367,6 @@ LIBRARY_KEYS = (
 def _library_entry(m: Section) -> dict:
     """A material taken from config/materials.yaml (``library: NAME``), with any of its
     properties overridden by the other keys of the entry."""
-    from ..twin import shipped_config
-
     name = m.string("library")
     path = shipped_config("materials.yaml")
     entries = yaml.safe_load(path.read_text())["materials"]
@@ -618,42 +620,6 @@ def bounded_points(scene: Scene) -> list[np.ndarray]:
     if len(scene.particles["position"]):
         pts.append(np.asarray(scene.particles["position"], float).reshape(-1, 3))
     return pts
-
-
-PLANT_EXTENT = 500.0
-"""Largest mesh extent [m] a transfer point's scene plausibly has."""
-
-
-def _check_units(scene: Scene, label: str) -> None:
-    """Refuse a mesh whose size is implausible in its declared units: smaller across than
-    the largest particle, or larger than a plant (``PLANT_EXTENT``), saying how large it
-    reads in its units and in the units that would make it plausible."""
-    largest = max([f.sizes.largest for f in scene.feeders], default=0.0)
-    if len(scene.particles["radius"]):
-        largest = max(largest, 2.0 * float(np.max(scene.particles["radius"])))
-    for w in scene.walls:
-        if w.units is None:
-            continue
-        extent = float(np.ptp(w.triangles.reshape(-1, 3), axis=0).max())
-        raw = extent / UNITS[w.units]  # the file's own numbers
-        small = extent < largest
-        if not (small or extent > PLANT_EXTENT):
-            continue
-        plausible = [u for u, f in UNITS.items() if max(largest, 1e-9) <= raw * f <= PLANT_EXTENT]
-        other = (
-            f"; in {plausible[0]} it would be {raw * UNITS[plausible[0]]:.4g} m"
-            if (plausible)
-            else ""
-        )
-        why = (
-            f"smaller than the largest particle ({largest:.4g} m)"
-            if small
-            else f"larger than a plant ({PLANT_EXTENT:g} m)"
-        )
-        raise SceneError(
-            f"{label}: {w.key}.units: {w.name!r} read in {w.units} is {extent:.4g} m across, "
-            f"{why}{other}: check the file's units"
-        )
 
 
 def _default_domain(scene: Scene) -> tuple[tuple, tuple]:

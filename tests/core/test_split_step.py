@@ -8,8 +8,8 @@ import numpy as np
 
 import dem_twin
 from dem_twin.core.solver import SPLIT_STEP_MAX_CAPACITY, Solver
+from dem_twin.resources import shipped_scene
 from dem_twin.scene.scene import load_scene, parse_overrides
-from dem_twin.twin import shipped_scene
 
 from .helpers import DEVICE
 

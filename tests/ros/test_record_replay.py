@@ -170,7 +170,13 @@ def test_replay_through_another_scene(recording, tmp_path):
     assert "scene: wet_plate" in run.stdout
     result = yaml.safe_load(run.stdout)
     assert result["files"] == str(tmp_path / "run_replay")
-    assert result["rejected"] == sum(result["rejections"].values())
+    assert result["rejected"] == sum(result["rejections"].values()) > 0
+    # Each reason once with its count: the belt speeds (a plate has no belt), and the NaN the
+    # recorded run rejected too.
+    assert set(result["rejections"]) == {
+        "belt_speed 3.4 m/s: scene wet_plate has no belt: a belt speed drives nothing",
+        "belt_speed nan is not finite",
+    }
     with open(tmp_path / "run_replay" / "replay.mcap", "rb") as f:
         reader = make_reader(f, validate_crcs=True)
         scene = next(a.data for a in reader.iter_attachments() if a.name == "scene.yaml")

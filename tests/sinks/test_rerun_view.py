@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dem_twin.resources import shipped_scene
 from dem_twin.sinks.rerun_view import RerunSink, colours
-from dem_twin.twin import Twin, shipped_scene
+from dem_twin.twin import Twin
 
 RERUN = Path(sys.executable).parent / "rerun"
 

@@ -47,6 +47,9 @@ def test_demo_runs_the_node_from_the_bag(tmp_path):
     assert summary["inputs_in_force"]["belt_speed_m_s"] == pytest.approx(3.0, abs=0.05)
     assert summary["inputs_in_force"]["moisture_wt_pct"] == 4.0
     assert "impact energy on the walls" in run.stdout and "sound levels" in run.stdout
+    # Its closing lines say whether the run had anomalies (the demo chute holds its lime).
+    assert summary["anomaly_count"] == 0 and summary["anomaly_warnings"] == []
+    assert "anomalies: none" in run.stdout
     # Its files in one place, named by the summary: the node's record (written on SIGINT),
     # its log and the summary.
     assert summary["files"]["directory"] == str(tmp_path)

@@ -123,6 +123,8 @@ def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict
         "hottest_cells": cells,
         "sound_level_dB": leq,
         "particles": s.particle_count if s else None,
+        "anomaly_count": s.anomaly_count if s else None,
+        "lost_kg": round(s.lost_mass, 4) if s else None,
         "inputs_in_force": {
             "belt_speed_m_s": round(s.belt_speed, 3),
             "moisture_wt_pct": round(s.moisture, 3),
@@ -162,6 +164,11 @@ def report(s: dict) -> str:
         f"  files in {s['files']['directory']}: the recording demo.mcap (replay it with "
         f"dem-twin replay), the viewer's demo.rrd (rerun demo.rrd), maps, grids, node.log"
     )
+    warnings = s.get("anomaly_warnings") or []
+    if not warnings:
+        lines.append("anomalies: none (no lost mass, dropped contacts, deep overlaps, "
+                     "implausible impacts, overflows or non-finite states)")  # fmt: skip
+    lines += [f"WARNING: {w}" if not w.startswith(" ") else w for w in warnings]
     return "\n".join(lines)
 
 
@@ -232,6 +239,9 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
     summary["device"] = device
     summary["inputs_played"] = player.published
     summary["node_exit_code"] = node_process.returncode
+    record = out / "summary.json"  # the node's, written as it shut down
+    if record.is_file():
+        summary["anomaly_warnings"] = json.loads(record.read_text()).get("anomaly_warnings", [])
     summary["files"] = {
         "directory": str(out),
         **{p.name: str(p) for p in sorted(out.iterdir())},

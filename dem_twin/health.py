@@ -36,8 +36,10 @@ def speed_limit(scene, wall_speeds: list[float]) -> float:
     """Fastest a particle can move in ``scene`` [m/s], from energy conservation: its fastest
     entry speed with the whole height of the domain fallen (particles leave it lower down),
     plus twice the fastest wall surface (a moving wall gives a particle at most twice its
-    speed). An impact faster than this plus the struck wall's own speed is an anomaly
-    (``core.anomalies``)."""
+    speed), and all of it twice again (a heavy particle gives a light one at most twice its
+    own speed). An impact faster than this plus the struck wall's own speed is an anomaly
+    (``core.anomalies``): far above what a sound run reaches, well below what a false
+    overlap fires a particle at."""
     entry = [0.0]
     for f in scene.feeders:
         v = np.asarray(f.velocity, float)
@@ -56,7 +58,7 @@ def speed_limit(scene, wall_speeds: list[float]) -> float:
         along = corners @ (g / g_norm)
         height = float(along.max() - along.min())
     fall = math.sqrt(max(entry) ** 2 + 2.0 * g_norm * height)
-    return fall + 2.0 * max(wall_speeds, default=0.0)
+    return 2.0 * (fall + 2.0 * max(wall_speeds, default=0.0))
 
 
 class AnomalyLog:

@@ -8,11 +8,13 @@ recorded with the particle's id, the place [m, device coordinates], the wall bod
   radius (value: overlap / radius); counted once per contact, when it goes that deep.
 * ``IMPLAUSIBLE_IMPACT``: an impact faster than the scene allows (``Anomalies.speed_limit``
   plus the wall's own surface speed; twice the limit between two particles). Its energy is
-  not added to the impact grid (value: the energy it would have added [J]).
+  not added to the impact grid (value: the energy it would have added [J]). Checked where
+  impacts are recorded, so in scenes with an impact grid.
 * ``DROPPED_WALL_CONTACT``: a particle touching more distinct wall features than
-  ``MAX_WALL_CONTACTS``, or finding no free history slot (value: the distance [m]).
-* ``LOST``: a particle that left the domain box (value: its mass [kg]; the wall is the one it
-  last touched). Lost mass is also summed per domain face and per last-touched wall.
+  ``MAX_WALL_CONTACTS``: the farthest contact goes (value: its distance [m]).
+* ``LOST``: a particle that left the domain box, or whose position is not finite (value: its
+  mass [kg]; the wall is the one it last touched). Lost mass is also summed per domain face
+  (``DOMAIN_FACES``) and per last-touched wall.
 
 Counts use atomic adds, so they are exact on any device; which events fill the records
 first is the threads' order (fixed on the CPU).
@@ -31,17 +33,18 @@ KINDS = ("deep_overlap", "implausible_impact", "dropped_wall_contact", "lost")
 """Names of the kinds, in index order."""
 RECORD_CAPACITY = 256
 """Events recorded in full per accumulation window (all are counted)."""
-DOMAIN_FACES = ("x-", "x+", "y-", "y+", "z-", "z+")
-"""Faces of the domain box, in the order of ``Anomalies.lost_face_mass``."""
+DOMAIN_FACES = ("x-", "x+", "y-", "y+", "z-", "z+", "non-finite position")
+"""Faces of the domain box a lost particle left through (last: its position was not finite),
+in the order of the lost masses in ``Anomalies.sums``."""
 
 
 SUM_IMPLAUSIBLE = wp.constant(0)
 """Index into ``Anomalies.sums``: energy of the implausible impacts [J], kept out of the grid."""
 SUM_LOST_FACE = wp.constant(1)
-"""First of six indices into ``Anomalies.sums``: mass lost through each face of the domain
+"""First of seven indices into ``Anomalies.sums``: mass lost through each face of the domain
 box [kg] (``DOMAIN_FACES`` order); then, from ``SUM_LOST_WALL``, mass lost per wall body it
 last touched [kg], W + 1 entries (last: none)."""
-SUM_LOST_WALL = wp.constant(7)
+SUM_LOST_WALL = wp.constant(8)
 
 
 @wp.struct
@@ -60,7 +63,7 @@ class Anomalies:
     record_floats: wp.array2d(dtype=float)
     """Where it happened [m, device coordinates] and the value, shape [RECORD_CAPACITY, 4]."""
     sums: wp.array(dtype=float)
-    """Implausible energy [J] and lost mass [kg] (``SUM_*``), shape [7 + W + 1]."""
+    """Implausible energy [J] and lost mass [kg] (``SUM_*``), shape [8 + W + 1]."""
 
 
 @wp.func

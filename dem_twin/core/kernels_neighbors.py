@@ -12,6 +12,7 @@ from .types import (
     FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_REBUILD,
+    FLAG_WALL_REBUILDS,
     HOLD_OVERFLOW,
     HOLD_SORT,
     PARTICLE_ACTIVE,
@@ -179,7 +180,7 @@ def add_wall_candidate(contacts: Contacts, i: int, n: int, code: int):
 @wp.func
 def bridged_slot(contacts: Contacts, i: int, wall: int, normal: wp.vec3, bridged: int):
     """The bridged history slot (bits of ``bridged``) of particle i on wall body ``wall``
-    whose normal the element's faces within 45 deg, or -1."""
+    whose normal is within 45 deg of the element's, or -1."""
     for h in range(contacts.wall_slot_wall.shape[0]):
         if (bridged & (int(1) << h)) != 0 and contacts.wall_slot_wall[h, i] == wall:
             if wp.dot(normal, contacts.wall_slot_normal[h, i]) > SIDE_MATCH:
@@ -202,9 +203,11 @@ def build_wall_candidates(
     A particle moves at most ``half_skin`` (half the wall skin) between builds, so: every
     element within its radius plus that (a contact, or a bridge formed at contact); and, for
     each liquid bridge it holds now, the elements of that surface (same wall body, same side
-    within 45 deg) within the bridge's reach and within a wall skin of that surface's nearest
-    element (the one a bridge stretches to cannot change to one farther than that). On a finely
-    tessellated wall this lists a few triangles, not the hundreds within a bridge's reach.
+    within 45 deg) within the bridge's reach plus half the skin and within a wall skin of
+    that surface's nearest element (the one a bridge stretches to cannot change to one
+    farther than that). On a finely tessellated wall this lists a few triangles, not the
+    hundreds within a bridge's reach. (A bridge that forms at a contact after the build
+    stretches to the element it formed on, not always the nearest, until the next build.)
     Planes and cylinders (few, and cheap) are listed within the larger reach. A particle with
     none frees its wall history slots here, so that until the next rebuild the step has
     nothing to do for it (its candidates change only here)."""
@@ -224,7 +227,7 @@ def build_wall_candidates(
                 bridged = bridged | (int(1) << s)
     reach = near
     if bridged != 0:
-        reach = wp.max(near, radius[i] + bridge_reach)
+        reach = wp.max(near, radius[i] + bridge_reach + half_skin)
     n = int(0)
     if walls.triangle_count > 0:
         nearest = vec8f(1.0e30)
@@ -236,11 +239,11 @@ def build_wall_candidates(
             p, normal, d, wb, ori = candidate_element(walls, t, xi)
             if d < near:
                 n = add_wall_candidate(contacts, i, n, t)
-            elif d < reach:
+            if d < reach and bridged != 0:
                 h = bridged_slot(contacts, i, wb, normal, bridged)
                 if h >= 0:
                     nearest[h] = wp.min(nearest[h], d)
-                    far = 1
+                    far = far | int(d >= near)
         if far == 1:
             skin = 2.0 * half_skin
             query = wp.mesh_query_aabb(walls.mesh, xi - ext, xi + ext)
@@ -339,3 +342,4 @@ def end_wall_rebuild(flags: wp.array(dtype=int)):
     left to the host."""
     if flags[FLAG_HOLD] != HOLD_SORT:
         flags[FLAG_WALL_REBUILD] = 0
+        flags[FLAG_WALL_REBUILDS] = flags[FLAG_WALL_REBUILDS] + 1

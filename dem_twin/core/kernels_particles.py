@@ -58,7 +58,10 @@ def scatter_particles(
 @wp.func
 def domain_face(p: wp.vec3, lower: wp.vec3, upper: wp.vec3):
     """The face of the box [lower, upper] that point p is farthest beyond (index into
-    ``anomalies.DOMAIN_FACES``: x-, x+, y-, y+, z-, z+), or -1 inside."""
+    ``anomalies.DOMAIN_FACES``: x-, x+, y-, y+, z-, z+), 6 for a position that is not finite,
+    or -1 inside."""
+    if not (p[0] == p[0] and p[1] == p[1] and p[2] == p[2]):
+        return 6
     face = int(-1)
     beyond = float(0.0)
     for k in range(3):

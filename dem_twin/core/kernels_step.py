@@ -6,19 +6,23 @@ or, with half lists (each pair listed once, by the particle of the lower id), a 
 computes each pair once and adds it to both particles, and the step kernel integrates.
 State is double-buffered (read ``*_in``, write ``*_out``) so the step is race-free.
 
-Wall contacts of a particle are resolved in four passes:
+Wall contacts of a particle are resolved in five passes:
 1. reduce the wall candidates within reach to distinct surface features, nearest first: a
    candidate is the same feature as a nearer one when its closest point lies in or behind the
    nearer one's tangent plane (the shared edge or vertex of coplanar or convex neighbours) or
    when their normals differ by less than the crease angle (a smooth surface, concave ones
    included, cut into many triangles). A sphere on a smooth surface is then one contact
-   wherever the triangles' edges fall; a crease or corner keeps a contact per face;
+   wherever the triangles' edges fall; a crease or corner keeps a contact per face. (The
+   reduction takes candidates in the order they are listed: where a nearer one arrives
+   after a farther one has already absorbed a third, the third stays absorbed. That needs a
+   surface curving by more than the crease angle within the reach, tighter than a particle.)
 2. match each feature to a history slot of the same wall body by normal direction (history
-   follows the feature, not the triangle); a face contact whose centre crossed the
-   (zero-thickness) wall keeps the side it had, so a fast particle that overlaps past the
-   mid-plane is pushed back, not through;
-3. keep features in contact or joined by a live bridge; mark impacts (contact onsets);
-4. forces (contact and liquid bridge), anomalies (deep overlaps, implausible impacts), and
+   follows the feature, not the triangle); a triangle contact (face, edge or vertex) whose
+   centre crossed the (zero-thickness) wall keeps the side it had, so a fast particle that
+   overlaps past the mid-plane is pushed back, not through;
+3. keep features in contact or joined by a live bridge;
+4. give each kept feature its slot (continued or new), then mark impacts (contact onsets);
+5. forces (contact and liquid bridge), anomalies (deep overlaps, implausible impacts), and
    history written back in place.
 
 With a capillary model, a wall element within the largest rupture distance is gathered too, so
@@ -215,7 +219,8 @@ def make_step_kernel(
         nearer one (``same_feature``) is dropped, and one nearer than features it duplicates
         replaces them. So a smooth surface is one contact however finely it is tessellated,
         and a crease or corner keeps a contact per face. Beyond ``MAX_WALL_CONTACTS`` distinct
-        features the nearest are kept and each one dropped is an anomaly."""
+        features the nearest are kept; each one dropped within the radius (a contact lost) is
+        an anomaly."""
         dist = vec8f()
         px = vec8f()
         py = vec8f()
@@ -277,9 +282,11 @@ def make_step_kernel(
                             dropped_wall = body[put]
                         else:
                             put = -1
-                        record_anomaly(
-                            anomalies, DROPPED_WALL_CONTACT, particle_id, dropped_wall, x, dropped
-                        )
+                        if dropped < r:  # a contact lost (not a feature only within reach)
+                            record_anomaly(
+                                anomalies, DROPPED_WALL_CONTACT, particle_id, dropped_wall, x,
+                                dropped,
+                            )  # fmt: skip
                     if put >= 0:
                         dist[put] = d
                         px[put] = p[0]
@@ -324,10 +331,10 @@ def make_step_kernel(
         )
 
         # Pass 2: match history slots (same wall body, same side within 45 deg). A thin
-        # wall's face whose contact was touching and whose centre is now past its mid-surface
-        # (normal reversed, still within the radius) is a crossing: it continues the slot,
-        # pushed back to the side it came from. A crossing ranks below any same-side match,
-        # so a feature on the far side (a pinch between two edges) is never taken for one.
+        # wall's triangle whose contact was touching and whose centre is now past it (normal
+        # reversed, still within the radius) is a crossing: it continues the slot, pushed back
+        # to the side it came from. A crossing ranks below any same-side match, so a feature on
+        # the far side of a gap (a pinch between two edges) is never taken for one.
         slot = vec8i()
         match = vec8f()
         keep = vec8i()
@@ -349,9 +356,14 @@ def make_step_kernel(
                         best = h
             slot[c] = best
             match[c] = best_score
+        # Only features within the radius outrank a crossing: a wet particle also gathers
+        # features up to its bridge's reach that do not touch it.
+        touching = vec8i()
+        for c in range(nc):
+            touching[c] = int(dist[c] < r)
         for c in range(nc):
             best = slot[c]
-            if best >= 0 and match[c] <= 0.0 and best_match(slot, match, keep, nc, c, 0):
+            if best >= 0 and match[c] <= 0.0 and best_match(slot, match, touching, nc, c, 1):
                 nx[c] = -nx[c]
                 ny[c] = -ny[c]
                 nz[c] = -nz[c]
@@ -367,21 +379,52 @@ def make_step_kernel(
                 if (state & TOUCH_BRIDGE) == 0:
                     keep[c] = 0
 
-        # Pass 4: forces and history. Of the kept contacts matching a slot, the best continues
-        # it; the others take free slots (there are as many slots as kept contacts can be).
-        force = wp.vec3(0.0)
-        torque = wp.vec3(0.0)
-        max_ratio = float(0.0)
-        bridges = int(0)
+        # Pass 4: slots. Of the kept contacts matching a slot, the best continues it; the
+        # others take free slots (there are as many slots as kept contacts can be). Then, with
+        # every slot as the last step left it, which contacts are impacts: the onset of
+        # contact with a surface no touching slot faced (rolling from one triangle, or one
+        # wall body, onto a flush one is not one).
         claimed = int(0)
-        nearest = float(1.0e30)
-        touched = int(-1)
         for c in range(nc):
             if keep[c] == 1 and slot[c] >= 0:
                 if best_match(slot, match, keep, nc, c, 1):
                     claimed = claimed | (int(1) << slot[c])
                 else:
                     slot[c] = -1
+        new = int(0)  # contacts without history, by bit
+        for c in range(nc):
+            if keep[c] == 1 and slot[c] < 0:
+                for hh in range(n_slots):
+                    if slot[c] < 0 and (claimed & (int(1) << hh)) == 0:
+                        slot[c] = hh
+                if slot[c] >= 0:  # always: there are MAX_WALL_CONTACTS slots
+                    claimed = claimed | (int(1) << slot[c])
+                    new = new | (int(1) << c)
+                else:
+                    keep[c] = 0
+        fresh = vec8i()
+        for c in range(nc):
+            if keep[c] == 1:
+                fresh[c] = 1
+                if (new & (int(1) << c)) == 0:
+                    if (contacts.wall_slot_state[slot[c], i] & TOUCH_CONTACT) != 0:
+                        fresh[c] = 0
+                if fresh[c] == 1:
+                    n = wp.vec3(nx[c], ny[c], nz[c])
+                    for hh in range(n_slots):
+                        wh = contacts.wall_slot_wall[hh, i]
+                        if wh >= 0 and wh != body[c]:
+                            if (contacts.wall_slot_state[hh, i] & TOUCH_CONTACT) != 0:
+                                if wp.dot(n, contacts.wall_slot_normal[hh, i]) > params.crease_cos:
+                                    fresh[c] = 0
+
+        # Pass 5: forces and history, written back in place.
+        force = wp.vec3(0.0)
+        torque = wp.vec3(0.0)
+        max_ratio = float(0.0)
+        bridges = int(0)
+        nearest = float(1.0e30)
+        touched = int(-1)
         for c in range(nc):
             if keep[c] == 1:
                 n = wp.vec3(nx[c], ny[c], nz[c])
@@ -392,25 +435,10 @@ def make_step_kernel(
                 st = wp.vec3(0.0)
                 sr = wp.vec3(0.0)
                 state = int(0)
-                if h >= 0:
+                if (new & (int(1) << c)) == 0:
                     st = contacts.wall_slot_spring_t[h, i]
                     sr = contacts.wall_slot_spring_r[h, i]
                     state = contacts.wall_slot_state[h, i]
-                else:
-                    for hh in range(n_slots):
-                        if h < 0 and (claimed & (int(1) << hh)) == 0:
-                            h = hh
-                    claimed = claimed | (int(1) << h)
-                # An impact is the onset of contact with a surface no touching slot faced:
-                # rolling from one triangle, or one wall body, onto a flush one is not one.
-                fresh = (state & TOUCH_CONTACT) == 0
-                if fresh:
-                    for hh in range(n_slots):
-                        wh = contacts.wall_slot_wall[hh, i]
-                        if wh >= 0 and wh != wb:
-                            if (contacts.wall_slot_state[hh, i] & TOUCH_CONTACT) != 0:
-                                if wp.dot(n, contacts.wall_slot_normal[hh, i]) > params.crease_cos:
-                                    fresh = False
                 bridged = int((state & TOUCH_BRIDGE) != 0)
                 f_cap = float(0.0)
                 if wp.static(wet):
@@ -472,7 +500,7 @@ def make_step_kernel(
                         touched = wb
                     if wp.static(sensing):
                         tris = walls.triangle_count
-                        if fresh:
+                        if fresh[c] == 1:
                             # An impact no faster than a particle can move plus the wall's
                             # own speed there is recorded; a faster one is an anomaly.
                             v_n = wp.dot(v_rel, n)

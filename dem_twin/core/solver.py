@@ -34,6 +34,7 @@ from .types import (
     FLAG_REBUILDS_AT_SORT,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_REBUILD,
+    FLAG_WALL_REBUILDS,
     HOLD_OVERFLOW,
     MAX_WALL_CONTACTS,
     TOUCH_CONTACT,
@@ -572,6 +573,11 @@ class Solver:
     def rebuild_count(self) -> int:
         """Neighbour rebuilds so far (read from the device)."""
         return int(self.contacts.flags.numpy()[FLAG_REBUILDS])
+
+    @property
+    def wall_rebuild_count(self) -> int:
+        """Wall-candidate builds on their own so far (read from the device)."""
+        return int(self.contacts.flags.numpy()[FLAG_WALL_REBUILDS])
 
     def _sort_due(self) -> bool:
         interval = self.options.sort_interval

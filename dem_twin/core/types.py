@@ -47,7 +47,9 @@ FLAG_REBUILDS_AT_SORT = 7
 FLAG_WALL_REBUILD = 8
 """1 when some particle moved more than half the wall skin since the last wall-candidate
 build (walls are listed with a skin of their own: see ``StepParams.wall_half_skin``)."""
-FLAG_COUNT = 9
+FLAG_WALL_REBUILDS = 9
+"""Wall-candidate builds on their own (not part of a neighbour rebuild) so far."""
+FLAG_COUNT = 10
 HOLD_SORT = 1
 """A rebuild found the spatial sort due: the build is left to the host, which sorts."""
 HOLD_OVERFLOW = 2
@@ -150,7 +152,8 @@ class Contacts:
     neighbour_count: wp.array(dtype=int)
     """Neighbours found at the last build (may exceed M: then FLAG_NEIGHBOUR_OVERFLOW)."""
     touching: wp.array2d(dtype=int)
-    """TOUCH_CONTACT | TOUCH_BRIDGE bits of the entry at the last step, shape [M, N]."""
+    """TOUCH_CONTACT | TOUCH_BRIDGE | TOUCH_DEEP bits of the entry at the last step, shape
+    [M, N]."""
     spring_t: wp.array2d(dtype=wp.vec3)
     """Tangential spring displacement [m], shape [M, N]."""
     spring_r: wp.array2d(dtype=wp.vec3)

@@ -110,16 +110,22 @@ def test_storage_layout_does_not_change_results():
     assert np.array_equal(runs[0], runs[1])
 
 
-@pytest.mark.parametrize("sort_interval, capacity", [(0, 24), (1, 4)])
-def test_graph_batches_equal_plain_steps(sort_interval, capacity):
+@pytest.mark.parametrize(
+    "sort_interval, capacity, wall_skin", [(0, 24, None), (1, 4, None), (0, 24, 2e-4)]
+)
+def test_graph_batches_equal_plain_steps(sort_interval, capacity, wall_skin):
     """Steps replayed as graphs (CUDA graphs, or Warp's recorded operation stream on the CPU;
     batches of odd and uneven sizes, as feeder events cut them, with rebuilds inside the
     graphs) give the run that plain launches give, bit for bit. Also where lists overflow and
     grow, and the bed is sorted at every rebuild: the graph's steps hold their state for the
-    host to act, so none runs on a truncated list or skips a sort."""
+    host to act, so none runs on a truncated list or skips a sort. And with a wall skin of
+    its own, smaller than the pairs', so that wall candidates are rebuilt alone in between."""
     runs = []
     for batches, graph in (((300,), False), ((64, 1, 37, 2, 128, 68), True)):
-        solver = dense_bed(800, DEVICE, sort_interval=sort_interval, neighbour_capacity=capacity)
+        solver = dense_bed(
+            800, DEVICE, sort_interval=sort_interval, neighbour_capacity=capacity,
+            wall_skin=wall_skin,
+        )  # fmt: skip
         for count in batches:
             solver.step(count, use_graph=graph)
         assert solver.step_count == 300 and solver.rebuild_count > 2
@@ -128,6 +134,7 @@ def test_graph_batches_equal_plain_steps(sort_interval, capacity):
         # Each hold costs at most the rest of one graph, not the rest of the batch.
         assert solver.held_steps <= solver.holds * solver._graph_steps
         assert (solver.overflow_events > 0) == (capacity < 24)
+        assert (solver.wall_rebuild_count > 0) == (wall_skin is not None)
         runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])

@@ -13,17 +13,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from .helpers import RIGID, make
+from .helpers import make
+from .test_walls import LIME, STEEL
 
 R = 0.01
-LIME = {
-    "density": 2600.0,
-    "youngs_modulus": 5e7,
-    "poisson_ratio": 0.25,
-    "restitution": 0.5,
-    "friction": 0.0,
-}
-STEEL = {**RIGID, "restitution": 0.5, "friction": 0.0}
 MASS = 4.0 / 3.0 * np.pi * R**3 * LIME["density"]
 E_STAR = LIME["youngs_modulus"] / (1.0 - LIME["poisson_ratio"] ** 2)
 

@@ -70,8 +70,12 @@ def test_play_sends_the_bag_with_its_timing(tmp_path):
         values = [v for _, v in got[topic]]
         assert len(values) == len(messages), (topic, values[:3], [v for _, v in messages][:3])
         assert values == pytest.approx([v for _, v in messages]), topic
-        # Offsets from the first message, played RATE times faster (timer jitter ~10 ms).
+        # Offsets from the first message, played RATE times faster. Timer jitter is ~10 ms;
+        # on a loaded 2-core machine one delivery in fifty came 58 ms late, so the pacing is
+        # judged on most messages and a bound for all.
         played = np.array([t for t, _ in got[topic]])
         wanted = np.array([t for t, _ in messages])
-        np.testing.assert_allclose(played - played[0], (wanted - wanted[0]) / RATE, atol=0.05)
+        error = np.abs((played - played[0]) - (wanted - wanted[0]) / RATE)
+        assert np.median(error) < 0.02 and np.quantile(error, 0.9) < 0.05, (topic, error)
+        assert error.max() < 0.25, (topic, error)
     assert "played 153 messages" in output

@@ -96,21 +96,11 @@ def _run(args) -> int:
     )
     summary.pop("run", None)
     print(json.dumps(summary, indent=2))
-    print_anomalies(summary["anomalies"], twin.solver.options.overlap_limit)
+    from .health import anomaly_lines, closing_lines
+
+    limit = twin.solver.options.overlap_limit
+    print("\n".join(closing_lines(anomaly_lines(summary["anomalies"], limit))))
     return 0
-
-
-def print_anomalies(anomalies: dict, overlap_limit: float, stream=None) -> None:
-    """The closing lines of a run: a warning per kind of anomaly, or that there was none."""
-    from .health import anomaly_lines
-
-    stream = sys.stdout if stream is None else stream
-    lines = anomaly_lines(anomalies, overlap_limit)
-    if not lines:
-        print("anomalies: none (no lost mass, dropped contacts, deep overlaps, implausible "
-              "impacts, overflows or non-finite states)", file=stream)  # fmt: skip
-    for line in lines:
-        print(f"WARNING: {line}" if not line.startswith(" ") else line, file=stream)
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -134,6 +134,17 @@ class AnomalyLog:
         }
 
 
+def closing_lines(warnings: list[str]) -> list[str]:
+    """A run's closing lines from its ``anomaly_lines``: a warning per kind, or that there was
+    none."""
+    if not warnings:
+        return [
+            "anomalies: none (no lost mass, dropped contacts, deep overlaps, implausible "
+            "impacts, overflows or non-finite states)"
+        ]
+    return [line if line.startswith(" ") else f"WARNING: {line}" for line in warnings]
+
+
 def anomaly_lines(summary: dict, overlap_limit: float) -> list[str]:
     """One warning line per kind of anomaly in a ``summary`` (empty: a clean run)."""
     lines = []

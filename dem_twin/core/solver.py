@@ -585,11 +585,11 @@ class Solver:
         return bool(interval) and f[FLAG_REBUILDS] - f[FLAG_REBUILDS_AT_SORT] >= interval
 
     def _maybe_rebuild(self) -> None:
-        if self.model.has_walls and self._wall_rebuild_flag.numpy()[0] != 0:
-            if self._rebuild_flag.numpy()[0] == 0:
-                self._rebuild_walls()
-                self._grow_if_overflowed()
-        if self._rebuild_flag.numpy()[0] != 0:
+        f = self.contacts.flags.numpy()  # one read of both requests
+        if f[FLAG_WALL_REBUILD] != 0 and f[FLAG_REBUILD] == 0 and self.model.has_walls:
+            self._rebuild_walls()
+            self._grow_if_overflowed()
+        if f[FLAG_REBUILD] != 0:
             # The sort rides on a displacement rebuild: it happens at the same step however
             # the steps are batched (the contact sums' order, and so the last bits, follow it).
             if self._sort_due():

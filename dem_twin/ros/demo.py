@@ -26,6 +26,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
 from ..core import acoustics
+from ..health import closing_lines
 from ..resources import shipped_file
 from .bag import utc_stamp
 from .messages import seconds_of
@@ -164,11 +165,7 @@ def report(s: dict) -> str:
         f"  files in {s['files']['directory']}: the recording demo.mcap (replay it with "
         f"dem-twin replay), the viewer's demo.rrd (rerun demo.rrd), maps, grids, node.log"
     )
-    warnings = s.get("anomaly_warnings") or []
-    if not warnings:
-        lines.append("anomalies: none (no lost mass, dropped contacts, deep overlaps, "
-                     "implausible impacts, overflows or non-finite states)")  # fmt: skip
-    lines += [f"WARNING: {w}" if not w.startswith(" ") else w for w in warnings]
+    lines += closing_lines(s.get("anomaly_warnings") or [])
     return "\n".join(lines)
 
 

@@ -327,22 +327,22 @@ class TwinNode(LifecycleNode):
         rates = live.rates()
         d = live.twin.diagnostics()
         seconds = self.stamp_of(live.twin.time)
-        level, message = self._solver_level(rates, d)
+        fresh = self._fresh_anomalies(d["anomalies"])
+        level, message = self._solver_level(rates, d, fresh)
         status = messages.status(self._status(rates, d, level, message), seconds)
         self._publish("status", status, seconds)
         entries = [("dem_twin: solver", level, message, self._solver_values(rates, d))]
-        entries.append(self._anomaly_entry(d["anomalies"]))
+        entries.append(self._anomaly_entry(d["anomalies"], fresh))
         entries += [self._input_entry(name) for name in INPUTS]
         self._publish("diagnostics", messages.diagnostics(entries, seconds), seconds)
 
-    def _solver_level(self, rates, d) -> tuple[str, str]:
+    def _solver_level(self, rates, d, fresh: list[str]) -> tuple[str, str]:
         if d["faults"] or self.errors:
             return "ERROR", self.last_error or f"{len(d['faults'])} non-finite event(s)"
         if self.live.realtime and rates.real_time_factor < 0.95:
             return "WARN", f"real-time factor {rates.real_time_factor:.2f} < 0.95"
         if d["insertion_shortfall"]:
             return "WARN", f"particle capacity reached ({d['insertion_shortfall']} not inserted)"
-        fresh = self._fresh_anomalies(d["anomalies"])
         if fresh:
             return "WARN", f"anomaly: {fresh[0]}"
         return "OK", "running" if self._run_timers else "paused"
@@ -362,8 +362,7 @@ class TwinNode(LifecycleNode):
             return []
         return anomaly_lines(anomalies, limit)
 
-    def _anomaly_entry(self, anomalies: dict) -> tuple:
-        fresh = self._fresh_anomalies(anomalies)
+    def _anomaly_entry(self, anomalies: dict, fresh: list[str]) -> tuple:
         level, message = ("WARN", fresh[0]) if fresh else ("OK", "none recently")
         values = {k: v for k, v in anomalies.items() if k != "first_events"}
         for key in ("lost_kg_by_domain_face", "lost_kg_by_last_wall"):

@@ -15,7 +15,7 @@ MSGS_INPUTS := $(shell find dem_msgs -path dem_msgs/build -prune -o -type f -pri
 TWIN_INPUTS := setup.py package.xml resource/dem_twin \
 	$(shell find config meshes -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: demo test setup lint format lock clean
+.PHONY: demo test setup lint format lock clean cad
 
 demo: setup
 	$(BIN)/dem-twin demo
@@ -70,5 +70,14 @@ lock:
 	  "$$tmp/venv/bin/python" tools/freeze.py; } > constraints.txt
 	@echo "constraints.txt: $$(grep -c '==' constraints.txt) pins"
 
+# The plant CAD in meshes/ (STEP and STL, mm), from tools/cad/ with build123d in its own venv
+# (a tools-only dependency; the twin reads the exported files). PLANTS=chute_633 builds one.
+CAD_VENV ?= .venv-cad
+cad:
+	@test -x $(CAD_VENV)/bin/python || $(PYTHON) -m venv $(CAD_VENV)
+	$(CAD_VENV)/bin/python -m pip install $(QUIET) -c tools/constraints-cad.txt \
+		-r tools/requirements-cad.txt
+	$(CAD_VENV)/bin/python tools/cad/make_all.py $(PLANTS)
+
 clean:
-	rm -rf $(VENV) dem_msgs/build build *.egg-info .pytest_cache .ruff_cache
+	rm -rf $(VENV) $(CAD_VENV) dem_msgs/build build *.egg-info .pytest_cache .ruff_cache

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from .core import acoustics, init_device
+from .core import acoustics, init_device, wear
 from .core.capillary import liquid_volume
 from .core.feeders import Feeder
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
@@ -150,6 +150,7 @@ class Twin:
         self.insertion_shortfall = 0
         self._cumulative = None
         self._window_start = 0.0
+        self._cumulative_start = 0.0
         self.faults: list[dict] = []
         """Non-finite events: simulated time [s] and the ids of the particles removed."""
         p = self.scene.particles
@@ -396,6 +397,7 @@ class Twin:
         window = read_and_reset(self.solver.sensors)
         if self._cumulative is None:
             self._cumulative = {k: v.copy() for k, v in window.items()}
+            self._cumulative_start = self._window_start
         else:
             for k, v in window.items():
                 self._cumulative[k] += v
@@ -467,17 +469,42 @@ class Twin:
             "wall_names": [w.name for w in spec.walls],
             "overlap_limit": self.solver.options.overlap_limit,
             "wear_coefficients": self._wear_coefficients(),
+            "patches": self.patch_meta(),
         }
 
-    def _wear_coefficients(self) -> dict[str, np.ndarray]:
-        """Archard and Finnie coefficients [-] and hardness [Pa] of each triangle's material."""
+    def _wear_coefficients(self, walls=None) -> dict[str, np.ndarray]:
+        """Archard and Finnie coefficients [-] and hardness [Pa] of the material of each
+        triangle's wall (or of each of ``walls``)."""
         spec = self.model.spec
-        mats = [self.scene.materials[spec.walls[w].material] for w in spec.triangle_wall]
+        walls = spec.triangle_wall if walls is None else walls
+        return wear.coefficients([self.scene.materials[spec.walls[w].material] for w in walls])
+
+    def patch_meta(self) -> dict:
+        """The surface patches (``core/patches.py``): edge ``size`` [m], ``centre`` [m] and
+        unit ``normal`` [P, 3], ``area`` [m^2], ``wall`` (index into ``wall_names``) and the
+        kind of each wall body (mesh, belt, plane, cylinder)."""
+        lay = self.solver.patch_layout
         return {
-            "archard": np.array([m.archard_coefficient for m in mats]),
-            "finnie": np.array([m.finnie_coefficient for m in mats]),
-            "hardness": np.array([m.hardness for m in mats]),
+            "size": lay.size,
+            "centre": lay.centre + self.origin,
+            "normal": lay.normal,
+            "area": lay.area,
+            "wall": lay.wall,
+            "wall_kinds": [w.kind for w in self.scene.walls],
         }
+
+    def patch_map(self, window: dict) -> dict[str, np.ndarray]:
+        """The wear map per surface patch for a ``sensor_window()`` result (see
+        ``core.wear.patch_map``; wear rates over the run so far)."""
+        lay = self.solver.patch_layout
+        return wear.patch_map(
+            lay.area,
+            window["window"],
+            window["cumulative"],
+            max(window["end"] - window["start"], self.dt),
+            max(window["end"] - self._cumulative_start, self.dt),
+            self._wear_coefficients(lay.wall),
+        )
 
     def frame(self) -> dict:
         """A host-side snapshot of the outputs for sinks: the sensor window (and cumulative
@@ -488,6 +515,7 @@ class Twin:
             out.update(
                 sensors=window,
                 wear=self.wear_rates(window),
+                patches=self.patch_map(window),
                 sound_levels=self.sound_levels(window),
                 ke_profile=self.kinetic_energy_profile(*self._height_bins()),
             )

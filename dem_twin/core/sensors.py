@@ -12,7 +12,10 @@ Per cubic cell of a scene-defined box (cells x fastest), per wall triangle and p
   (``sin 2a - 3 sin^2 a`` below 18.43 deg, ``cos^2 a / 3`` above);
 * high-energy particle-particle contacts (seed 8.4.3): ``1/2 m* v_n^2`` at contact onset, when
   above a threshold, counted once per pair at the contact point.
-Impacts that land outside the box are counted in ``outside_count``. Accumulation uses atomic
+Per surface patch (``patches.py``: cells of a set size laid over the walls, found from each
+contact's point on the surface, so the map does not depend on the tessellation) the impact
+energy, count, shear work and Finnie sum, as per triangle. Impacts that land outside the box
+are counted in ``outside_count``. Accumulation uses atomic
 adds: exact on the CPU (serial), float-order dependent in the last bits on CUDA.
 """
 
@@ -20,6 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import warp as wp
+
+from . import patches as patch_grid
+from .patches import PatchGrid, PatchLayout, make_patch_grid, patch_index
 
 
 @wp.struct
@@ -54,6 +60,8 @@ class Sensors:
     """Tangential work dissipated per wall body [J], shape [W]."""
     outside_count: wp.array(dtype=int)
     """Impacts outside the grid, shape [1]."""
+    patches: PatchGrid
+    """The same channels per surface patch (``patches.py``), independent of tessellation."""
 
 
 @wp.func
@@ -106,7 +114,15 @@ def record_wall_impact(
         alpha = wp.asin(wp.min(-v_n / speed, 1.0))
         wp.atomic_add(sensors.tri_impact_energy, element, energy)
         wp.atomic_add(sensors.tri_impact_count, element, 1)
-        wp.atomic_add(sensors.tri_erosion, element, 0.5 * m * speed * speed * finnie(alpha))
+        erosion = 0.5 * m * speed * speed * finnie(alpha)
+        wp.atomic_add(sensors.tri_erosion, element, erosion)
+        q = patch_index(sensors.patches, p, n, wall)
+        if q >= 0:
+            wp.atomic_add(sensors.patches.impact_energy, q, energy)
+            wp.atomic_add(sensors.patches.impact_count, q, 1)
+            wp.atomic_add(sensors.patches.erosion, q, erosion)
+        else:
+            wp.atomic_add(sensors.patches.unmapped, 0, 1)
 
 
 @wp.func
@@ -132,6 +148,9 @@ def record_wall_shear(
         wp.atomic_add(sensors.shear_work, k, work)
     if element < triangles:
         wp.atomic_add(sensors.tri_shear_work, element, work)
+        q = patch_index(sensors.patches, p, n, wall)
+        if q >= 0:
+            wp.atomic_add(sensors.patches.shear_work, q, work)
 
 
 @wp.func
@@ -154,6 +173,8 @@ class GridSpec:
     """Cube edge [m]."""
     pp_threshold: float = float("inf")
     """Record particle-particle impacts above this energy [J] (inf: none)."""
+    patch_size: float = 0.05
+    """Edge of the surface patches [m] (``patches.py``)."""
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -178,9 +199,11 @@ FIELDS = {
 }
 
 
-def make_sensors(grid: GridSpec | None, triangles: int, walls: int, device) -> Sensors:
-    """Zeroed accumulators for ``triangles`` wall triangles and ``walls`` wall bodies
-    (one-element arrays when there is no grid)."""
+def make_sensors(
+    grid: GridSpec | None, triangles: int, walls: int, device, layout: PatchLayout | None = None
+) -> Sensors:
+    """Zeroed accumulators for ``triangles`` wall triangles, ``walls`` wall bodies (one-element
+    arrays when there is no grid) and the patches of ``layout`` (none when None)."""
     s = Sensors()
     nx, ny, nz = grid.shape if grid else (1, 1, 1)
     s.origin = wp.vec3(*(grid.lower if grid else (0.0, 0.0, 0.0)))
@@ -191,6 +214,7 @@ def make_sensors(grid: GridSpec | None, triangles: int, walls: int, device) -> S
     for name, dtype in FIELDS.items():
         size = sizes.get(name.split("_")[0], nx * ny * nz)
         setattr(s, name, wp.zeros(size, dtype=dtype, device=device))
+    s.patches = make_patch_grid(layout or patch_grid.build_layout([], [], 1.0), device)
     return s
 
 
@@ -201,4 +225,5 @@ def read_and_reset(sensors: Sensors) -> dict[str, np.ndarray]:
         arr = getattr(sensors, name)
         out[name] = arr.numpy().copy()
         arr.zero_()
+    out.update(patch_grid.read_and_reset(sensors.patches))
     return out

@@ -21,6 +21,7 @@ from . import kernels_particles as kp
 from .anomalies import AnomalyWindow, make_anomalies, read_and_reset
 from .kernels_step import make_step_kernel
 from .model import Model
+from .patches import build_layout
 from .sensors import GridSpec, make_sensors
 from .types import (
     FAULT_ID_CAPACITY,
@@ -145,10 +146,15 @@ class Solver:
         """Times graph steps held their state for the host to sort or grow the lists."""
         self.held_steps = 0
         """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
+        spec = model.spec
+        grid = options.grid
+        tris = (spec.triangles, spec.triangle_wall) if grid else ([], [])
+        self.patch_layout = build_layout(*tris, grid.patch_size if grid else 1.0)
+        """The surface patches of the wall meshes (``patches.py``)."""
         self.sensors = make_sensors(
-            options.grid, model.walls.triangle_count, len(model.spec.walls), self.device
+            options.grid, len(spec.triangles), len(spec.walls), self.device, self.patch_layout
         )
-        """Impact-energy grid and per-triangle accumulators (see ``sensors.py``)."""
+        """Impact-energy grid, per-triangle and per-patch accumulators (``sensors.py``)."""
         self.anomalies = make_anomalies(len(model.spec.walls), self.device)
         """Deep overlaps, implausible impacts, dropped wall contacts, lost particles."""
         half = options.half_lists

@@ -50,3 +50,45 @@ def wear_depth_rate(
         "archard": np.asarray(archard) * np.asarray(shear_work) / safe * per_year,
         "finnie": np.asarray(finnie) * np.asarray(erosion_sum) / safe * per_year,
     }
+
+
+def coefficients(materials) -> dict[str, np.ndarray]:
+    """Archard and Finnie coefficients [-] and hardness [Pa] of each of ``materials``."""
+    return {
+        "archard": np.array([m.archard_coefficient for m in materials], float),
+        "finnie": np.array([m.finnie_coefficient for m in materials], float),
+        "hardness": np.array([m.hardness for m in materials], float),
+    }
+
+
+def patch_map(
+    area: np.ndarray,
+    window: dict,
+    cumulative: dict,
+    window_s: float,
+    run_s: float,
+    coeffs: dict[str, np.ndarray],
+) -> dict[str, np.ndarray]:
+    """The wear map per surface patch (``patches.py``) from the patch channels of a sensor
+    window and of the cumulative totals: impact power [W/m^2] in the window, impact energy
+    [J/m^2] and impacts since the start, and the wear depth rates [mm/year] (Archard, Finnie
+    and their sum) over the ``run_s`` seconds the totals cover."""
+    count = len(area)
+    area = np.asarray(area, float)
+    rates = wear_depth_rate(
+        cumulative["patch_shear_work"][:count],
+        cumulative["patch_erosion"][:count],
+        np.maximum(area, 1e-300),
+        run_s,
+        coeffs["archard"],
+        coeffs["finnie"],
+        coeffs["hardness"],
+    )
+    return {
+        "impact_power_per_m2": window["patch_impact_energy"][:count] / area / window_s,
+        "impact_energy_per_m2": cumulative["patch_impact_energy"][:count] / area,
+        "impacts": cumulative["patch_impact_count"][:count].copy(),
+        "wear_archard": rates["archard"],
+        "wear_finnie": rates["finnie"],
+        "wear_rate": rates["archard"] + rates["finnie"],
+    }

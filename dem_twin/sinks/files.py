@@ -144,7 +144,7 @@ class FileSink:
         grids = {
             k: v.reshape(nz, ny, nx)
             for k, v in cum.items()
-            if not k.startswith(("tri_", "wall_")) and k != "outside_count"
+            if not k.startswith(("tri_", "wall_", "patch_")) and k != "outside_count"
         }
         path = self.out / "grids.npz"
         np.savez_compressed(path, lower=np.asarray(g["lower"]), cell_size=g["cell_size"], **grids)

@@ -16,6 +16,8 @@ import numpy as np
 import trimesh
 import yaml
 
+from dem_twin.core.patches import locate
+
 from .helpers import make
 
 SCENE = Path(__file__).resolve().parents[2] / "config" / "scenes" / "demo_transfer.yaml"
@@ -68,11 +70,12 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
     ordinary for CAD; a valid mesh, no T-junctions), two feed seeds each, 1.4 s of wet lime
     at 200 t/h: every particle held, no anomaly; the chute's and the receiving belt's impact
     energy and the mass delivered vary with the tessellation no more than with the seed (F
-    below its 1 % point), and maps from different tessellations lie no farther apart than
-    maps from different seeds (within 30 %)."""
+    below its 1 % point), and maps from different tessellations, on the impact grid and on
+    the 50 mm wall patches alike, lie no farther apart than maps from different seeds (within
+    30 %)."""
     source = trimesh.load_mesh(DEMO_MESH, process=False)
     levels = {16: 0, 256: 2, 4096: 4, 16384: 5}
-    figures, maps, walls_s = [], {}, {}
+    figures, maps, patch_maps, walls_s = [], {}, {}, {}
     for triangles, subdivisions in levels.items():
         mesh = source.copy()
         for _ in range(subdivisions):
@@ -98,12 +101,24 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
                 ]
             )
             maps[(triangles, seed)] = cumulative["impact_energy"]
+            lay = twin.solver.patch_layout
+            patch_maps[(triangles, seed)] = (lay, cumulative["patch_impact_energy"] / lay.area)
         figures.append(row)
     figures = np.array(figures)  # [tessellation, seed, figure]
     within = [_map_distance(maps[(t, 1)], maps[(t, 2)]) for t in levels]
     across = [
         _map_distance(maps[(a, 1)], maps[(b, 2)]) for a, b in itertools.permutations(levels, 2)
     ]
+    # The patch maps (J/m^2 per 50 mm patch), each read at the coarsest chute's patches.
+    base = patch_maps[(16, 1)][0]
+
+    def on_base(key):
+        lay, values = patch_maps[key]
+        return values[locate(lay, base.centre, base.normal, base.wall)]
+
+    patch_within = [_map_distance(on_base((t, 1)), on_base((t, 2))) for t in levels]
+    patch_across = [_map_distance(on_base((a, 1)), on_base((b, 2)))
+                    for a, b in itertools.permutations(levels, 2)]  # fmt: skip
     names = ("chute impact energy [J]", "belt impact energy [J]", "mass delivered [kg]")
     ratios = [_f_ratio(figures[:, :, k]) for k in range(3)]
     for k, name in enumerate(names):
@@ -117,6 +132,10 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
     for k, name in enumerate(names):
         assert ratios[k] < F_CRITICAL_3_4, (name, figures[:, :, k])
     assert np.mean(across) < 1.3 * np.mean(within), (across, within)
+    print(f"RELIABILITY tessellation: patch map L1 across tessellations "
+          f"{np.mean(patch_across):.3f}, between seeds {np.mean(patch_within):.3f}")  # fmt: skip
+    assert all(patch_maps[(t, 1)][0].count == base.count for t in levels)
+    assert np.mean(patch_across) < 1.3 * np.mean(patch_within), (patch_across, patch_within)
 
 
 def _sheet(profile_xz: np.ndarray, half_width: float, spacing: float) -> trimesh.Trimesh:

@@ -1,11 +1,16 @@
-"""STL (and other trimesh formats) to wall triangles in metres.
+"""STL, OBJ, PLY (and other trimesh formats) and STEP to wall triangles in metres.
 
-CAD exports carry no units: each mesh entry of a scene says ``units`` (mm by default, the CAD
-convention). Open shells are fine (walls need no inside). Repairs, each reported:
-degenerate (zero-area) triangles are dropped and duplicate faces merged. Refused with an error
-naming the file: a missing or unreadable file, no triangles, non-finite vertices.
+Mesh exports carry no units: each mesh entry of a scene says ``units`` (mm by default, the CAD
+convention). A STEP file (``.step``/``.stp``) carries its own length unit, read from the file
+(a ``units`` given for it must agree), and is tessellated on loading by OpenCASCADE (trimesh's
+STEP loader, through cascadio) to a chord error of at most ``tolerance`` [m] (1 mm by default)
+and facets at most 0.1 rad apart on curves. Open shells are fine (walls need no inside).
+Repairs, each reported: degenerate (zero-area) triangles are dropped and duplicate faces
+merged. Refused with an error naming the file: a missing or unreadable file, no triangles,
+non-finite vertices.
 """
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -15,6 +20,28 @@ import trimesh
 from .reader import SceneError
 
 UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "in": 0.0254, "ft": 0.3048}
+STEP_SUFFIXES = (".step", ".stp")
+STEP_TOLERANCE = 1e-3
+"""Default chord error of a STEP file's tessellation [m]."""
+STEP_ANGULAR_TOLERANCE = 0.1
+"""Largest angle between adjacent facets on a curve [rad] (below the wall features' crease
+angle, so a tessellated curve stays one surface feature)."""
+_STEP_SI = {"MILLI": "mm", "CENTI": "cm", "$": "m"}
+_STEP_NAMED = {"INCH": "in", "FOOT": "ft", "MILLIMETRE": "mm", "METRE": "m"}
+
+
+def step_units(path: Path) -> str:
+    """The length unit a STEP file declares (a key of ``UNITS``), from its unit entities."""
+    text = path.read_bytes()[:2_000_000].decode("latin-1").upper()
+    named = re.search(r"CONVERSION_BASED_UNIT\s*\(\s*'([A-Z]+)'", text)
+    if named and "LENGTH_UNIT" in text and named.group(1) in _STEP_NAMED:
+        return _STEP_NAMED[named.group(1)]
+    for m in re.finditer(r"SI_UNIT\s*\(\s*(\.[A-Z]+\.|\$)\s*,\s*\.METRE\.\s*\)", text):
+        prefix = m.group(1).strip(".")
+        if prefix in _STEP_SI:
+            return _STEP_SI[prefix]
+        raise SceneError(f"{path}: STEP length unit {prefix} METRE is not supported")
+    raise SceneError(f"{path}: no length unit found in the STEP file")
 
 
 @dataclass
@@ -23,6 +50,8 @@ class LoadedMesh:
     """Triangle vertices [m], shape [T, 3, 3]."""
     repairs: list[str] = field(default_factory=list)
     """What was repaired, for the log."""
+    units: str = "m"
+    """The file's length unit (a STEP file's own)."""
 
 
 def rotation_matrix(rpy_deg: tuple) -> np.ndarray:
@@ -34,12 +63,31 @@ def rotation_matrix(rpy_deg: tuple) -> np.ndarray:
     return rz @ ry @ rx
 
 
-def load_mesh(path: Path, units: str, translate=(0, 0, 0), rotate_deg=(0, 0, 0)) -> LoadedMesh:
-    """Load a mesh file, convert to metres, then rotate and translate it [m]."""
+def load_mesh(
+    path: Path,
+    units: str | None,
+    translate=(0, 0, 0),
+    rotate_deg=(0, 0, 0),
+    tolerance: float = STEP_TOLERANCE,
+) -> LoadedMesh:
+    """Load a mesh file, convert to metres, then rotate and translate it [m]. ``units``: the
+    file's length unit (None for a STEP file: its own); ``tolerance``: a STEP file's chord
+    error [m]."""
     if not path.is_file():
         raise SceneError(f"{path}: mesh file not found")
+    step = path.suffix.lower() in STEP_SUFFIXES
+    scale = 1.0  # trimesh's STEP loader gives metres
+    if step:
+        declared = step_units(path)
+        if units is not None and units != declared:
+            raise SceneError(f"{path}: units {units!r} given, but the STEP file is in {declared}")
+        extra = {"tol_linear": tolerance * 1e3, "tol_angular": STEP_ANGULAR_TOLERANCE}
+    else:
+        if units is None:
+            raise SceneError(f"{path}: units missing")
+        scale, extra = UNITS[units], {}
     try:
-        mesh = trimesh.load_mesh(path, process=False)
+        mesh = trimesh.load_mesh(path, process=False, **extra)
     except Exception as exc:  # trimesh raises many types for corrupt files
         raise SceneError(f"{path}: cannot read mesh ({type(exc).__name__}: {exc})") from exc
     if isinstance(mesh, trimesh.Scene):
@@ -58,7 +106,9 @@ def load_mesh(path: Path, units: str, translate=(0, 0, 0), rotate_deg=(0, 0, 0))
             f"{path}: {bad.sum()} triangle(s) have non-finite vertices "
             f"(first: face {np.argmax(bad)})"
         )
-    return _finish(tris * UNITS[units], path, translate, rotate_deg)
+    loaded = _finish(tris * scale, path, translate, rotate_deg)
+    loaded.units = declared if step else units
+    return loaded
 
 
 def _finish(tris: np.ndarray, path, translate, rotate_deg) -> LoadedMesh:

@@ -19,7 +19,7 @@ from ..core.feeders import FeederSpec
 from ..core.materials import Material, PairOverride
 from ..core.sensors import GridSpec
 from ..resources import shipped_config
-from .meshes import UNITS, check_units, load_mesh, rectangle
+from .meshes import STEP_SUFFIXES, STEP_TOLERANCE, UNITS, check_units, load_mesh, rectangle
 from .reader import SceneError, Section, _yaml11_float, each
 
 TONNES_PER_HOUR = 1000.0 / 3600.0
@@ -423,24 +423,31 @@ def _mesh_triangles(sec: Section, base: Path, files: list[Path]) -> tuple[np.nda
     name = sec.string("file")
     path = base / name
     files.append(path)
-    units = sec.string("units", "mm", tuple(UNITS))
+    step = path.suffix.lower() in STEP_SUFFIXES
+    units = None if step and not sec.has("units") else sec.string("units", "mm", tuple(UNITS))
+    tolerance = STEP_TOLERANCE
+    if step:
+        tolerance = sec.number("tolerance", STEP_TOLERANCE, 1e-5, 0.005, what=" [m]")
     if not path.is_file():
         raise sec.error("file", f"mesh file not found: {path.resolve()}")
     try:
         mesh = load_mesh(
-            path, units, sec.vector("translate", [0, 0, 0]), sec.vector("rotate_deg", [0, 0, 0])
+            path,
+            units,
+            sec.vector("translate", [0, 0, 0]),
+            sec.vector("rotate_deg", [0, 0, 0]),
+            tolerance,
         )
     except SceneError as exc:
-        raise sec.error("file", str(exc)) from None
-    return mesh.triangles, mesh.repairs
+        raise sec.error("units" if "units" in str(exc) else "file", str(exc)) from None
+    return mesh.triangles, mesh.repairs, mesh.units
 
 
 def _walls(root: Section, names: list[str], base: Path, files: list[Path]) -> list[WallEntry]:
     walls: list[WallEntry] = []
     for sec in root.sections("meshes"):
         e = WallEntry(sec.string("name"), "mesh", _material(sec, names), key=sec.path)
-        e.triangles, e.repairs = _mesh_triangles(sec, base, files)
-        e.units = sec.string("units", "mm", tuple(UNITS))
+        e.triangles, e.repairs, e.units = _mesh_triangles(sec, base, files)
         _motion(sec, e)
         walls.append(e)
         sec.finish()
@@ -449,8 +456,7 @@ def _walls(root: Section, names: list[str], base: Path, files: list[Path]) -> li
         e.belt_direction = sec.vector("direction", unit=True)
         e.belt_speed = sec.number("speed", 0.0, what=" [m/s]")
         if sec.has("file"):
-            e.triangles, e.repairs = _mesh_triangles(sec, base, files)
-            e.units = sec.string("units", "mm", tuple(UNITS))
+            e.triangles, e.repairs, e.units = _mesh_triangles(sec, base, files)
         else:
             e.triangles = rectangle(
                 sec.vector("centre"),

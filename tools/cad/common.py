@@ -33,6 +33,8 @@ TOLERANCE = 1.0
 """Chord error of the STL export [mm] (the issue's limit is 5 mm)."""
 ANGULAR_TOLERANCE = 0.1
 """Largest angle between adjacent facets' normals on a curve [rad] (about 6 deg)."""
+TRANSITION_STRIP = 100.0
+"""Longest strip of a belt's troughing transition [mm]."""
 
 
 def sheet(*corners) -> Face:
@@ -109,7 +111,14 @@ def troughed_belt(
         return [Vector(x, y_centre + y, h) for y, h in zip(ys, zs, strict=True)]
 
     faces: list[Face] = []
-    stations = [(x0, trough_deg), (flat_end - transition, trough_deg), (flat_end, 0.0), (x1, 0.0)]
+    # The transition in strips of at most TRANSITION_STRIP, each a nearly flat ruled surface
+    # (one twisted surface over the whole transition tessellates beyond the chord tolerance).
+    strips = max(1, math.ceil(transition / TRANSITION_STRIP))
+    start = flat_end - transition
+    stations = [(x0, trough_deg)]
+    stations += [(start + transition * k / strips, trough_deg * (1 - k / strips))
+                 for k in range(strips + 1)]  # fmt: skip
+    stations.append((x1, 0.0))
     for (xa, aa), (xb, ab) in zip(stations[:-1], stations[1:], strict=True):
         if xb <= xa:
             continue

@@ -15,10 +15,8 @@ from mesh_parts import (
     arc,
     extrude,
     heading,
-    left,
     parabola,
     plate,
-    polygon,
     side,
     slope_deg,
     tangent_arc_to_line,
@@ -155,57 +153,6 @@ def chute_633_option(option: int) -> trimesh.Trimesh:
     )
 
 
-# -------------------------------------------------------------------------- roll feeder
-# Seed (1.5-1.6, 7.3, 8.4.2; lines 620-715, 3518-3530, 3722-3747): sinter plant roll feeder
-# 4 m long, 1.2 m diameter, up to 10 rpm, fed from a hopper through supply gates; a 4 m long
-# segregation plate tiled with alumina at 48 deg; the impact zone wears a ridge; two
-# deflector plates in the stream spread the impact. The cylinder itself is in the scene file
-# (a rotating analytic cylinder); the meshes hold the plates. Guesses:
-# * the roll's axis is y, centre at the origin; the simulated length is a 0.5 m slice of the
-#   4 m roll between frictionless side walls (scene file), which a 2D-like flow allows;
-# * hopper back plate at x -0.35 from z 0.50 (1.3 cm clear of the roll) to 1.3, supply gate
-#   at x 0.25 from 0.1 m above the roll surface (z 0.645) to 1.3;
-# * segregation plate 1.8 m long on the slope, top edge at (x 0.30, z -0.75), 0.15 m below
-#   the roll, falling at 48 deg in +x;
-# * the two deflector plates (the seed shows them only in a figure): 0.48 and 0.42 m long at
-#   48 deg, each across a third of the roll's length at a different height, placed where the
-#   stream falls in the design as built (seen in a run of roll_feeder.yaml).
-ROLL_SLICE_Y = 0.25
-PLATE_TOP = np.array([0.30, -0.75])
-PLATE_DEG = -48.0
-PLATE_LENGTH = 1.8
-
-
-def roll_feeder_hopper() -> trimesh.Trimesh:
-    """Hopper back plate and supply gate above the roll (steel)."""
-    y0, y1 = -ROLL_SLICE_Y, ROLL_SLICE_Y
-    return trimesh.util.concatenate(
-        [
-            extrude([(-0.35, 1.3), (-0.35, 0.50)], y0, y1),
-            extrude([(0.25, 1.3), (0.25, 0.645)], y0, y1),
-        ]
-    )
-
-
-def segregation_plate() -> trimesh.Trimesh:
-    """The 48 deg segregation plate (alumina tiles), in 0.1 m facets down the slope."""
-    n = int(round(PLATE_LENGTH / 0.1))
-    pts = [PLATE_TOP + PLATE_LENGTH * k / n * heading(PLATE_DEG) for k in range(n + 1)]
-    return extrude(pts, -ROLL_SLICE_Y, ROLL_SLICE_Y)
-
-
-def roll_feeder_deflectors() -> trimesh.Trimesh:
-    """Two deflector plates in the falling stream, each across a third of the roll's length
-    (the middle third falls freely): one high (crossing the stream about 0.2 m below the
-    roll's centre), one low (about 0.9 m below), both at the plate's 48 deg, so each catches
-    its part of the stream and releases it further down the segregation plate."""
-    s = ROLL_SLICE_Y
-    d = heading(PLATE_DEG)
-    upper = np.array([(0.50, -0.044), (0.50, -0.044) + 0.48 * d])
-    lower = np.array([(0.70, -0.75), (0.70, -0.75) + 0.42 * d])
-    return trimesh.util.concatenate([extrude(upper, -s, -s / 3.0), extrude(lower, s / 3.0, s)])
-
-
 # ------------------------------------------------------------------------------- 1004
 # Seed (3.3, 4.5.1; lines 1401, 1522-1650, 2347-2352, 2867-2875): 1004 to 1005 transfer
 # turning the flow through 90 deg; abrasive sinter-plant raw material, ~100k t/week; local
@@ -228,58 +175,6 @@ def chute_1004() -> trimesh.Trimesh:
         plate((-0.5, y1, -3.2), (-0.5, 3.0, -3.2), (-0.5, 3.0, -2.8), (-0.5, y1, -2.8)),
         plate((1.1, y1, -3.2), (1.1, 3.0, -3.2), (1.1, 3.0, -2.8), (1.1, y1, -2.8)),
     ]
-    return trimesh.util.concatenate(parts)
-
-
-# ------------------------------------------------------------------------------- 1401
-# Seed (3.4.2-3.4.8, 4.5.2; lines 1655-1800): GCI stockyard; a mobile conveyor feeds coal at
-# ~500 t/h into a square feed hopper over the 1401 conveyor; a curved chute insert of 1.5 m
-# radius (8 mm plate) whose sides fit the hopper's 45 deg walls and whose bottom end slots
-# through the discharge gap leaving a 0.61 m exit; it blocked almost at once. Guesses:
-# * 1401 belt along +x, surface at z 0; hopper outlet 1.0 m square at z 0.35, 45 deg walls
-#   to a 3.0 m square at z 1.35, vertical walls to z 2.35;
-# * the curve: vertical from z 2.35 down to (x -0.98, z 1.71), then the 1.5 m radius to
-#   25 deg below horizontal ending at (x -0.11, z 0.35), leaving 0.61 m to the outlet's
-#   +x edge; its width follows the hopper walls;
-# * skirts along 1401 (y +-0.5, 0.33 m high, x -0.5 to 3.0) and an end plate at x -0.5.
-HOPPER_OUTLET_Z = 0.35
-HOPPER_TOP_Z = 1.35
-
-
-def _hopper_half_width(z: float) -> float:
-    return min(1.5, 0.5 + max(z - HOPPER_OUTLET_Z, 0.0))
-
-
-def hopper_1401() -> trimesh.Trimesh:
-    lo, up, top = HOPPER_OUTLET_Z, HOPPER_TOP_Z, 2.35
-    a, b = 0.5, 1.5
-    parts = []
-    for s in (-1.0, 1.0):  # the 45 deg walls and the vertical walls above, +-x and +-y
-        parts.append(polygon([(s * a, -a, lo), (s * a, a, lo), (s * b, b, up), (s * b, -b, up)]))
-        parts.append(polygon([(-a, s * a, lo), (a, s * a, lo), (b, s * b, up), (-b, s * b, up)]))
-        parts.append(plate((s * b, -b, up), (s * b, b, up), (s * b, b, top), (s * b, -b, top)))
-        parts.append(plate((-b, s * b, up), (b, s * b, up), (b, s * b, top), (-b, s * b, top)))
-        parts.append(
-            plate(
-                (-0.5, s * 0.5, 0.0),
-                (3.0, s * 0.5, 0.0),
-                (3.0, s * 0.5, lo),
-                (-0.5, s * 0.5, lo),
-            )
-        )
-    parts.append(plate((-0.5, -0.5, 0.0), (-0.5, 0.5, 0.0), (-0.5, 0.5, lo), (-0.5, -0.5, lo)))
-    # The curved plate:
-    end, end_deg, radius = np.array([-0.11, lo]), -25.0, 1.5
-    # Arc from vertical (-90 deg) turning anticlockwise to end_deg, ending at ``end``: a
-    # point at heading h lies at centre - radius * left(h).
-    start = end + radius * (left(end_deg) - left(-90.0))
-    curve = arc(start, -90.0, end_deg, radius)
-    profile = np.vstack([[(start[0], top)], curve])
-    for p, q in zip(profile[:-1], profile[1:], strict=True):
-        hp, hq = _hopper_half_width(p[1]), _hopper_half_width(q[1])
-        parts.append(
-            polygon([(p[0], -hp, p[1]), (p[0], hp, p[1]), (q[0], hq, q[1]), (q[0], -hq, q[1])])
-        )
     return trimesh.util.concatenate(parts)
 
 
@@ -314,11 +209,7 @@ BUILDERS = {
     "chute_633": chute_633,
     "chute_633_option1": lambda: chute_633_option(1),
     "chute_633_option2": lambda: chute_633_option(2),
-    "roll_feeder_hopper": roll_feeder_hopper,
-    "segregation_plate": segregation_plate,
-    "roll_feeder_deflectors": roll_feeder_deflectors,
     "chute_1004": chute_1004,
-    "hopper_1401": hopper_1401,
     "chute_886": chute_886,
 }
 

@@ -1,8 +1,14 @@
-# The 1401 raw material feed hopper at the GCI stockyard (seed 3.4, 4.5.2): a mobile
-# conveyor drops coal at ~500 t/h into a square hopper with 45 deg walls, fitted with the
-# 1.5 m radius curved chute insert, onto the 1401 belt. The seed's trial blocked almost at
-# once. Geometry and guesses (the feed's direction among them): meshes/hopper_1401.stl from
-# tools/make_meshes.py.
+# The 1401 raw material feed hopper at the GCI stockyard (seed 3.4, 4.5.2) as the plant ran
+# it: a mobile conveyor crossing over the 1401 belt's centre line drops coal at ~500 t/h into
+# the square hopper with 45 deg walls, fitted with the 1.5 m radius curved chute insert whose
+# sides fit those walls and whose foot leaves a 0.61 m exit, onto the 1401 belt. The seed's
+# trial blocked almost at once: the coal spread across the hopper onto its side walls and
+# congested where they meet the insert (seed 1778). Geometry: the plant CAD in
+# meshes/hopper_1401/ (hopper_1401.step, one STL per part, made by tools/cad/hopper_1401.py;
+# every dimension and its source, the feed's orientation among the guesses, in
+# hopper_1401.md). Both belts' troughed carry sides are belt meshes; the mobile conveyor's
+# head pulley is an analytic cylinder (the CAD's pulley is for reference). The 2D design the
+# insert came from, a slice of the same CAD: hopper_1401_2d.yaml.
 name: hopper_1401
 gravity: [0.0, 0.0, -9.81]
 
@@ -41,33 +47,41 @@ interactions:
 
 meshes:
   - name: hopper
-    file: ../../meshes/hopper_1401.stl
+    file: ../../meshes/hopper_1401/hopper.stl
+    units: mm
+    material: steel
+  - name: curved_insert          # the 1.5 m curve and the cap over the pocket behind it
+    file: ../../meshes/hopper_1401/curved_insert.stl
+    units: mm
+    material: steel
+  - name: skirts
+    file: ../../meshes/hopper_1401/skirts.stl
+    units: mm
+    material: steel
+  - name: end_plate
+    file: ../../meshes/hopper_1401/end_plate.stl
     units: mm
     material: steel
 
 belts:
-  - name: mobile_conveyor
+  - name: mobile_conveyor        # along +y over the 1401's centre line, rising at 12 deg
+    file: ../../meshes/hopper_1401/mobile_conveyor.stl
+    units: mm
     material: rubber
-    centre: [-2.55, 0.0, 3.2]
-    direction: [1.0, 0.0, 0.0]   # along the 1401 centre line (seed 3.4.7.2), over the curve
-    width_axis: [0.0, 1.0, 0.0]
-    length: 2.5
-    width: 1.0
+    direction: [0.0, 0.9781476, 0.2079117]
     speed: 2.5                   # guess
-  - name: belt_1401
+  - name: belt_1401              # 1.2 m, 3-roll 35 deg troughing
+    file: ../../meshes/hopper_1401/belt_1401.stl
+    units: mm
     material: rubber
-    centre: [1.0, 0.0, 0.0]
     direction: [1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 4.0
-    width: 1.2
     speed: 2.0                   # guess
 
 cylinders:
   - name: mobile_head_pulley
     material: rubber
-    centre: [-1.3, 0.0, 2.9]
-    axis: [0.0, 1.0, 0.0]
+    centre: [-0.6, 0.0, 3.1]
+    axis: [-1.0, 0.0, 0.0]       # its top moves towards +y with the belt
     radius: 0.3
     length: 1.1
     follow_belt: mobile_conveyor
@@ -76,7 +90,8 @@ feeders:
   - name: stockyard_coal
     material: coal
     mass_flow: 500.0             # t/h (seed 3.4.7.1)
-    region: {lower: [-3.6, -0.35, 3.24], upper: [-2.0, 0.35, 3.45]}
+    # Over the mobile conveyor's trough 1.5-2.9 m behind its head, above the wings.
+    region: {lower: [-0.9, -2.9, 3.2], upper: [-0.3, -1.5, 3.5]}
     on_belt: mobile_conveyor
     # "A broad size distribution" (seed 3.4): lumps of 30-70 mm (guess; fines left out).
     size: {distribution: normal, mean: 0.05, std: 0.01, min: 0.03, max: 0.07}
@@ -84,7 +99,7 @@ feeders:
 
 outlets:
   - name: belt_1401_out
-    lower: [2.9, -1.0, -1.0]
+    lower: [3.0, -1.0, -0.5]
     upper: [4.0, 1.0, 1.0]
 
 sensors:

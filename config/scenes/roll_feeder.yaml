@@ -1,9 +1,14 @@
 # The sinter plant roll feeder and segregation plate (seed 1.5-1.6, 7.3, 8.4.2): raw mix
-# from the hopper is drawn under the supply gate by the 1.2 m roll (up to 10 rpm) and thrown
-# onto the 48 deg alumina-tiled segregation plate, then off its end onto the sinter strand.
-# A 0.5 m slice of the 4 m roll between frictionless side walls, with coarse-grained parcels:
-# see the notes below and tools/make_meshes.py for the geometry and its guesses. The variant
-# with two deflector plates extends this file: roll_feeder_deflectors.yaml.
+# from the hopper is drawn under the supply gates by the 1.2 m roll (up to 10 rpm) and thrown
+# onto the 48 deg alumina-tiled segregation plate, then off its foot onto the sinter strand.
+# Geometry: the plant CAD in meshes/roll_feeder/ (roll_feeder.step, one STL per part, made by
+# tools/cad/roll_feeder.py; every dimension and its source in roll_feeder.md). The CAD spans
+# the roll's 4 m; this scene simulates a 0.5 m slice of it between frictionless side walls,
+# with coarse-grained parcels (notes below). The roll is an analytic rotating cylinder (the
+# CAD's roll part is for reference), and the mix is taken off where it reaches the bed's
+# surface on the strand (the strand's pallets, in the STEP, move at a few cm/s: their bed
+# builds over minutes and is not simulated). The variant with two deflector plates extends
+# this file: roll_feeder_deflectors.yaml.
 name: roll_feeder
 gravity: [0.0, 0.0, -9.81]
 
@@ -52,12 +57,20 @@ interactions:
     rolling_friction: 0.0
 
 meshes:
-  - name: hopper
-    file: ../../meshes/roll_feeder_hopper.stl
+  - name: hopper                 # back and front walls, rolled knuckles
+    file: ../../meshes/roll_feeder/hopper.stl
+    units: mm
+    material: steel
+  - name: supply_gates
+    file: ../../meshes/roll_feeder/supply_gates.stl
+    units: mm
+    material: steel
+  - name: end_cheeks             # at the roll's ends, outside this slice
+    file: ../../meshes/roll_feeder/end_cheeks.stl
     units: mm
     material: steel
   - name: segregation_plate
-    file: ../../meshes/segregation_plate.stl
+    file: ../../meshes/roll_feeder/segregation_plate.stl
     units: mm
     material: alumina
 
@@ -88,9 +101,9 @@ feeders:
     seed: 3
 
 outlets:
-  - name: to_strand
-    lower: [1.0, -1.0, -3.5]
-    upper: [3.5, 1.0, -2.2]
+  - name: to_strand              # the bed's surface, 0.15 m below the plate's foot
+    lower: [1.0, -1.0, -2.8]
+    upper: [3.5, 1.0, -2.24]
 
 sensors:
   impact_grid: {lower: [-0.8, -0.3, -2.3], upper: [1.8, 0.3, 1.4], cell_size: 0.05}

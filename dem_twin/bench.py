@@ -1,7 +1,8 @@
 """``dem-twin bench``: throughput of the core on a dense granular bed.
 
 The bed: N polydisperse spheres (radius 4.8-5 mm, lime-like, E = 50 MPa) packed densely under
-gravity in a box whose floor and sides are triangle meshes, with Hertz-Mindlin normal and
+gravity in a box whose floor and sides are triangle meshes (``--wall-triangles``: cut into about
+that many, the same particles against each), with Hertz-Mindlin normal and
 tangential contact (history), rolling resistance (type A by default) and sliding friction.
 Uses the core only (warp and numpy), so it runs on a machine without the scene layer.
 
@@ -26,8 +27,9 @@ RADIUS = 0.005
 """Largest particle radius [m]."""
 
 
-def _box_triangles(lower, upper) -> np.ndarray:
-    """Floor and four side walls of an open-topped box, two triangles each [m]."""
+def _box_triangles(lower, upper, triangles: int = 10) -> np.ndarray:
+    """Floor and four side walls of an open-topped box [m], each cut into k x k squares of
+    two triangles, k the nearest to give ``triangles`` in all (10 k^2; 10: one square)."""
     (x0, y0, z0), (x1, y1, z1) = lower, upper
     quads = [
         [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0)],
@@ -36,8 +38,16 @@ def _box_triangles(lower, upper) -> np.ndarray:
         [(x0, y0, z0), (x0, y0, z1), (x1, y0, z1), (x1, y0, z0)],
         [(x0, y1, z0), (x1, y1, z0), (x1, y1, z1), (x0, y1, z1)],
     ]
-    tris = [[q[0], q[1], q[2]] for q in quads] + [[q[0], q[2], q[3]] for q in quads]
-    return np.array(tris, dtype=np.float64)
+    k = max(1, round(np.sqrt(triangles / 10)))
+    s, t = np.meshgrid(np.arange(k) / k, np.arange(k) / k, indexing="ij")
+    s, t = s.ravel()[:, None], t.ravel()[:, None]
+    tris = []
+    for q in np.asarray(quads, dtype=np.float64):
+        o, u, v = q[0], q[1] - q[0], q[3] - q[0]
+        a, b = o + s * u + t * v, o + (s + 1 / k) * u + t * v
+        c, d = o + (s + 1 / k) * u + (t + 1 / k) * v, o + s * u + (t + 1 / k) * v
+        tris += [np.stack([a, b, c], 1), np.stack([a, c, d], 1)]
+    return np.concatenate(tris)
 
 
 def fcc_lattice(count: int, spacing: float) -> tuple[np.ndarray, float, float]:
@@ -113,15 +123,16 @@ def granular_solver(
     return solver
 
 
-def bed_particles(count: int, seed: int = 0):
+def bed_particles(count: int, seed: int = 0, wall_triangles: int = 10):
     """The dense bed: FCC sites 1.97 largest radii apart, radii 0.96-1.0 of the largest
-    (about a third of the neighbour pairs start in contact), in an open-topped box of
-    triangles twice as high as the column. Returns (positions, radii, triangles) [m]."""
+    (about a third of the neighbour pairs start in contact), in an open-topped box of about
+    ``wall_triangles`` triangles twice as high as the column. Returns (positions, radii,
+    triangles) [m]."""
     rng = np.random.default_rng(seed)
     pos, width, height = fcc_lattice(count, 1.97 * RADIUS)
     lower, upper = (0.0, 0.0, 0.0), (width + 0.5 * RADIUS, width + 0.5 * RADIUS, 2 * height)
     radius = RADIUS * rng.uniform(0.96, 1.0, count)
-    return pos, radius, _box_triangles(lower, upper)
+    return pos, radius, _box_triangles(lower, upper, wall_triangles)
 
 
 def dense_bed(
@@ -130,11 +141,12 @@ def dense_bed(
     rolling: str = "constant_torque",
     seed: int = 0,
     skin: float = 0.4,
+    wall_triangles: int = 10,
     **options,
 ):
     """A solver holding ``count`` spheres in the dense bed (``bed_particles``); the Verlet
     skin is ``skin`` largest radii. ``options`` override SolverOptions fields."""
-    pos, radius, triangles = bed_particles(count, seed)
+    pos, radius, triangles = bed_particles(count, seed, wall_triangles)
     return granular_solver(pos, radius, triangles, device, rolling, skin, **options)
 
 
@@ -224,6 +236,7 @@ def run(
     layout: str = "particle",
     lists: str = "auto",
     split: str = "off",
+    wall_triangles: int = 10,
 ) -> dict:
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
@@ -236,6 +249,7 @@ def run(
         entry_major=layout == "entry",
         half_lists=half,
         split_step=split == "on",
+        wall_triangles=wall_triangles,
     )
     dev = solver.device
     batch = GRAPH_STEPS  # one graph per batch
@@ -264,6 +278,7 @@ def run(
         "device": dev.name if dev.is_cuda else "cpu (1 thread)",
         "device_alias": dev.alias,
         "particles": count,
+        "wall_triangles": int(solver.model.walls.triangle_count),
         "steps": timed,
         "dt_s": solver.options.dt,
         "graph": bool(graph),
@@ -320,12 +335,20 @@ def main(argv=None) -> None:
         "lists only: with --lists auto, CUDA)",
     )
     parser.add_argument(
+        "--wall-triangles",
+        type=int,
+        nargs="+",
+        default=[10],
+        help="the box's walls cut into about this many triangles (several: one run each, the "
+        "same particles against each mesh)",
+    )
+    parser.add_argument(
         "--profile",
         action="store_true",
         help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
     )
     args = parser.parse_args(argv)
-    for n in args.particles:
+    for n, walls in ((n, w) for n in args.particles for w in args.wall_triangles):
         result = run(
             n,
             args.device,
@@ -338,6 +361,7 @@ def main(argv=None) -> None:
             args.layout,
             args.lists,
             args.split,
+            walls,
         )
         print(json.dumps(result), flush=True)
 

@@ -13,6 +13,7 @@ from .core import acoustics, init_device, wear
 from .core.capillary import liquid_volume
 from .core.feeders import Feeder
 from .core.model import Cylinder, Model, ModelSpec, Plane, WallBody
+from .core.patches import display_mesh
 from .core.sensors import read_and_reset
 from .core.solver import GRAPH_STEPS, NonFiniteStateError, Solver, SolverOptions
 from .core.timestep import (
@@ -481,16 +482,23 @@ class Twin:
 
     def patch_meta(self) -> dict:
         """The surface patches (``core/patches.py``): edge ``size`` [m], ``centre`` [m] and
-        unit ``normal`` [P, 3], ``area`` [m^2], ``wall`` (index into ``wall_names``) and the
-        kind of each wall body (mesh, belt, plane, cylinder)."""
+        unit ``normal`` [P, 3], ``area`` [m^2], ``wall`` (index into ``wall_names``), the
+        kind of each wall body (mesh, belt, plane, cylinder), and the walls cut to patch size
+        for drawing (``display_vertices`` [m], ``display_faces``, ``display_patch``)."""
         lay = self.solver.patch_layout
+        spec = self.model.spec
+        vertices, faces, patch = display_mesh(spec.triangles, spec.triangle_wall, lay)
         return {
+            "display_vertices": vertices + self.origin,
+            "display_faces": faces,
+            "display_patch": patch,
             "size": lay.size,
             "centre": lay.centre + self.origin,
             "normal": lay.normal,
             "area": lay.area,
             "wall": lay.wall,
             "wall_kinds": [w.kind for w in self.scene.walls],
+            "wear_coefficients": self._wear_coefficients(lay.wall),
         }
 
     def patch_map(self, window: dict) -> dict[str, np.ndarray]:

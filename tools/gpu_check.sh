@@ -4,7 +4,8 @@
 # (chute_633_live.yaml), with each kernel's device time per step; the dense-bed benchmark
 # at 100k and 1M particles, fused and split, and split with entry-major storage at 1M (the
 # ratios are their gains, measured in one call on one card); then the core tests on the GPU
-# (TESTS: other test paths).
+# (TESTS: other test paths); the mesh-size axis (100k particles against walls of 100, 10k and
+# 100k triangles).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run.
 set -x
 OUT=${OUT:-gpu_out}
@@ -27,6 +28,8 @@ bench -n 100000 --split on --profile
 bench -n 1000000 --profile
 bench -n 1000000 --split on --profile
 [ -n "$QUICK" ] || bench -n 1000000 --split on --layout entry
+# The wall-mesh size axis: the same 100k particles against walls of 100, 10k and 100k triangles.
+bench -n 100000 --wall-triangles 100 10000 100000
 (time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-200} python3 -m pytest ${TESTS:-tests/core} -q \
     -p no:cacheprovider -o addopts="--import-mode=importlib" 2>&1 | tail -15) 2>&1 \
     | tee "$OUT/cuda_tests.txt"
@@ -38,7 +41,8 @@ def results(name):  # the JSON lines (Warp's start-up banner goes to stdout too)
     lines = path.read_text().splitlines() if path.exists() else []
     return [json.loads(line) for line in lines if line.startswith("{")]
 for d in results("bench.jsonl"):
-    print(d["device"], d["particles"], "entry-major" if d["entry_major"] else "particle-major",
+    print(d["device"], d["particles"], d.get("wall_triangles"), "wall triangles",
+          "entry-major" if d["entry_major"] else "particle-major",
           "half lists" if d["half_lists"] else "full lists",
           "split step" if d.get("split_step") else "fused step",
           f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s",

@@ -25,6 +25,7 @@ TOPICS = {
     "sound": "sound_levels",
     "status": "status",
     "particles": "particles",
+    "wear": "wear_map",
 }
 """The node's outputs, relative to its namespace (``~/``; ``/dem_twin/`` once resolved)."""
 
@@ -107,6 +108,32 @@ def impact_cloud(frame: dict, centres: np.ndarray, seconds: float, frame_id: str
     return point_cloud(centres[hit], {"energy": energy[hit]}, seconds, frame_id)
 
 
+WEAR_CHANNELS = {
+    "normal_x": None,
+    "normal_y": None,
+    "normal_z": None,
+    "area": None,
+    "impact_power": "impact_power_per_m2",
+    "impact_energy": "impact_energy_per_m2",
+    "impacts": "impacts",
+    "wear_rate": "wear_rate",
+}
+"""The wear map's PointCloud2 fields after x, y, z (the patch centre [m]): the patch's unit
+normal and area [m^2], impact power [W/m^2] in the window, impact energy [J/m^2] and impacts
+since the start, wear rate [mm/year] (Archard + Finnie) over the run so far."""
+
+
+def wear_map(frame: dict, patches: dict, seconds: float, frame_id: str) -> PointCloud2:
+    """The wear map: one point per surface patch (``Twin.patch_meta``, ``frame["patches"]``),
+    fields ``WEAR_CHANNELS``."""
+    values = frame["patches"]
+    normal = np.asarray(patches["normal"])
+    channels = {"normal_x": normal[:, 0], "normal_y": normal[:, 1], "normal_z": normal[:, 2],
+                "area": patches["area"]}  # fmt: skip
+    channels.update({k: values[v] for k, v in WEAR_CHANNELS.items() if v is not None})
+    return point_cloud(np.asarray(patches["centre"]), channels, seconds, frame_id)
+
+
 def particle_cloud(particles: dict, seconds: float, frame_id: str) -> PointCloud2:
     """Particles as points with radius [m] and speed [m/s]."""
     speed = np.linalg.norm(particles["velocity"], axis=1)
@@ -118,13 +145,16 @@ def window(
     frame: dict, meta: dict, centres, mics: dict, duration: float, seconds: float, frame_id: str
 ) -> list[tuple[str, object]]:
     """The messages of one window (``Twin.frame()``), keyed as ``TOPICS``: the grid, its
-    cloud and, with microphones, the sound levels (none for a scene without a grid)."""
+    cloud, the wear map (for walls with patches) and, with microphones, the sound levels
+    (none for a scene without a grid)."""
     if "sensors" not in frame:
         return []
     out = [
         ("grid", impact_grid(frame, meta, seconds, frame_id)),
         ("cloud", impact_cloud(frame, centres, seconds, frame_id)),
     ]
+    if len(meta["patches"]["area"]):
+        out.append(("wear", wear_map(frame, meta["patches"], seconds, frame_id)))
     if mics:
         levels = sound_levels(frame["sound_levels"], mics, duration, seconds, frame_id)
         out.append(("sound", levels))

@@ -38,7 +38,7 @@ from .parameters import INPUTS, PARAMETERS, declare, validate
 
 ANOMALY_HOLD_S = 60.0
 """Wall seconds an anomaly keeps the twin's level at WARN."""
-LATCHED = {"grid", "cloud", "sound", "status"}
+LATCHED = {"grid", "cloud", "sound", "status", "wear"}
 """Outputs published with transient-local durability (see ``TwinNode.__init__``)."""
 
 
@@ -70,6 +70,7 @@ class TwinNode(LifecycleNode):
             "sound": SoundLevels,
             "status": TwinStatus,
             "particles": PointCloud2,
+            "wear": PointCloud2,
         }
         self._pub = {
             key: self.create_lifecycle_publisher(
@@ -449,8 +450,9 @@ def help_text() -> str:
         "Subscribes (std_msgs/Float32, remappable): belt_speed [m/s], moisture [wt %], "
         "feed_rate [t/h].",
         "Publishes: ~/impact_energy (dem_msgs/ImpactEnergyGrid), ~/impact_energy/cloud "
-        "(PointCloud2), ~/sound_levels (dem_msgs/SoundLevels), ~/status (dem_msgs/TwinStatus), "
-        "/diagnostics; ~/particles when particles_rate > 0.",
+        "(PointCloud2), ~/wear_map (PointCloud2, one point per wall patch), ~/sound_levels "
+        "(dem_msgs/SoundLevels), ~/status (dem_msgs/TwinStatus), /diagnostics; ~/particles "
+        "when particles_rate > 0.",
         "",
         "parameters (config/dem_twin.params.yaml lists them with their defaults):",
     ]

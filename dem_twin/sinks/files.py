@@ -88,7 +88,7 @@ class FileSink:
             self._wear(summary)
             self._microphones(summary)
             self._ke_profile(summary)
-            self._maps(summary)
+            self._patches(summary)
         path = self.out / "summary.json"
         summary["files"]["summary"] = path.name
         path.write_text(json.dumps(summary, indent=2))
@@ -200,14 +200,7 @@ class FileSink:
             }
             for k, name in enumerate(self.meta["wall_names"])
         }
-        total = wear["archard"] + wear["finnie"]
-        if count and self._has_wear_coefficients():
-            hot = int(np.argmax(total))
-            summary.update(
-                wear_hot_spot_mm_per_year=float(total[hot]),
-                wear_hot_spot_centre_m=self.meta["triangles"][hot].mean(axis=0).tolist(),
-            )
-        elif count:
+        if count and not self._has_wear_coefficients():
             summary["wear_note"] = (
                 "no wear rates: no wall material has wear coefficients (set hardness with "
                 "archard_coefficient or finnie_coefficient on the wall materials)"
@@ -258,26 +251,65 @@ class FileSink:
                 w.writerow([h, e / n if n else "", n / len(profiles)])
         summary["files"]["ke_profile"] = path.name
 
-    def _maps(self, summary) -> None:
-        if not len(self.meta["triangles"]):
-            return
-        from .plots import wall_map
+    def _patch_map(self) -> dict[str, np.ndarray]:
+        """The wear map per surface patch over the summary's span (``core.wear.patch_map``):
+        impact power [W/m^2] and energy [J/m^2], impacts, wear rates [mm/year]."""
+        from ..core.wear import patch_map
 
         cum = self._cumulative()
         start, end = self._span()
-        count = len(self.meta["triangles"])
-        density = cum["tri_impact_energy"][:count] / self.meta["areas"]
-        rates = self._run_wear()
-        wear = rates["archard"] + rates["finnie"]
-        maps = [("energy_map.png", density, "impact energy [J/m^2]")]
-        if self._has_wear_coefficients():
-            maps.append(("wear_map.png", wear, "wear rate [mm/year]"))
-        for name, values, label in maps:
-            wall_map(
-                self.meta["triangles"],
-                values,
-                label,
-                self.out / name,
-                f"{self.meta['scene']}: {label}, t = {start:.2f}-{end:.2f} s",
+        p = self.meta["patches"]
+        return patch_map(p["area"], cum, cum, end - start, end - start, p["wear_coefficients"])
+
+    def _patches(self, summary) -> None:
+        """patches.npz, the patch hot spots in the summary and the pictures: the chute in 3D
+        coloured by impact power and by wear rate per m^2, and its major plates unwrapped."""
+        from .surface_plots import render_3d, unwrapped
+
+        p = self.meta["patches"]
+        if not len(p["area"]):
+            return
+        m = self._patch_map()
+        cum = self._cumulative()
+        count = len(p["area"])
+        path = self.out / "patches.npz"
+        np.savez_compressed(
+            path,
+            size=p["size"],
+            centre=p["centre"],
+            normal=p["normal"],
+            area=p["area"],
+            wall=np.array(self.meta["wall_names"], dtype=str)[p["wall"]],
+            shear_work_J=cum["patch_shear_work"][:count],
+            erosion_sum_J=cum["patch_erosion"][:count],
+            **{k: v for k, v in m.items()},
+        )
+        summary["files"]["patches"] = path.name
+        chute = np.array(p["wall_kinds"])[p["wall"]] == "mesh"
+        power = np.where(chute, m["impact_power_per_m2"], 0.0)
+        summary["patch_size_m"] = p["size"]
+        if power.max() > 0:
+            hot = int(np.argmax(power))
+            summary.update(
+                peak_impact_power_W_per_m2=float(power[hot]),
+                peak_impact_power_centre_m=p["centre"][hot].tolist(),
             )
-            summary["files"][name.split(".")[0]] = name
+        wear = np.where(chute, m["wear_rate"], 0.0)
+        if self._has_wear_coefficients() and wear.max() > 0:
+            hot = int(np.argmax(wear))
+            summary.update(
+                wear_hot_spot_mm_per_year=float(wear[hot]),
+                wear_hot_spot_centre_m=p["centre"][hot].tolist(),
+            )
+        start, end = self._span()
+        maps = [("energy_map", "impact_power", m["impact_power_per_m2"], "impact power [W/m^2]")]
+        if self._has_wear_coefficients():
+            maps.append(("wear_map", "wear_rate", m["wear_rate"], "wear rate [mm/year]"))
+        particles = (self.last.get("particles") or {}).get("position")
+        for name, short, values, label in maps:
+            title = f"{self.meta['scene']}: {label}, t = {start:.2f}-{end:.2f} s"
+            render_3d(p, values, label, self.out / f"{name}.png", title, particles)
+            summary["files"][name] = f"{name}.png"
+            flat = self.out / f"unwrapped_{short}.png"
+            if unwrapped(p, values, label, self.meta["wall_names"], flat, title):
+                summary["files"][f"unwrapped_{short}"] = flat.name

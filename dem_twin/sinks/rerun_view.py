@@ -1,7 +1,8 @@
 """Frames to the rerun viewer: a live stream served on a local port and/or an .rrd file.
 
-What a plant engineer watches: the chute mesh coloured by the impact energy each triangle has
-taken (per square metre, cumulative, log scale), the particles coloured by speed, the
+What a plant engineer watches: the chute's walls coloured per surface patch (50 mm by default)
+by the impact energy it has taken (per square metre, cumulative, log scale, the range set by
+the chute's walls, not the belts), the particles coloured by speed, the
 microphones, and time series of the plant inputs, the sound levels and the real-time factor,
 with a text log of the twin's events. Simulated time is the ``sim_time`` duration timeline.
 
@@ -35,12 +36,14 @@ def blueprint() -> rrb.Blueprint:
     )
 
 
-def colours(values: np.ndarray, cmap: str = "inferno") -> np.ndarray:
-    """RGBA [0-255] for non-negative values on a log scale over three decades below the
-    largest (zero: the colormap's bottom, kept off black so bare walls stay visible on the
-    viewer's dark background)."""
+def colours(values: np.ndarray, cmap: str = "inferno", top: float | None = None) -> np.ndarray:
+    """RGBA [0-255] for non-negative values on a log scale over three decades below ``top``
+    (default the largest; zero: the colormap's bottom, kept off black so bare walls stay
+    visible on the viewer's dark background)."""
     values = np.asarray(values, float)
-    top = values.max() if values.size and values.max() > 0 else 1.0
+    if top is None:
+        top = values.max() if values.size else 0.0
+    top = top if top > 0 else 1.0
     scaled = np.clip(np.log10(np.maximum(values, top * 1e-3) / top) / 3.0 + 1.0, 0.0, 1.0)
     scaled[values <= 0] = 0.0
     return (matplotlib.colormaps[cmap](0.15 + 0.85 * scaled) * 255).astype(np.uint8)
@@ -86,17 +89,24 @@ class RerunSink:
         rec = self.rec
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         rec.log("/log", rr.TextLog(f"scene {meta['scene']}", level="INFO"), static=False)
-        self._triangle_count = len(meta["triangles"])
-        if self._triangle_count:
-            # Geometry once (static); each window updates only the colours.
-            vertices = np.asarray(meta["triangles"], np.float32).reshape(-1, 3)
+        # The walls cut to patch size (Twin.patch_meta), once (static); each window updates
+        # only the colours, one per surface patch.
+        patches = meta.get("patches") or {"display_faces": [], "display_patch": [], "area": [],
+                                           "wall": [], "wall_kinds": []}  # fmt: skip
+        faces = np.asarray(patches["display_faces"], int).reshape(-1, 3)
+        self._face_patch = np.asarray(patches["display_patch"], int)
+        kinds = np.array(patches["wall_kinds"] or [""])[np.asarray(patches["wall"], int)]
+        self._chute = kinds == "mesh"  # belts do not set the colour range
+        self._area = np.maximum(np.asarray(patches["area"], float), 1e-12)
+        if len(faces):
+            vertices = np.asarray(patches["display_vertices"], np.float32)[faces].reshape(-1, 3)
             indices = np.arange(len(vertices), dtype=np.uint32).reshape(-1, 3)
             rec.log(
                 "/chute/walls",
                 rr.Mesh3D(vertex_positions=vertices, triangle_indices=indices),
                 static=True,
             )
-            self._log_mesh(np.zeros(self._triangle_count))
+            self._log_mesh(np.zeros(len(self._area)))
         positions = meta.get("microphone_positions", [])
         if positions:
             rec.log(
@@ -110,9 +120,11 @@ class RerunSink:
                 static=True,
             )
 
-    def _log_mesh(self, per_triangle: np.ndarray) -> None:
-        vertex_colours = np.repeat(colours(per_triangle), 3, axis=0)
-        self.rec.log("/chute/walls", rr.Mesh3D.from_fields(vertex_colors=vertex_colours))
+    def _log_mesh(self, per_patch: np.ndarray) -> None:
+        ranged = np.where(self._chute, per_patch, 0.0)
+        rgba = colours(np.append(per_patch, 0.0), top=float(ranged.max(initial=0.0)))
+        face = rgba[np.where(self._face_patch >= 0, self._face_patch, len(per_patch))]
+        self.rec.log("/chute/walls", rr.Mesh3D.from_fields(vertex_colors=np.repeat(face, 3, 0)))
 
     def write(self, frame: dict) -> None:
         """One frame: ``Twin.frame()``, plus optional ``particles`` (``Twin.particles()``),
@@ -120,9 +132,9 @@ class RerunSink:
         rec = self.rec
         rec.set_time(TIMELINE, duration=float(frame["time"]))
         sensors = frame.get("sensors")
-        if sensors is not None and self._triangle_count:
-            energy = sensors["cumulative"]["tri_impact_energy"][: self._triangle_count]
-            self._log_mesh(np.array(energy, float) / np.maximum(self.meta["areas"], 1e-12))
+        if sensors is not None and len(self._face_patch):
+            energy = sensors["cumulative"]["patch_impact_energy"][: len(self._area)]
+            self._log_mesh(np.array(energy, float) / self._area)
         particles = frame.get("particles")
         if particles is not None and len(particles["position"]):
             self._log_particles(particles)

@@ -69,10 +69,12 @@ class Probe:
         self.node = Node("probe", context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self.got = {k: [] for k in ("grid", "cloud", "sound", "status", "diagnostics", "clock")}
+        keys = ("grid", "cloud", "wear", "sound", "status", "diagnostics", "clock")
+        self.got = {k: [] for k in keys}
         for key, kind, topic in (
             ("grid", ImpactEnergyGrid, "/dem_twin/impact_energy"),
             ("cloud", PointCloud2, "/dem_twin/impact_energy/cloud"),
+            ("wear", PointCloud2, "/dem_twin/wear_map"),
             ("sound", SoundLevels, "/dem_twin/sound_levels"),
             ("status", TwinStatus, "/dem_twin/status"),
             ("diagnostics", DiagnosticArray, "/diagnostics"),
@@ -171,7 +173,7 @@ def test_outputs_describe_back_to_back_windows_in_simulated_time(twin):
 
     # A window whose grid, cloud and sound levels have all arrived.
     def common():
-        keys = [{_key(m) for m in probe.got[k]} for k in ("grid", "cloud", "sound")]
+        keys = [{_key(m) for m in probe.got[k]} for k in ("grid", "cloud", "wear", "sound")]
         return set.intersection(*keys)
 
     probe.spin_until(common)
@@ -188,6 +190,20 @@ def test_outputs_describe_back_to_back_windows_in_simulated_time(twin):
     points = np.frombuffer(cloud.data, np.dtype([(n, "<f4") for n in names]))
     assert names == ["x", "y", "z", "energy"] and cloud.width == np.count_nonzero(energy)
     np.testing.assert_allclose(np.sort(points["energy"]), np.sort(energy[energy > 0]))
+    # The wear map of the same window: one point per wall patch; the energy it took is that
+    # of the grid's impacts on meshes and belts (the grid also holds the pulley's).
+    probe.spin_until(lambda: any(m.energy_total > 0 for m in probe.got["grid"]
+                                 if _key(m) in common()))  # fmt: skip
+    struck = max((m for m in probe.got["grid"] if _key(m) in common()),
+                 key=lambda m: m.energy_total)  # fmt: skip
+    wear = next(m for m in probe.got["wear"] if _key(m) == _key(struck))
+    names = [f.name for f in wear.fields]
+    patches = np.frombuffer(wear.data, np.dtype([(n, "<f4") for n in names]))
+    assert names[:3] == ["x", "y", "z"] and {"area", "impact_power", "wear_rate"} <= set(names)
+    on_patches = float(np.sum(patches["impact_power"].astype(float) * patches["area"]))
+    on_patches *= struck.window_duration
+    assert 0 < on_patches <= struck.energy_total * (1 + 1e-5)
+    assert np.all(patches["area"] > 0)
     sound = next(m for m in probe.got["sound"] if _key(m) == key)
     assert [lv.name for lv in sound.levels] == ["mic_hood", "mic_walkway"]
     status = probe.got["status"][-1]

@@ -23,7 +23,7 @@ the scene).
 
 import math
 
-from build123d import Axis, Solid, Vector, Wire
+from build123d import Axis, Shape, Solid, Vector, Wire
 from common import (
     bent_plate,
     cylinder_surface,
@@ -32,6 +32,8 @@ from common import (
     skirt_boards,
     troughed_belt,
 )
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
+from OCP.collections import List_TopoDS_Shape
 
 # --- seed-derived -------------------------------------------------------------------------
 WALL_DEG = 45.0  # seed 1732: the hopper's 45 deg internal walls
@@ -83,6 +85,23 @@ def _interior() -> Solid:
     return frustum.fuse(box)
 
 
+def _common(shape: Shape, tool: Shape) -> Shape:
+    """The part of shape inside tool: OCCT's boolean common run serially and left as it
+    comes (build123d's ``intersect`` runs in parallel and orders its result differently
+    from run to run, which would rewrite the committed STEP and STL on every build)."""
+    args, tools = List_TopoDS_Shape(), List_TopoDS_Shape()
+    args.Append(shape.wrapped)
+    tools.Append(tool.wrapped)
+    op = BRepAlgoAPI_Common()
+    op.SetArguments(args)
+    op.SetTools(tools)
+    op.SetRunParallel(False)
+    op.Build()
+    if not op.IsDone():
+        raise RuntimeError("boolean common failed")
+    return Shape.cast(op.Shape())
+
+
 def hopper():
     a, b, lo, k, top = OUT_HALF, TOP_HALF, Z_OUT, Z_KNUCKLE, Z_TOP
     walls = []
@@ -100,7 +119,7 @@ def curved_insert():
     """The curve cut by the hopper's walls (its sides follow the 45 deg walls exactly, seed
     1732) and a flat cap at the hopper's top over the closed pocket behind it."""
     wide = bent_plate(curve_profile(), -TOP_HALF - 200.0, TOP_HALF + 200.0)
-    curve = wide.intersect(_interior())
+    curve = _common(wide, _interior())
     x_back = curve_profile()[0][1][0]
     cap = sheet((-TOP_HALF, -TOP_HALF, Z_TOP), (x_back, -TOP_HALF, Z_TOP),
                 (x_back, TOP_HALF, Z_TOP), (-TOP_HALF, TOP_HALF, Z_TOP))  # fmt: skip
@@ -180,7 +199,7 @@ def dimensions() -> list:
          "of it"),
         ("hopper outlet height over the 1401 centre roll", Z_OUT, "mm",
          "assumed: skirts 0.34 m high on the troughed belt's wings under the outlet"),
-        ("hopper top", 2 * TOP_HALF, "mm square", "assumed: the old model's"),
+        ("hopper top, plan", 2 * TOP_HALF, "mm square", "assumed: the old model's"),
         ("hopper 45 deg section height", round(Z_KNUCKLE - Z_OUT, 1), "mm",
          "assumed: follows from the outlet, the top and the seed's 45 deg"),
         ("hopper vertical section height", round(Z_TOP - Z_KNUCKLE, 1), "mm",

@@ -183,7 +183,7 @@ def _check() -> None:
     assert math.hypot(*PLATE_TOP) - ROLL_RADIUS > 150.0
 
 
-def dimensions() -> list:
+def dimensions(deflectors: bool = False) -> list:
     gate_gap = GATE_Z0 - math.sqrt(ROLL_RADIUS**2 - GATE_X**2)
     seal = math.hypot(BACK_X, BACK_Z0) - ROLL_RADIUS
     foot = PLATE_FOOT
@@ -227,7 +227,7 @@ def dimensions() -> list:
          "assumed: 10 mm beyond the roll's ends; they close the hopper's ends and the sides of "
          "the space from roll to plate"),
         ("hood or front cover", "none", "-",
-         "seed 680, 686, 3523-3526: photographs show the mix falling from the roll onto the "
+         "seed 3528: photographs (Fig 167a, 168b) show the mix flowing off the roll onto the "
          "plate, an open front"),
         ("bed surface below the plate's foot", BED_DROP, "mm",
          "assumed: the plate delivers just above the bed (seed 693: to reduce the impact "
@@ -235,6 +235,10 @@ def dimensions() -> list:
         ("bed depth / pallet side walls", (BED_DEPTH, PALLET_WALL), "mm",
          "assumed: a typical sinter bed; seed 635: pallets with vertical sides and a grate"),
         ("strand width inside the pallets", 2 * HALF, "mm", "assumed: the roll's length"),
+    ]  # fmt: skip
+    if not deflectors:
+        return rows
+    return rows + [
         ("deflector plates", 2, "-", "seed 3733, 3739: two deflector plates in the flow"),
         ("deflector layout", "two combs, teeth 333 mm wide at 1 m pitch, staggered by 0.5 m",
          "-",
@@ -251,7 +255,6 @@ def dimensions() -> list:
         ("deflector angle", PLATE_DEG, "deg", "assumed: the plate's"),
         ("deflector supports", "not modelled", "-", "assumed: kept out of the stream"),
     ]  # fmt: skip
-    return rows
 
 
 def build() -> None:
@@ -267,7 +270,7 @@ def build() -> None:
     export("roll_feeder", parts, dimensions())
     parts["deflector_upper"] = deflector("upper")
     parts["deflector_lower"] = deflector("lower")
-    export("roll_feeder_deflectors", parts, dimensions(), MESHES / "roll_feeder")
+    export("roll_feeder_deflectors", parts, dimensions(True), MESHES / "roll_feeder")
 
 
 if __name__ == "__main__":

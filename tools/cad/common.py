@@ -29,10 +29,10 @@ from build123d import (
 )
 
 MESHES = Path(__file__).resolve().parents[2] / "meshes"
-TOLERANCE = 1.0
-"""Chord error of the STL export [mm] (the issue's limit is 5 mm)."""
-ANGULAR_TOLERANCE = 0.1
-"""Largest angle between adjacent facets' normals on a curve [rad] (about 6 deg)."""
+TOLERANCE = 0.5
+"""Chord error of the STL export [mm] (a CAD package's fine export; at most 5 mm is asked)."""
+ANGULAR_TOLERANCE = 0.05
+"""Largest angle between adjacent facets' normals on a curve [rad] (about 3 deg)."""
 TRANSITION_STRIP = 100.0
 """Longest strip of a belt's troughing transition [mm]."""
 

@@ -153,64 +153,11 @@ def chute_633_option(option: int) -> trimesh.Trimesh:
     )
 
 
-# ------------------------------------------------------------------------------- 1004
-# Seed (3.3, 4.5.1; lines 1401, 1522-1650, 2347-2352, 2867-2875): 1004 to 1005 transfer
-# turning the flow through 90 deg; abrasive sinter-plant raw material, ~100k t/week; local
-# wear of the alumina tiles at the back of the head chute. No dimensions. Guesses:
-# * 1004 belt along +x at 2.5 m/s, head pulley radius 0.4 m (centre 0.4 m below the belt at
-#   x 0); hood x -0.6..1.2, y -0.8..0.8, cover at z 0.6;
-# * back wall (alumina tiles) at x 1.2 from z 0.6 to -2.9;
-# * a 45 deg spoon plate from (y -0.8, z -1.5) to (y 0.8, z -3.1) turning the flow to +y;
-#   the +y side plate stops at z -1.5 to leave the outlet; 1005 belt along +y, surface at
-#   z -3.2, 1.4 m wide, with skirts to y 3.0.
-def chute_1004() -> trimesh.Trimesh:
-    x0, x1, y0, y1, top = -0.6, 1.2, -0.8, 0.8, 0.6
-    parts = [
-        plate((x0, y0, top), (x1, y0, top), (x1, y1, top), (x0, y1, top)),  # cover
-        plate((x1, y0, top), (x1, y1, top), (x1, y1, -2.9), (x1, y0, -2.9)),  # back wall
-        plate((x0, y0, -0.9), (x0, y1, -0.9), (x0, y1, -2.9), (x0, y0, -2.9)),  # front, low
-        plate((x0, y0, top), (x1, y0, top), (x1, y0, -1.5), (x0, y0, -1.5)),  # side, -y
-        plate((x0, y1, top), (x1, y1, top), (x1, y1, -1.5), (x0, y1, -1.5)),  # side, +y
-        plate((x0, y0, -1.5), (x1, y0, -1.5), (x1, y1, -3.1), (x0, y1, -3.1)),  # spoon
-        plate((-0.5, y1, -3.2), (-0.5, 3.0, -3.2), (-0.5, 3.0, -2.8), (-0.5, y1, -2.8)),
-        plate((1.1, y1, -3.2), (1.1, 3.0, -3.2), (1.1, 3.0, -2.8), (1.1, y1, -2.8)),
-    ]
-    return trimesh.util.concatenate(parts)
-
-
-# -------------------------------------------------------------------------------- 886
-# Seed (8.4.3; lines 3696-3721, Table 7): sinter plant blended ore line; the 886 head chute
-# uses a rock box shelf to take the impact on retained material; wet fines (6 wt %) build
-# up on it; high-energy particle-particle contacts mark where material compacts. Guesses:
-# * 886 belt along +x at 2.5 m/s, head pulley radius 0.4 m (centre 0.4 m below the belt at
-#   x 0); hood x -0.7..1.4, y -0.7..0.7, cover at z 0.6; front wall at x 1.4 to z -2.2;
-# * rock box: a shelf 0.5 m deep at z -1.9 on the front wall with a 0.15 m lip at x 0.9, just
-#   below where the free stream would strike the front wall (z -1.54);
-# * below, an inclined plate at 60 deg from (x 1.4, z -2.2) to (0.6, -3.6) delivering -x onto
-#   the receiving belt (surface at z -3.9, running -x, 1.4 m wide), back plate at x -0.7 from
-#   z -0.9 to -2.8, skirts sealed on the belt from x 0.8 to -3.0.
-def chute_886() -> trimesh.Trimesh:
-    x0, x1, y0, y1, top = -0.7, 1.4, -0.7, 0.7, 0.6
-    outline = [(x0, top), (x1, top), (x1, -2.2), (0.6, -3.6), (x0, -3.6)]
-    parts = [
-        extrude([(x0, top), (x1, top), (x1, -2.2), (0.6, -3.6)], y0, y1),
-        extrude([(x0, -0.9), (x0, -2.8)], y0, y1),
-        extrude([(x1, -1.9), (0.9, -1.9), (0.9, -1.75)], y0, y1),  # rock box shelf and lip
-        side(outline, y0),
-        side(outline, y1),
-        plate((-3.0, y0, -3.9), (0.8, y0, -3.9), (0.8, y0, -3.6), (-3.0, y0, -3.6)),
-        plate((-3.0, y1, -3.9), (0.8, y1, -3.9), (0.8, y1, -3.6), (-3.0, y1, -3.6)),
-    ]
-    return trimesh.util.concatenate(parts)
-
-
 BUILDERS = {
     "demo_chute": demo_chute,
     "chute_633": chute_633,
     "chute_633_option1": lambda: chute_633_option(1),
     "chute_633_option2": lambda: chute_633_option(2),
-    "chute_1004": chute_1004,
-    "chute_886": chute_886,
 }
 
 

@@ -1,7 +1,10 @@
 # The 1004 to 1005 transfer at the sinter plant (seed 3.3, 4.5.1): abrasive raw material
-# thrown from the 1004 belt against the alumina-tiled back wall of the head chute and turned
-# through 90 deg by a spoon onto the 1005 belt. Geometry and its guesses: meshes/chute_1004.stl
-# from tools/make_meshes.py (the seed gives no dimensions).
+# thrown from the troughed 1004 belt against the alumina-tiled back wall of the head chute,
+# turned through 90 deg in plan by a rolled spoon onto the troughed 1005 belt between skirts.
+# Geometry: meshes/chute_1004/ (STEP assembly and one STL per part, mm) from
+# tools/cad/chute_1004.py; every dimension, seed-derived or assumed, in
+# meshes/chute_1004/chute_1004.md. The head pulley is the analytic cylinder below (its CAD
+# shell, head_pulley.stl, is for reference only).
 name: chute_1004
 gravity: [0.0, 0.0, -9.81]
 
@@ -16,7 +19,7 @@ solver:
 materials:
   fines:
     library: sinter_fines        # seed Table 7, calibrated to 36 deg
-  alumina:                       # back wall tiles (seed Fig. 57); wear keys are guesses
+  alumina:                       # back wall and spoon tiles (seed Fig. 57); wear keys guessed
     density: 3900.0
     youngs_modulus: 3.0e11
     poisson_ratio: 0.23
@@ -24,6 +27,16 @@ materials:
     friction: 0.4
     rolling_friction: 0.1
     hardness: 1.5e10
+    archard_coefficient: 1.0e-5
+    finnie_coefficient: 1.0e-4
+  steel:                         # hood, front wall, side plates, skirts; wear keys guessed
+    density: 7850.0
+    youngs_modulus: 2.0e11
+    poisson_ratio: 0.3
+    restitution: 0.1
+    friction: 0.4
+    rolling_friction: 0.1
+    hardness: 1.5e9
     archard_coefficient: 1.0e-5
     finnie_coefficient: 1.0e-4
   rubber:
@@ -37,29 +50,29 @@ materials:
 interactions:
   - materials: [fines, alumina]
     friction: 0.4                # seed Table 7
+  - materials: [fines, steel]
+    friction: 0.4                # seed Table 7
 
 meshes:
-  - name: chute
-    file: ../../meshes/chute_1004.stl
-    units: mm
-    material: alumina
+  - {name: hood, file: ../../meshes/chute_1004/hood.stl, units: mm, material: steel}
+  - {name: back_wall, file: ../../meshes/chute_1004/back_wall.stl, units: mm, material: alumina}
+  - {name: front_wall, file: ../../meshes/chute_1004/front_wall.stl, units: mm, material: steel}
+  - {name: side_plates, file: ../../meshes/chute_1004/side_plates.stl, units: mm, material: steel}
+  - {name: spoon, file: ../../meshes/chute_1004/spoon.stl, units: mm, material: alumina}
+  - {name: skirts, file: ../../meshes/chute_1004/skirts.stl, units: mm, material: steel}
 
 belts:
-  - name: belt_1004
+  - name: belt_1004              # troughed carry side, flat over its last 1.2 m at the pulley
     material: rubber
-    centre: [-1.5, 0.0, 0.0]
+    file: ../../meshes/chute_1004/belt_1004.stl
+    units: mm
     direction: [1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 3.0
-    width: 1.2
     speed: 2.5                   # guess
-  - name: belt_1005
+  - name: belt_1005              # troughed at 35 deg, centre line x 0.3
     material: rubber
-    centre: [0.3, 1.5, -3.2]
+    file: ../../meshes/chute_1004/belt_1005.stl
+    units: mm
     direction: [0.0, 1.0, 0.0]
-    width_axis: [1.0, 0.0, 0.0]
-    length: 4.0
-    width: 1.4
     speed: 2.5                   # guess
 
 cylinders:
@@ -68,14 +81,15 @@ cylinders:
     centre: [0.0, 0.0, -0.4]
     axis: [0.0, 1.0, 0.0]
     radius: 0.4
-    length: 1.4
+    length: 1.4                  # ends 0.1 m clear of the side plates (no pinch)
     follow_belt: belt_1004
 
 feeders:
   - name: raw_mix
     material: fines
     mass_flow: 600.0             # t/h: ~100k t/week (seed 3.3)
-    region: {lower: [-2.5, -0.45, 0.03], upper: [-0.9, 0.45, 0.2]}
+    # Over the troughed part of the belt (x < -1.2 m), above its wings (0.1 m up at y 0.35).
+    region: {lower: [-2.8, -0.35, 0.15], upper: [-1.4, 0.35, 0.35]}
     on_belt: belt_1004
     # Parcels of 30 +- 5 mm for the 8 +- 2 mm raw mix (coarse graining, see roll_feeder.yaml).
     size: {distribution: normal, mean: 0.03, std: 0.005, min: 0.02, max: 0.04}
@@ -83,10 +97,10 @@ feeders:
 
 outlets:
   - name: belt_1005_out
-    lower: [-1.0, 3.2, -4.5]
-    upper: [1.6, 4.5, -2.0]
+    lower: [-1.0, 3.8, -4.5]
+    upper: [1.6, 5.0, -2.0]
 
 sensors:
-  impact_grid: {lower: [-0.7, -0.9, -3.3], upper: [1.3, 3.1, 0.7], cell_size: 0.1}
+  impact_grid: {lower: [-0.7, -1.0, -3.3], upper: [1.3, 3.6, 0.7], cell_size: 0.1}
   microphones:
     - {name: mic_1004, position: [2.2, 0.0, -1.0]}  # guess: 1 m behind the back wall

@@ -1,7 +1,11 @@
-# The 886 head chute on the sinter plant's blended ore line (seed 8.4.3): a rock box shelf
-# takes the stream's impact on retained material; wet fines (6 wt %) build up on it. The
-# particle-particle channel records high-energy contacts (the seed's Fig. 174). Geometry and
-# guesses: meshes/chute_886.stl from tools/make_meshes.py.
+# The 886 head chute on the sinter plant's blended ore line (seed 8.4.3): the stream from the
+# troughed 886 belt strikes wet fines (6 wt %) retained in a rock box on the impact wall; the
+# overflow drops onto a rolled spoon that delivers backwards onto the troughed receiving belt
+# between skirts. The particle-particle channel records high-energy contacts (the seed's
+# Fig. 174). Geometry: meshes/chute_886/ (STEP assembly and one STL per part, mm) from
+# tools/cad/chute_886.py; every dimension, seed-derived or assumed, in
+# meshes/chute_886/chute_886.md. The head pulley is the analytic cylinder below (its CAD
+# shell, head_pulley.stl, is for reference only).
 name: chute_886
 gravity: [0.0, 0.0, -9.81]
 
@@ -40,27 +44,26 @@ interactions:
     friction: 0.4                # seed Table 7, 886 HC
 
 meshes:
-  - name: chute
-    file: ../../meshes/chute_886.stl
-    units: mm
-    material: steel
+  - {name: hood, file: ../../meshes/chute_886/hood.stl, units: mm, material: steel}
+  - {name: impact_wall, file: ../../meshes/chute_886/impact_wall.stl, units: mm, material: steel}
+  - {name: rock_box, file: ../../meshes/chute_886/rock_box.stl, units: mm, material: steel}
+  - {name: back_plate, file: ../../meshes/chute_886/back_plate.stl, units: mm, material: steel}
+  - {name: side_plates, file: ../../meshes/chute_886/side_plates.stl, units: mm, material: steel}
+  - {name: spoon, file: ../../meshes/chute_886/spoon.stl, units: mm, material: steel}
+  - {name: skirts, file: ../../meshes/chute_886/skirts.stl, units: mm, material: steel}
 
 belts:
-  - name: belt_886
+  - name: belt_886               # troughed carry side, flat over its last 1.2 m at the pulley
     material: rubber
-    centre: [-1.5, 0.0, 0.0]
+    file: ../../meshes/chute_886/belt_886.stl
+    units: mm
     direction: [1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 3.0
-    width: 1.2
     speed: 2.5                   # guess
-  - name: receiving_belt
+  - name: receiving_belt         # troughed at 35 deg
     material: rubber
-    centre: [-1.2, 0.0, -3.9]
+    file: ../../meshes/chute_886/receiving_belt.stl
+    units: mm
     direction: [-1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 4.0
-    width: 1.4
     speed: 2.5                   # guess
 
 cylinders:
@@ -76,7 +79,8 @@ feeders:
   - name: blended_ore
     material: fines
     mass_flow: 400.0             # t/h (guess)
-    region: {lower: [-2.5, -0.45, 0.03], upper: [-0.9, 0.45, 0.2]}
+    # Over the troughed part of the belt (x < -1.2 m), above its wings (0.1 m up at y 0.35).
+    region: {lower: [-2.8, -0.35, 0.15], upper: [-1.4, 0.35, 0.35]}
     on_belt: belt_886
     # Parcels of 40 +- 5 mm for the 8 +- 2 mm fines (coarse graining, 5x; capillary
     # cohesion per parcel is then too weak by about the size ratio: see roll_feeder.yaml).

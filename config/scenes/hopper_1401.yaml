@@ -50,7 +50,7 @@ meshes:
     file: ../../meshes/hopper_1401/hopper.stl
     units: mm
     material: steel
-  - name: curved_insert          # the 1.5 m curve and the cap over the pocket behind it
+  - name: curved_insert          # the 1.5 m curve and the roof over the pocket behind it
     file: ../../meshes/hopper_1401/curved_insert.stl
     units: mm
     material: steel

@@ -15,7 +15,7 @@ design, a slice of the same CAD along the centre line). All dimensions and their
 meshes/hopper_1401/hopper_1401.md (written by ``build``).
 
 Parts: ``hopper`` (four 45 deg walls and the vertical walls above), ``curved_insert`` (the
-curve, trimmed exactly to the hopper's walls, and the cap over the pocket behind it),
+curve, trimmed exactly to the hopper's walls, and the roof over the pocket behind it),
 ``skirts``, ``end_plate``, ``belt_1401`` and ``mobile_conveyor`` (troughed carry sides, belt
 meshes in the scenes); for reference only: ``mobile_head_pulley`` (an analytic cylinder in
 the scene).
@@ -53,6 +53,7 @@ MOBILE_INCLINE = 12.0  # deg, rising towards its head
 MOBILE_LENGTH = 3000.0  # of its carry side modelled, from the pulley back
 PULLEY_R, PULLEY_L = 300.0, 1100.0
 PULLEY_C = (-600.0, 0.0, 3100.0)  # its top 0.85 m over the hopper's top
+ROOF_DEG = 45.0  # the roof over the pocket behind the insert
 
 
 def curve_profile() -> list:
@@ -63,8 +64,9 @@ def curve_profile() -> list:
     a = math.radians(CURVE_END_DEG)
     centre = (end[0] + CURVE_R * math.sin(a), end[1] + CURVE_R * math.cos(a))
     start = (centre[0] - CURVE_R, centre[1])
+    top = Z_TOP - (start[0] + TOP_HALF) * math.tan(math.radians(ROOF_DEG))
     return [
-        ("line", (start[0], Z_TOP), start),
+        ("line", (start[0], top), start),
         ("arc", centre, CURVE_R, 180.0, 90.0 - CURVE_END_DEG),
     ]
 
@@ -117,13 +119,15 @@ def hopper():
 
 def curved_insert():
     """The curve cut by the hopper's walls (its sides follow the 45 deg walls exactly, seed
-    1732) and a flat cap at the hopper's top over the closed pocket behind it."""
+    1732) and a roof over the closed pocket behind it, from the -x wall's top down to the
+    insert's top: it sheds onto the curve and lies below the walls' top edge, so no coal
+    lands on it and rolls out of the hopper."""
     wide = bent_plate(curve_profile(), -TOP_HALF - 200.0, TOP_HALF + 200.0)
     curve = _common(wide, _interior())
-    x_back = curve_profile()[0][1][0]
-    cap = sheet((-TOP_HALF, -TOP_HALF, Z_TOP), (x_back, -TOP_HALF, Z_TOP),
-                (x_back, TOP_HALF, Z_TOP), (-TOP_HALF, TOP_HALF, Z_TOP))  # fmt: skip
-    return [curve, cap]
+    x_back, z_back = curve_profile()[0][1]
+    roof = sheet((-TOP_HALF, -TOP_HALF, Z_TOP), (x_back, -TOP_HALF, z_back),
+                 (x_back, TOP_HALF, z_back), (-TOP_HALF, TOP_HALF, Z_TOP))  # fmt: skip
+    return [curve, roof]
 
 
 def wing_z(y: float, width: float = BELT_W, trough: float = BELT_TROUGH) -> float:
@@ -187,7 +191,7 @@ def _check() -> None:
 
 def dimensions() -> list:
     xc, zc = _curve_centre()
-    start = curve_profile()[0][2]
+    top, start = curve_profile()[0][1:]
     t = mobile_tangent()
     rows = [
         ("hopper plan", "square", "-", "seed 1671: a square hopper (Fig 58)"),
@@ -216,13 +220,15 @@ def dimensions() -> list:
          "assumed: the old model's; on the outlet's plane, the turn from vertical that the "
          "1.5 m radius can make inside the hopper clearing the -x wall by 0.19 m (coal on "
          "steel, friction 0.6, cannot slide steadily down 25 deg: seed 1773's naive design)"),
-        ("insert: vertical top section", (round(start[0], 1), round(start[1], 1), Z_TOP), "mm",
-         "assumed: x, then z from the arc's start up to the hopper's top, where it hangs "
-         "(seed 1745: suspended from a crane for fitting)"),
+        ("insert: vertical top section", (round(start[0], 1), round(start[1], 1),
+         round(top[1], 1)), "mm",
+         "assumed: x, then z from the arc's start up to the roof behind it"),
         ("insert arc centre (x, z)", (round(xc, 1), round(zc, 1)), "mm",
          "assumed: follows from the foot, its angle and the seed's radius"),
-        ("cap over the pocket behind the insert", "flat, at the hopper's top", "-",
-         "assumed: closes the space between insert and -x wall so no coal fills it"),
+        ("roof over the pocket behind the insert", ROOF_DEG, "deg",
+         "assumed: closes the space between insert and -x wall, from that wall's top down to "
+         "the insert, and sheds onto the curve (a flat cap at the top let coal roll off it out "
+         "of the hopper in a trial run)"),
         ("1401 belt width / troughing", (BELT_W, BELT_TROUGH), "mm / deg",
          "assumed: the old model's 1.2 m belt, on 3-roll 35 deg idlers (common for a loading "
          "zone; the seed gives none)"),

@@ -19,19 +19,26 @@ import rerun.blueprint as rrb
 TIMELINE = "sim_time"
 
 
+#: The plant inputs (``/inputs/<name>``, as the live loop names them), each on its own axis.
+INPUTS = {"belt_speed": "belt speed [m/s]", "moisture": "moisture [wt %]",
+          "feed_rate": "feed rate [t/h]"}  # fmt: skip
+
+
 def blueprint() -> rrb.Blueprint:
-    """3D view of the chute beside the time series and the log."""
+    """3D view of the chute beside the time series (each plant input on its own axis) and the
+    log; the time cursor follows the newest data, so a loaded recording opens at its end."""
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(origin="/chute", name="chute"),
             rrb.Vertical(
-                rrb.TimeSeriesView(origin="/inputs", name="plant inputs"),
+                *(rrb.TimeSeriesView(origin=f"/inputs/{k}", name=v) for k, v in INPUTS.items()),
                 rrb.TimeSeriesView(origin="/sound", name="sound level [dB]"),
                 rrb.TimeSeriesView(origin="/twin", name="real-time factor"),
                 rrb.TextLogView(origin="/log", name="log"),
             ),
             column_shares=[3, 2],
         ),
+        rrb.TimePanel(state="collapsed", timeline=TIMELINE, play_state="following"),
         collapse_panels=True,
     )
 
@@ -88,7 +95,9 @@ class RerunSink:
         self.rec.set_sinks(*sinks, default_blueprint=blueprint())
         rec = self.rec
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        rec.log("/log", rr.TextLog(f"scene {meta['scene']}", level="INFO"), static=False)
+        # At sim_time 0, so that the log view (on sim_time) shows it and the bare walls below.
+        rec.set_time(TIMELINE, duration=0.0)
+        rec.log("/log", rr.TextLog(f"scene {meta['scene']}", level="INFO"))
         # The walls cut to patch size (Twin.patch_meta), once (static); each window updates
         # only the colours, one per surface patch.
         patches = meta.get("patches") or {"display_faces": [], "display_patch": [], "area": [],

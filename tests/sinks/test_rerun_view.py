@@ -1,5 +1,6 @@
 """The rerun sink: its .rrd passes rerun's own verifier (the reference reader) and holds the
-entities the default blueprint shows; its server listens on localhost only."""
+entities the default blueprint shows; the blueprint gives each plant input its own axis and
+follows the newest data; its server listens on localhost only."""
 
 import subprocess
 import sys
@@ -7,9 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import rerun.blueprint as rrb
 
+from dem_twin.live import LiveTwin
 from dem_twin.resources import shipped_scene
-from dem_twin.sinks.rerun_view import RerunSink, colours
+from dem_twin.sinks.rerun_view import INPUTS, RerunSink, blueprint, colours
 from dem_twin.twin import Twin
 
 RERUN = Path(sys.executable).parent / "rerun"
@@ -55,6 +58,33 @@ def test_rrd_verifies_and_holds_the_views_entities(tmp_path):
         "/log",
     ):
         assert entity in printed, entity
+    # Every log line is on sim_time (the scene line too), so the log view, on sim_time, shows it.
+    chunks = rerun_cli("rrd", "print", "-vv", str(rrd)).stdout.split("Chunk(")
+    logs = [c for c in chunks if " - /log - " in c]
+    assert logs and all("index_name: sim_time" in c for c in logs)
+
+
+def views(container) -> list:
+    """The views in a blueprint container, depth first."""
+    found = []
+    for part in container.contents:
+        found += views(part) if isinstance(part, rrb.Container) else [part]
+    return found
+
+
+def test_blueprint_gives_each_plant_input_its_own_axis_and_follows_the_data():
+    live = LiveTwin(Twin(shipped_scene("demo_transfer.yaml")), realtime=False)
+    bp = blueprint()
+    plots = [v for v in views(bp.root_container) if isinstance(v, rrb.TimeSeriesView)]
+    series = {str(v.origin): v.name for v in plots}
+    assert set(INPUTS) == set(live.inputs)  # every input the live loop logs, no other
+    for name, channel in live.inputs.items():
+        # one view per input (not /inputs as a whole), named with the live loop's unit
+        assert series[f"/inputs/{name}"] == f"{name.replace('_', ' ')} [{channel.unit}]"
+    assert "/inputs" not in series
+    assert {"/sound", "/twin"} <= set(series)
+    assert str(bp.time_panel.play_state) == "following"  # a loaded file opens at its end
+    assert str(bp.time_panel.timeline) == "sim_time"
 
 
 def test_server_binds_to_localhost_unless_told_otherwise(tmp_path):

@@ -13,11 +13,9 @@ import numpy as np
 import trimesh
 from mesh_parts import (
     arc,
-    extrude,
     heading,
     parabola,
     plate,
-    side,
     slope_deg,
     tangent_arc_to_line,
 )
@@ -59,46 +57,16 @@ def demo_chute() -> trimesh.Trimesh:
 
 
 # ------------------------------------------------------------------------------ 633-634
-# Seed (6.2, 7.2, 8.4.1, lines 3297-3517, 3680-3695): BOS plant, lime 500 t/h onto 634 via
-# the 633 head chute; an inclined deflector plate takes the first impact (an elliptical wear
-# zone); about 40 facets; curved inserts option 1 (top section shaped around the stream's
-# parabolic path, a high-angled flat plate, a bottom curve onto the existing chute floor) and
-# option 2 (simpler shapes for manufacture). The seed gives no dimensions. Guesses:
-# * 633 belt 1.2 m wide at 2.6 m/s (the seed set the speed from the wear strip because the
-#   drives ran off their rating), head pulley radius 0.4 m, centre 0.4 m below the belt
-#   surface at x = 0; the stream leaves the pulley at its top (v^2 / g R = 1.7 > 1);
-# * hood 1.5 m wide inside (y +-0.75), cover at z 0.7 from x -0.8 to 1.82;
-# * deflector plate (steel liner) from (x 1.82, z 0.7) to (1.0, -1.4), 69 deg from horizontal:
-#   the free stream meets it about 1 m below the belt at ~5 m/s;
-# * below it a front plate to (0.55, -2.4) and the lower chute floor at 55 deg down to
-#   (-0.45, -3.83), delivering backwards (-x) onto 634;
-# * back plate at x -0.8 from z -0.9 (below the pulley) to -3.0; skirts along 634 (y +-0.75,
-#   from the floor's end down to the belt, x -3.2 to 0.2), sealed on the belt: a gap or a
-#   wedge smaller than a lump would pinch lumps against the moving belt;
-# * 634 belt 1.6 m wide, surface at z -4.2, running -x (an in-line reversing transfer).
-HOOD_Y = 0.75
-INSERT_Y = 0.72
+# The 633-634 head chute and its curved inserts are plant CAD now: tools/cad/chute_633.py
+# (make cad PLANTS=chute_633) writes meshes/chute_633/ with every dimension, seed-derived or
+# assumed. What stays here is the earlier facet model's insert profile, which
+# tests/scene/test_shipped.py still checks; it builds no mesh. Its guesses: the deflector
+# plate from (x 1.82, z 0.7) to (1.0, -1.4), the front plate to (0.55, -2.4), the floor at
+# 55 deg to (-0.45, -3.83), the 633 belt at 2.6 m/s over a pulley of radius 0.4 m.
 DEFLECTOR = ((1.82, 0.7), (1.0, -1.4))
 FRONT = ((1.0, -1.4), (0.55, -2.4))
 FLOOR = ((0.55, -2.4), (-0.45, -3.83))
 BELT_633_SPEED = 2.6
-
-
-def chute_633() -> trimesh.Trimesh:
-    """The 633 head chute as built, with its inclined deflector plate."""
-    y0, y1 = -HOOD_Y, HOOD_Y
-    outline = [(-0.8, 0.7), DEFLECTOR[0], DEFLECTOR[1], FRONT[1], FLOOR[1], (-0.8, FLOOR[1][1])]
-    low = FLOOR[1][1]  # the skirts close the sides below the floor's end, down to the belt
-    parts = [
-        extrude([(-0.8, 0.7), DEFLECTOR[0]], y0, y1),  # cover
-        extrude([DEFLECTOR[0], DEFLECTOR[1], FRONT[1], FLOOR[1]], y0, y1),
-        extrude([(-0.8, -0.9), (-0.8, -3.0)], y0, y1),  # back plate
-        side(outline, y0),
-        side(outline, y1),
-        plate((-3.2, y0, -4.2), (0.2, y0, -4.2), (0.2, y0, low), (-3.2, y0, low)),
-        plate((-3.2, y1, -4.2), (0.2, y1, -4.2), (0.2, y1, low), (-3.2, y1, low)),
-    ]
-    return trimesh.util.concatenate(parts)
 
 
 def _check_inside(profile, label: str, clearance: float = 0.03) -> None:
@@ -146,18 +114,8 @@ def insert_633(option: int) -> np.ndarray:
     return profile
 
 
-def chute_633_option(option: int) -> trimesh.Trimesh:
-    """The 633 chute with the curved inserts of ``option`` fitted inside it."""
-    return trimesh.util.concatenate(
-        [chute_633(), extrude(insert_633(option), -INSERT_Y, INSERT_Y)]
-    )
-
-
 BUILDERS = {
     "demo_chute": demo_chute,
-    "chute_633": chute_633,
-    "chute_633_option1": lambda: chute_633_option(1),
-    "chute_633_option2": lambda: chute_633_option(2),
 }
 
 

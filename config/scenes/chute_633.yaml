@@ -1,8 +1,10 @@
-# The 633-634 head chute at the BOS plant (seed 6.2, 7.2, 8.4.1): lime at 500 t/h from the
-# 633 belt over its head pulley onto an inclined deflector plate, down the lower chute onto
-# the 634 belt. Geometry: meshes/chute_633.stl from tools/make_meshes.py, which lists every
-# dimension and which of them are guesses (the seed gives none). The curved-insert designs
-# extend this file: chute_633_option1.yaml, chute_633_option2.yaml.
+# The 633-634 head chute at the BOS plant (seed 6.2, 7.2, 8.4.1): lime at 500 t/h on the
+# troughed 633 belt over its head pulley onto the inclined deflector plate, down the bottom
+# section onto the 634 belt, which runs at 90 deg in plan (+y). Geometry: meshes/chute_633/
+# from tools/cad/chute_633.py (make cad PLANTS=chute_633), one wall per part; its table
+# meshes/chute_633/chute_633.md lists every dimension, seed-derived or assumed. The head
+# pulley is the analytic cylinder below (the CAD part head_pulley.stl is for reference only).
+# The curved-insert designs extend this file: chute_633_option1.yaml, chute_633_option2.yaml.
 name: chute_633
 gravity: [0.0, 0.0, -9.81]
 
@@ -42,28 +44,42 @@ interactions:
     friction: 0.7                # guess
 
 meshes:
-  - name: chute
-    file: ../../meshes/chute_633.stl
+  - name: hood                   # cover, side plates, back plate above and below the belt
+    file: ../../meshes/chute_633/hood.stl
+    units: mm
+    material: liner
+  - name: deflector_plate        # the first impact (seed Fig. 147, 153)
+    file: ../../meshes/chute_633/deflector_plate.stl
+    units: mm
+    material: liner
+  - name: bottom_section         # front plate, floor, back plate, sides, wall under the floor
+    file: ../../meshes/chute_633/bottom_section.stl
+    units: mm
+    material: liner
+  - name: skirts_634             # skirt boards on 634's wings and the tail plate
+    file: ../../meshes/chute_633/skirts_634.stl
     units: mm
     material: liner
 
 belts:
-  - name: belt_633
+  - name: belt_633               # troughed 35 deg, flat for the last 0.6 m to the pulley
     material: rubber
-    centre: [-1.5, 0.0, 0.0]
+    file: ../../meshes/chute_633/belt_633.stl
+    units: mm
     direction: [1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 3.0
-    width: 1.2
-    speed: 2.6                   # m/s (a live input; guess, see tools/make_meshes.py)
-  - name: belt_634
-    material: rubber
-    centre: [-1.6, 0.0, -4.2]
+    speed: 2.6                   # m/s (a live input; assumed, see chute_633.md)
+  - name: belt_633_return        # the return strand under the pulley (keeps 2.6 m/s when the
+    material: rubber             # live input changes belt_633: it closes the pulley's nip)
+    file: ../../meshes/chute_633/belt_633_return.stl
+    units: mm
     direction: [-1.0, 0.0, 0.0]
-    width_axis: [0.0, 1.0, 0.0]
-    length: 3.6
-    width: 1.6
-    speed: 3.0                   # guess
+    speed: 2.6
+  - name: belt_634               # troughed 35 deg through the loading zone
+    material: rubber
+    file: ../../meshes/chute_633/belt_634.stl
+    units: mm
+    direction: [0.0, 1.0, 0.0]
+    speed: 3.0                   # assumed
 
 cylinders:
   - name: head_pulley_633
@@ -78,18 +94,18 @@ feeders:
   - name: lime_feed
     material: lime
     mass_flow: 500.0             # t/h (seed 6.2.2; a live input)
-    region: {lower: [-2.5, -0.45, 0.04], upper: [-0.9, 0.45, 0.26]}
+    region: {lower: [-2.5, -0.35, 0.12], upper: [-0.9, 0.35, 0.34]}  # above the wings
     on_belt: belt_633
     size: {distribution: normal, mean: 0.05, std: 0.01, min: 0.03, max: 0.07}  # Table 7
     seed: 1
 
 outlets:
-  - name: belt_634_out
-    lower: [-4.5, -1.5, -5.5]
-    upper: [-3.3, 1.5, -3.0]
+  - name: belt_634_out           # where 634 leaves the loading zone
+    lower: [-1.2, 2.7, -5.5]
+    upper: [1.0, 4.2, -3.0]
 
 sensors:
-  impact_grid: {lower: [-1.0, -0.9, -4.4], upper: [2.0, 0.9, 0.9], cell_size: 0.1}
+  impact_grid: {lower: [-0.8, -1.0, -4.4], upper: [2.0, 1.6, 0.9], cell_size: 0.1}
   microphones:
-    - name: mic_633              # 1 m outside the deflector plate (the seed's Fig. 178
+    - name: mic_633              # outside the deflector plate (the seed's Fig. 178
       position: [2.8, 0.0, -0.5] # position is not given)

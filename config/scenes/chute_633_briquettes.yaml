@@ -21,7 +21,7 @@ feeders:
   - name: briquette_feed
     material: briquette
     mass_flow: 500.0
-    region: {lower: [-2.5, -0.45, 0.05], upper: [-0.9, 0.45, 0.3]}
+    region: {lower: [-2.5, -0.35, 0.14], upper: [-0.9, 0.35, 0.36]}  # above the wings
     on_belt: belt_633
     size: {distribution: normal, mean: 0.09, std: 0.005, min: 0.08, max: 0.1}
     seed: 1

@@ -21,7 +21,7 @@ feeders:
   - name: olivine_feed
     material: olivine
     mass_flow: 500.0
-    region: {lower: [-2.5, -0.45, 0.04], upper: [-0.9, 0.45, 0.26]}
+    region: {lower: [-2.5, -0.35, 0.12], upper: [-0.9, 0.35, 0.34]}  # above the wings
     on_belt: belt_633
     size: {distribution: normal, mean: 0.04, std: 0.005, min: 0.03, max: 0.05}
     seed: 1

@@ -1,10 +1,18 @@
-# The 633 head chute with curved inserts, design option 1 (seed 7.2.1.1): a top section
-# shaped around the stream's parabola, a high-angled flat plate and a bottom curve onto the
-# chute floor. Same plant inputs as chute_633.yaml; only the geometry differs.
+# The 633 head chute with curved inserts, design option 1 (seed 7.2.1.1): a swept curve shaped
+# around the stream measured in a run of chute_633.yaml (meshes/chute_633/stream_as_built.json)
+# that meets it at a small angle, a rolled turn, a high-angled flat plate and a bottom curve
+# onto the chute floor, hung from the cover in front of the deflector plate. Same plant inputs
+# as chute_633.yaml; only the geometry differs (meshes/chute_633/chute_633_option1.md).
 extends: chute_633.yaml
 name: chute_633_option1
-meshes:
-  - name: chute
-    file: ../../meshes/chute_633_option1.stl
-    units: mm
-    material: liner
+meshes:                          # the as-built walls (lists replace the base's) and the insert
+  - {name: hood, file: ../../meshes/chute_633/hood.stl, units: mm, material: liner}
+  - {name: deflector_plate, file: ../../meshes/chute_633/deflector_plate.stl, units: mm,
+     material: liner}
+  - {name: bottom_section, file: ../../meshes/chute_633/bottom_section.stl, units: mm,
+     material: liner}
+  - {name: skirts_634, file: ../../meshes/chute_633/skirts_634.stl, units: mm, material: liner}
+  - {name: insert_option1, file: ../../meshes/chute_633/insert_option1.stl, units: mm,
+     material: liner}
+  - {name: insert_option1_hanger, file: ../../meshes/chute_633/insert_option1_hanger.stl,
+     units: mm, material: liner}

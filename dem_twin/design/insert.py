@@ -198,6 +198,16 @@ def _check_turn(line: Centreline, s: float, radius: float) -> None:
         )
 
 
+def _resample(points: np.ndarray, spacing: float) -> np.ndarray:
+    """A polyline with points at most ``spacing`` [m] apart (a flat plate's section is two
+    points; its angle to the stream changes along it)."""
+    out = [points[:1]]
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        n = max(int(np.ceil(np.linalg.norm(b - a) / spacing)), 1)
+        out.append(a + np.linspace(0.0, 1.0, n + 1)[1:, None] * (b - a))
+    return np.vstack(out)
+
+
 def contact(points, line: Centreline) -> dict:
     """How a profile (points from its leading edge on, (u, z) [m]) meets a stream: where it
     first reaches the centreline (``meeting_s`` [m] along the stream, ``meeting_angle_deg``
@@ -206,7 +216,7 @@ def contact(points, line: Centreline) -> dict:
     (``lead_clearance`` [m]; negative: the stream strikes the edge). A profile that cut into
     the stream's core would meet the centreline at a large angle or have its leading edge
     inside the stream."""
-    points = np.asarray(points, float)
+    points = _resample(np.asarray(points, float), 0.005)
     dist, s_near = line.signed_distance(points)
     edge = np.interp(s_near, line.s, line.p95)
     inside = np.nonzero(dist <= 0.0)[0]

@@ -126,11 +126,12 @@ def prism_yz(points: Sequence, x0: float, x1: float) -> Solid:
 
 
 def trim(plate, inside: Solid) -> Compound:
-    """The part of ``plate`` inside the solid ``inside``."""
+    """The part of ``plate`` inside the solid ``inside`` (its faces in a fixed order, so an
+    export is the same file each time)."""
     faces = plate.intersect(inside)
     if not faces:
         raise ValueError("the plate lies outside its trimming solid")
-    return Compound(list(faces))
+    return Compound(sorted(faces, key=lambda f: tuple(round(c, 3) for c in f.center())))
 
 
 def wing_height(offset: float, width: float, trough_deg: float) -> float:

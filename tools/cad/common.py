@@ -33,7 +33,7 @@ TOLERANCE = 0.5
 """Chord error of the STL export [mm] (a CAD package's fine export; at most 5 mm is asked)."""
 ANGULAR_TOLERANCE = 0.05
 """Largest angle between adjacent facets' normals on a curve [rad] (about 3 deg)."""
-TRANSITION_STRIP = 100.0
+TRANSITION_STRIP = 25.0
 """Longest strip of a belt's troughing transition [mm]."""
 
 
@@ -111,8 +111,9 @@ def troughed_belt(
         return [Vector(x, y_centre + y, h) for y, h in zip(ys, zs, strict=True)]
 
     faces: list[Face] = []
-    # The transition in strips of at most TRANSITION_STRIP, each a nearly flat ruled surface
-    # (one twisted surface over the whole transition tessellates beyond the chord tolerance).
+    # The transition in strips of at most TRANSITION_STRIP, each faceted into two flat
+    # triangles (one twisted surface over the whole transition tessellated beyond the chord
+    # tolerance, and a B-spline strip per 100 mm into slivers of 0.2 mm).
     strips = max(1, math.ceil(transition / TRANSITION_STRIP))
     start = flat_end - transition
     stations = [(x0, trough_deg)]
@@ -124,15 +125,17 @@ def troughed_belt(
             continue
         sa, sb = section(aa, xa), section(ab, xb)
         for k in range(3):
-            faces.append(_ruled(sa[k], sa[k + 1], sb[k + 1], sb[k]))
+            faces += _ruled(sa[k], sa[k + 1], sb[k + 1], sb[k])
     return faces
 
 
-def _ruled(a: Vector, b: Vector, c: Vector, d: Vector) -> Face:
-    """The ruled surface between edges a-b and d-c (a flat plate when they are coplanar)."""
+def _ruled(a: Vector, b: Vector, c: Vector, d: Vector) -> list[Face]:
+    """The strip between edges a-b and d-c: one flat plate when they are coplanar, else two
+    flat triangles (the twisted strip's facets; over a TRANSITION_STRIP they stay within
+    about 2 mm of the ruled surface, and cost the wall search no slivers)."""
     if abs((b - a).cross(d - a).normalized().dot(c - a)) < 1e-6 * (c - a).length:
-        return sheet(a, b, c, d)
-    return Face.make_surface_from_curves(Line(a, b).edge(), Line(d, c).edge())
+        return [sheet(a, b, c, d)]
+    return [sheet(a, b, c), sheet(a, c, d)]
 
 
 def skirt_boards(x0: float, x1: float, y_inner: float, z_bottom: float, height: float):

@@ -19,12 +19,17 @@ are left, or at ``max_length``; ``Stream.meta["extraction"]["end"]`` says which.
 a curved insert around the fitted stream.
 
 Command: a steady run of a scene on the CPU, sampled and written as JSON (the 633 chute as
-built: warm-up 3 s and 2 s sampled, a few minutes on two cores)::
+built: 3 s of warm-up, then 100 snapshots over 2 s; 4-6 minutes on a shared 2-core machine)::
 
     python -m dem_twin.design.stream config/scenes/chute_633.yaml \\
-        --out meshes/chute_633/stream_as_built.json
+        --out meshes/chute_633/stream_as_built.json [--samples samples.npz]
 
-``make cad PLANTS=chute_633`` then builds the 633 curved inserts from that file.
+``--samples`` keeps the pooled particle samples, and ``--from-samples samples.npz`` extracts
+again from them without a run (other ``--step``, ``--window``, ``--start``). The plane is
+``--origin`` and ``--direction`` (default x-z through the origin: the 633 belt's), the march
+starts at ``--start`` (u, z) [m] (default just above the belt at the pulley's top). Then
+``make cad PLANTS=chute_633`` builds the 633 curved inserts from the JSON
+(tools/cad/chute_633.py: ``insert.swept`` and ``insert.simplified``).
 """
 
 import argparse

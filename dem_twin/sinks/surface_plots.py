@@ -69,7 +69,7 @@ def render_3d(patches: dict, values: np.ndarray, label: str, path: Path, title: 
                        shrink=0.7, pad=0.02)  # fmt: skip
     bar.set_label(label)
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=90)
     plt.close(fig)
 
 
@@ -174,6 +174,6 @@ def unwrapped(patches: dict, values: np.ndarray, label: str, wall_names: list[st
                        shrink=0.8)  # fmt: skip
     bar.set_label(label)
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=90)
     plt.close(fig)
     return [names[r] for r in parts]

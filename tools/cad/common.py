@@ -184,7 +184,10 @@ def export(plant: str, parts: dict, dimensions: Sequence, folder: Path | None = 
         area = round(float(mesh.area) * 1e-6, 4)
         summary[name] = {"triangles": len(mesh.faces), "area_m2": area}
     assembly = Compound(label=plant, children=children)
-    export_step(assembly, folder / f"{plant}.step", unit=Unit.MM, timestamp="2026-01-01T00:00:00")
+    export_step(
+        assembly, folder / f"{plant}.step", unit=Unit.MM, write_pcurves=False,
+        timestamp="2026-01-01T00:00:00",
+    )  # fmt: skip
     total = sum(p["triangles"] for p in summary.values())
     (folder / f"{plant}.json").write_text(
         json.dumps({"plant": plant, "triangles": total, "parts": summary}, indent=1) + "\n"

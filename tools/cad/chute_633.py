@@ -194,15 +194,18 @@ def belt_634():
 
 
 def skirts_634():
-    """Skirt boards along 634, standing on its wings, and the tail plate across the trough
-    at the loading zone's upstream end (the belt runs away from it)."""
+    """Skirt boards along 634, standing on its wings, the tail plate across the trough at
+    the loading zone's upstream end (the belt runs away from it) and the cover over the skirts
+    from the chute's downstream side to their end (a closed skirt box: lumps bouncing off the
+    belt stay in, and so does the dust)."""
     z = _wing_z(SKIRT_HALF, BELT_634_WIDTH, BELT_634_Z)
     y0, y1 = SKIRT_SPAN
     c = 0.5 * BELT_634_WIDTH / 3.0
-    tail = sheet((y0, -SKIRT_HALF, z), (y0, -c, BELT_634_Z), (y0, c, BELT_634_Z),
-                 (y0, SKIRT_HALF, z), (y0, SKIRT_HALF, SKIRT_TOP_Z),
-                 (y0, -SKIRT_HALF, SKIRT_TOP_Z))  # fmt: skip
-    return _on_634([*skirt_boards(y0, y1, SKIRT_HALF, z, SKIRT_TOP_Z - z), tail])
+    h, top = SKIRT_HALF, SKIRT_TOP_Z
+    tail = sheet((y0, -h, z), (y0, -c, BELT_634_Z), (y0, c, BELT_634_Z), (y0, h, z),
+                 (y0, h, top), (y0, -h, top))  # fmt: skip
+    cover = sheet((HALF_WIDTH, -h, top), (y1, -h, top), (y1, h, top), (HALF_WIDTH, h, top))
+    return _on_634([*skirt_boards(y0, y1, h, z, top - z), tail, cover])
 
 
 def as_built_parts() -> dict:
@@ -468,6 +471,13 @@ def as_built_dimensions() -> list:
             f"y {SKIRT_SPAN[0]:.0f} to {SKIRT_SPAN[1]:.0f}",
             "mm",
             "assumed: the chute's width and 1.75 m downstream for the load to settle",
+        ),
+        (
+            "skirt cover",
+            f"z {SKIRT_TOP_Z:.0f}, y {HALF_WIDTH:.0f} to {SKIRT_SPAN[1]:.0f}",
+            "mm",
+            "assumed: the skirt box closed from the chute to the skirts' end (lime dust is a "
+            "hazard, seed 3311; a lump bounced off the empty belt over the open skirts)",
         ),
         (
             "tail plate",

@@ -56,7 +56,7 @@ meshes:
     file: ../../meshes/chute_633/bottom_section.stl
     units: mm
     material: liner
-  - name: skirts_634             # skirt boards on 634's wings and the tail plate
+  - name: skirts_634             # skirt boards on 634's wings, tail plate, cover
     file: ../../meshes/chute_633/skirts_634.stl
     units: mm
     material: liner

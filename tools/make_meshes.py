@@ -1,26 +1,23 @@
-"""Generate the chute meshes in meshes/ from trimesh primitives (run: make meshes).
+"""Generate the demo chute's mesh, meshes/demo_chute.stl, from flat plates (run: python3
+tools/make_meshes.py). The demo transfer is not a seed plant: a small, plausible chute for the
+demo and the tests. The seed plants are plant CAD in tools/cad/ (make cad).
 
 Every wall is an open shell of flat plates (real chutes are sheet metal and the solver needs
-no inside), written in millimetres as CAD exports are. The seed (Bridgeman 2010) names the
-plant chutes but gives few dimensions: each function says which figures come from the seed
-and lists every guess. All scenes use z up; x is the direction of the feed belt's travel
-unless stated.
+no inside), written in millimetres as CAD exports are; z up, x along the feed belt.
 """
 
 from pathlib import Path
 
 import numpy as np
 import trimesh
-from mesh_parts import (
-    arc,
-    heading,
-    parabola,
-    plate,
-    slope_deg,
-    tangent_arc_to_line,
-)
 
 MESHES = Path(__file__).resolve().parent.parent / "meshes"
+
+
+def plate(*corners) -> trimesh.Trimesh:
+    """A flat quadrilateral plate from four corners [m], in order around its edge."""
+    v = np.asarray(corners, dtype=float)
+    return trimesh.Trimesh(v, [[0, 1, 2], [0, 2, 3]], process=False)
 
 
 def demo_chute() -> trimesh.Trimesh:
@@ -57,63 +54,6 @@ def demo_chute() -> trimesh.Trimesh:
 
 
 # ------------------------------------------------------------------------------ 633-634
-# The 633-634 head chute and its curved inserts are plant CAD now: tools/cad/chute_633.py
-# (make cad PLANTS=chute_633) writes meshes/chute_633/ with every dimension, seed-derived or
-# assumed. What stays here is the earlier facet model's insert profile, which
-# tests/scene/test_shipped.py still checks; it builds no mesh. Its guesses: the deflector
-# plate from (x 1.82, z 0.7) to (1.0, -1.4), the front plate to (0.55, -2.4), the floor at
-# 55 deg to (-0.45, -3.83), the 633 belt at 2.6 m/s over a pulley of radius 0.4 m.
-DEFLECTOR = ((1.82, 0.7), (1.0, -1.4))
-FRONT = ((1.0, -1.4), (0.55, -2.4))
-FLOOR = ((0.55, -2.4), (-0.45, -3.83))
-BELT_633_SPEED = 2.6
-
-
-def _check_inside(profile, label: str, clearance: float = 0.03) -> None:
-    """Refuse an insert profile that would cut through the deflector or front plate."""
-    for a, b in (DEFLECTOR, FRONT):
-        a, b = np.asarray(a), np.asarray(b)
-        d = (b - a) / np.linalg.norm(b - a)
-        normal = np.array([d[1], -d[0]])  # towards the inside of the chute (-x side)
-        for p in profile:
-            t = np.dot(p - a, d)
-            if 0.0 <= t <= np.linalg.norm(b - a) and np.dot(p - a, normal) < clearance:
-                raise ValueError(f"{label}: point {p} is not inside the chute")
-
-
-def insert_633(option: int) -> np.ndarray:
-    """Profile (x, z) of the curved insert of option 1 or 2, from where it meets the stream to
-    where it lands tangentially on the chute floor.
-
-    Option 1 (seed 7.2.1.1): a top section that follows the stream's free-flight parabola
-    0.12 m outside it (the seed "superimposed the flow trajectory") from x 0.40 to 0.70 and
-    then tightens on a 0.7 m radius to 110 deg below horizontal (turning the stream before it
-    reaches the deflector), a high-angled flat plate at that angle inside the front plate, and
-    a 1.0 m radius bottom curve onto the 55 deg floor. Guesses: the 0.12 m offset (the
-    stream's thickness), the radii and the 110 deg plate.
-    Option 2 (seed 7.2.1.2: "remove complexities ... easier and more cost effective"): a
-    straight lead-in plate at 36 deg (tangent to the stream near x 0.5), one rolled plate of
-    0.8 m radius to 110 deg, and one flat plate that lands 0.3 m down the floor at a kink
-    instead of a bottom curve. Guesses: all of those numbers.
-    """
-    floor_deg = slope_deg(FLOOR)
-    floor0, floor_dir = np.asarray(FLOOR[0]), heading(floor_deg)
-    if option == 1:
-        top = parabola((0.0, 0.0), BELT_633_SPEED, 0.40, 0.70, 0.12)
-        bend = arc(top[-1], slope_deg(top), -110.0, 0.7)
-        drop = tangent_arc_to_line(bend[-1], -110.0, 1.0, floor0, floor_deg)
-        profile = np.vstack([top, bend[1:], drop[1:]])
-    elif option == 2:
-        lead = np.array([(0.45, 0.0), (0.45, 0.0) + 0.35 * heading(-36.0)])
-        bend = arc(lead[-1], -36.0, -110.0, 0.8)
-        # One flat plate from the rolled plate's end to 0.3 m down the floor.
-        profile = np.vstack([lead, bend[1:], (floor0 + 0.3 * floor_dir)[None]])
-    else:
-        raise ValueError("option is 1 or 2")
-    _check_inside(profile, f"633 option {option}")
-    return profile
-
-
 BUILDERS = {
     "demo_chute": demo_chute,
 }

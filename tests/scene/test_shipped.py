@@ -56,20 +56,6 @@ def test_committed_meshes_match_the_generator():
         )
 
 
-def test_633_inserts_stay_inside_the_chute():
-    """The insert profiles clear the deflector and front plates and end on the floor line."""
-    gen = _generator()
-    (fx0, fz0), (fx1, fz1) = gen.FLOOR
-    for option in (1, 2):
-        profile = gen.insert_633(option)
-        end = profile[-1]
-        # The last point lies on the floor (its line through the two floor corners).
-        cross = (fx1 - fx0) * (end[1] - fz0) - (fz1 - fz0) * (end[0] - fx0)
-        assert abs(cross) < 1e-6
-    with pytest.raises(ValueError, match="not inside"):
-        gen._check_inside(np.array([[1.7, -0.5]]), "outside")  # beyond the deflector
-
-
 def test_variant_extends_its_base(tmp_path):
     """``extends``: mappings merge key by key, lists replace, mesh paths follow the base."""
     base_dir, variant_dir = tmp_path / "base", tmp_path / "variants"

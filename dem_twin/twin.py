@@ -485,8 +485,7 @@ class Twin:
         unit ``normal`` [P, 3], ``area`` [m^2], ``wall`` (index into ``wall_names``), the
         kind of each wall body (mesh, belt, plane, cylinder), and the walls cut to patch size
         for drawing (``display_vertices`` [m], ``display_faces``, ``display_patch``)."""
-        lay = self.solver.patch_layout
-        spec = self.model.spec
+        lay, spec = self.solver.patch_layout, self.model.spec
         vertices, faces, patch = display_mesh(spec.triangles, spec.triangle_wall, lay)
         return {
             "display_vertices": vertices + self.origin,

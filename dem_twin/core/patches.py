@@ -363,7 +363,7 @@ def make_patch_grid(layout: PatchLayout, device) -> PatchGrid:
     return g
 
 
-@wp.func
+@wp.func(inline=True)
 def _find_cell(g: PatchGrid, key: int):
     """Index of cube ``key`` in the sorted occupied cubes, or -1."""
     lo = int(0)
@@ -380,7 +380,7 @@ def _find_cell(g: PatchGrid, key: int):
     return -1
 
 
-@wp.func
+@wp.func(inline=True)
 def patch_index(g: PatchGrid, p: wp.vec3, n: wp.vec3, wall: int):
     """The patch of wall ``wall`` holding surface point p with contact normal n, or -1."""
     d = (p - g.origin) / g.size

@@ -64,7 +64,7 @@ class Sensors:
     """The same channels per surface patch (``patches.py``), independent of tessellation."""
 
 
-@wp.func
+@wp.func(inline=True)
 def cell_index(sensors: Sensors, p: wp.vec3):
     """Flat cell index of point p, or -1 outside the grid."""
     d = (p - sensors.origin) / sensors.cell_size
@@ -76,7 +76,7 @@ def cell_index(sensors: Sensors, p: wp.vec3):
     return ix + sensors.nx * (iy + sensors.ny * iz)
 
 
-@wp.func
+@wp.func(inline=True)
 def finnie(alpha: float):
     """Ductile Finnie erosion function of the impact angle from the surface [rad]."""
     if alpha <= 0.3217:  # 18.43 deg, tan = 1/3
@@ -86,7 +86,7 @@ def finnie(alpha: float):
     return c * c / 3.0
 
 
-@wp.func
+@wp.func(inline=True)
 def record_wall_impact(
     sensors: Sensors,
     p: wp.vec3,
@@ -125,7 +125,7 @@ def record_wall_impact(
             wp.atomic_add(sensors.patches.unmapped, 0, 1)
 
 
-@wp.func
+@wp.func(inline=True)
 def record_wall_shear(
     sensors: Sensors,
     p: wp.vec3,
@@ -153,7 +153,7 @@ def record_wall_shear(
             wp.atomic_add(sensors.patches.shear_work, q, work)
 
 
-@wp.func
+@wp.func(inline=True)
 def record_pair_impact(sensors: Sensors, p: wp.vec3, m_eff: float, v_n: float):
     energy = 0.5 * m_eff * v_n * v_n
     if v_n < 0.0 and energy >= sensors.pp_threshold:

@@ -32,20 +32,21 @@ def event_count(summary: dict) -> int:
     return int(sum(summary[k] for k in EVENT_COUNTS))
 
 
-def speed_limit(scene, wall_speeds: list[float]) -> float:
+def speed_limit(scene, wall_speeds: list[float], belt_speeds: dict[str, float]) -> float:
     """Fastest a particle can move in ``scene`` [m/s], from energy conservation: its fastest
     entry speed with the whole height of the domain fallen (particles leave it lower down),
     plus twice the fastest wall surface (a moving wall gives a particle at most twice its
     speed), and all of it twice again (a heavy particle gives a light one at most twice its
     own speed). An impact faster than this plus the struck wall's own speed is an anomaly
     (``core.anomalies``): far above what a sound run reaches, well below what a false
-    overlap fires a particle at."""
+    overlap fires a particle at. ``wall_speeds`` [m/s] are the walls' fastest surface
+    speeds, ``belt_speeds`` [m/s] each belt's signed speed now, by name."""
     entry = [0.0]
     for f in scene.feeders:
         v = np.asarray(f.velocity, float)
         if f.on_belt is not None:
             belt = scene.wall(f.on_belt)
-            v = v + belt.belt_speed * np.asarray(belt.belt_direction, float)
+            v = v + belt_speeds[f.on_belt] * np.asarray(belt.belt_direction, float)
         entry.append(float(np.linalg.norm(v)))
     if len(scene.particles["velocity"]):
         entry.append(float(np.max(np.linalg.norm(scene.particles["velocity"], axis=1))))

@@ -1,26 +1,52 @@
-"""Compare CUDA-graph stepping with plain launches on a feeder scene (device debugging aid).
+"""Compare stepping with graphs against plain launches on a shipped feeder scene.
 
-Run from the repository root on a CUDA machine: python tools/graph_check.py
+Run from the repository root: python tools/graph_check.py [--device cuda] [--duration 0.3]
+Two twins of the demo scene run the same simulated time, one replaying captured graphs and
+one launching each step; the script prints both runs' particle counts and masses and the
+largest difference in position between particles of one id. On the CPU the two are equal bit
+for bit (exit status 1 if not); on CUDA, where float atomics sum in the threads' order, they
+agree to float32 rounding early on and drift apart as the flow's chaos amplifies that.
 """
 
+import argparse
 import sys
+from pathlib import Path
 
-sys.path.insert(0, ".")
+import numpy as np
 
-import dem_twin  # noqa: E402
-from tests.core.test_timestep_feeders import _feed_scene  # noqa: E402
+import dem_twin
 
-for graph in (50, 0):
-    twin = dem_twin.Twin(_feed_scene(10.0, outlet=False), device="cuda")
-    twin.graph_steps = graph
-    for _ in range(6):
-        twin.run(0.05)
-        p = twin.particles()
-        d = twin.diagnostics()
-        zmin = p["position"][:, 2].min() if len(p["id"]) else 0.0
-        print(
-            f"graph={graph} t={twin.time:.3f} n={len(p['id'])} mass={p['mass'].sum():.4f} "
-            f"inserted={twin.feeders[0].mass_inserted:.4f} lost={d['lost_mass']:.4f} "
-            f"rebuilds={d['rebuilds']} zmin={zmin:.3f} faults={len(twin.faults)}",
-            flush=True,
-        )
+SCENE = Path(__file__).resolve().parent.parent / "config" / "scenes" / "demo_transfer.yaml"
+
+
+def run(device: str, duration: float, use_graph: bool) -> dict:
+    twin = dem_twin.Twin(SCENE, device=device)
+    twin.step(twin.steps_for(duration), use_graph=use_graph)
+    p = twin.particles()
+    order = np.argsort(p["id"])
+    print(
+        f"graphs={use_graph!s:5} t={twin.time:.3f} s particles={len(order)} "
+        f"mass={p['mass'].sum():.4f} kg rebuilds={twin.state.rebuild_count} "
+        f"faults={len(twin.faults)}",
+        flush=True,
+    )
+    return {k: v[order] for k, v in p.items()}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--duration", type=float, default=0.3)
+    args = parser.parse_args()
+    graphs, plain = (run(args.device, args.duration, g) for g in (True, False))
+    if not np.array_equal(graphs["id"], plain["id"]):
+        print("the two runs hold different particles")
+        return 1
+    gap = float(np.max(np.abs(graphs["position"] - plain["position"]), initial=0.0))
+    same = all(np.array_equal(graphs[k], plain[k]) for k in graphs)
+    print(f"largest position difference {gap:.3g} m; bit for bit equal: {same}")
+    return 0 if same or args.device != "cpu" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

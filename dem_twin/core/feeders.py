@@ -63,7 +63,6 @@ class Feeder:
         self.mean_mass = spec.density * spec.sizes.mean_volume(spec.seed)
         max_mass = 0.5 * len(self.sites) * self.mean_mass
         self.period = max_mass / spec.mass_flow if spec.mass_flow > 0 else np.inf
-        self.mass_flow = spec.mass_flow
         self.next_time = spec.start
         self.paid_until = spec.start
         """Simulated time [s] up to which the feed's mass has been owed."""
@@ -71,20 +70,15 @@ class Feeder:
         self.mass_inserted = 0.0
         self.count_inserted = 0
 
-    def set_mass_flow(self, mass_flow: float) -> None:
-        """Change the mass flow [kg/s] (the live feed-rate input)."""
-        if not (np.isfinite(mass_flow) and mass_flow >= 0):
-            raise ValueError(f"mass flow must be finite and >= 0, got {mass_flow}")
-        self.mass_flow = float(mass_flow)
-
     def due(self, time: float) -> bool:
         return time >= self.next_time and time < self.spec.stop
 
-    def plan(self, time: float, occupied_centres, occupied_radii, velocity=None):
+    def plan(self, time: float, mass_flow: float, occupied_centres, occupied_radii, velocity=None):
         """Particles to insert now.
 
         Args:
             time: current simulated time [s].
+            mass_flow: the feed rate in force [kg/s] (a live input: ``Control.feed_rate``).
             occupied_centres: existing particle positions [m], shape [k, 3] (any subset that
                 includes those near the region).
             occupied_radii: their radii [m].
@@ -95,7 +89,7 @@ class Feeder:
         """
         # Owe the mass up to the next event, including any gap left by a late event.
         self.next_time = time + self.period
-        self.mass_owed += self.mass_flow * max(self.next_time - self.paid_until, 0.0)
+        self.mass_owed += mass_flow * max(self.next_time - self.paid_until, 0.0)
         self.paid_until = self.next_time
         free = np.ones(len(self.sites), dtype=bool)
         if len(occupied_centres):
@@ -123,3 +117,21 @@ class Feeder:
         v = self.spec.velocity if velocity is None else velocity
         velocity = np.tile(np.asarray(v, float), (take, 1))
         return sites + jitter, radii, velocity
+
+    def snapshot(self) -> dict:
+        """What planning has changed so far (for a checkpoint)."""
+        return {
+            "rng": self.rng.bit_generator.state,
+            "next_time": self.next_time,
+            "paid_until": self.paid_until,
+            "mass_owed": self.mass_owed,
+            "mass_inserted": self.mass_inserted,
+            "count_inserted": self.count_inserted,
+        }
+
+    def restore(self, values: dict) -> None:
+        """Continue from a ``snapshot``."""
+        self.rng.bit_generator.state = values["rng"]
+        for name in ("next_time", "paid_until", "mass_owed", "mass_inserted"):
+            setattr(self, name, float(values[name]))
+        self.count_inserted = int(values["count_inserted"])

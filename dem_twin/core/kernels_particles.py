@@ -3,7 +3,7 @@
 import warp as wp
 
 from .anomalies import LOST, SUM_LOST_FACE, SUM_LOST_WALL, Anomalies, record_anomaly
-from .types import PARTICLE_ACTIVE
+from .types import PARTICLE_ACTIVE, Contacts, Particles
 
 
 @wp.kernel(enable_backward=False)
@@ -20,19 +20,11 @@ def scatter_particles(
     x: wp.array(dtype=wp.vec3),
     v: wp.array(dtype=wp.vec3),
     w: wp.array(dtype=wp.vec3),
-    radius: wp.array(dtype=float),
-    mass: wp.array(dtype=float),
-    inertia: wp.array(dtype=float),
-    material: wp.array(dtype=int),
-    ids: wp.array(dtype=int),
-    flags: wp.array(dtype=int),
-    liquid: wp.array(dtype=float),
+    particles: Particles,
     bridges: wp.array(dtype=int),
-    wall_slot_wall: wp.array2d(dtype=int),
-    last_wall: wp.array(dtype=int),
-    neighbour_count: wp.array(dtype=int),
-    wall_candidate_count: wp.array(dtype=int),
+    contacts: Contacts,
 ):
+    """Write new particles into ``slots``, with empty lists and no wall history."""
     k = wp.tid()
     i = slots[k]
     r = radius_new[k]
@@ -40,19 +32,19 @@ def scatter_particles(
     x[i] = x_new[k]
     v[i] = v_new[k]
     w[i] = w_new[k]
-    radius[i] = r
-    mass[i] = m
-    inertia[i] = 0.4 * m * r * r
-    material[i] = material_new[k]
-    ids[i] = id_new[k]
-    flags[i] = PARTICLE_ACTIVE
-    liquid[i] = liquid_new[k]
+    particles.radius[i] = r
+    particles.mass[i] = m
+    particles.inertia[i] = 0.4 * m * r * r
+    particles.material[i] = material_new[k]
+    particles.id[i] = id_new[k]
+    particles.flags[i] = PARTICLE_ACTIVE
+    particles.liquid[i] = liquid_new[k]
     bridges[i] = 0
-    neighbour_count[i] = 0
-    wall_candidate_count[i] = 0
-    last_wall[i] = -1
-    for h in range(wall_slot_wall.shape[0]):
-        wall_slot_wall[h, i] = -1
+    contacts.neighbour_count[i] = 0
+    contacts.wall_candidate_count[i] = 0
+    contacts.last_wall[i] = -1
+    for h in range(contacts.wall_slot_wall.shape[0]):
+        contacts.wall_slot_wall[h, i] = -1
 
 
 @wp.func

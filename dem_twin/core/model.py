@@ -1,8 +1,9 @@
-"""The static model: materials, contact laws and walls, on a device.
+"""The static model: materials, contact laws, walls and the sensors' layout, on a device.
 
 ``ModelSpec`` is the host-side description the scene layer fills in (plain numpy and
-dataclasses); ``Model`` is its device form used by the solver. Belt speeds and wall motions
-are the only parts of a model that change while running (``Model.set_belt_speed``).
+dataclasses); ``Model`` is its device form used by the solver. Nothing in a model changes
+while running: the live inputs (belt speeds, wall motion) are a ``Control``, and what a step
+changes is a ``State``.
 """
 
 from dataclasses import dataclass, field
@@ -13,7 +14,17 @@ import warp as wp
 from .capillary import CAPILLARY_MODELS
 from .contact_laws import NORMAL_HERTZ, NORMAL_LINEAR, ROLLING_A, ROLLING_C, ROLLING_NONE
 from .materials import Material, PairOverride, PairTable, build_pair_table
+from .patches import PatchLayout, build_layout
+from .sensors import GridSpec
 from .types import PairParams, Walls
+
+WALL_FIELDS = (
+    "material", "velocity", "angular_velocity", "origin", "belt_direction", "belt_speed",
+    "triangle_count", "tri_a", "tri_b", "tri_c", "tri_normal", "tri_wall", "mesh",
+    "plane_count", "plane_point", "plane_normal", "plane_wall", "cylinder_count",
+    "cyl_centre", "cyl_axis", "cyl_radius", "cyl_half_length", "cyl_inside", "cyl_wall",
+)  # fmt: skip
+"""The fields of ``types.Walls``."""
 
 NORMAL_MODELS = {"hertz": NORMAL_HERTZ, "linear": NORMAL_LINEAR}
 ROLLING_MODELS = {"none": ROLLING_NONE, "constant_torque": ROLLING_A, "epsd": ROLLING_C}
@@ -92,6 +103,8 @@ class ModelSpec:
     """Liquid-solid contact angle [rad]."""
     liquid_density: float = 1000.0
     """Liquid density [kg/m^3]."""
+    grid: GridSpec | None = None
+    """Impact-energy grid and surface-patch size; None records nothing."""
 
     def __post_init__(self) -> None:
         if self.normal_model not in NORMAL_MODELS:
@@ -132,10 +145,36 @@ class Model:
         self.material_density = np.array([m.density for m in spec.materials])
         self.pairs = self._build_pairs()
         self.walls = self._build_walls()
+        self.grid = spec.grid
+        tris = (spec.triangles, spec.triangle_wall) if spec.grid else ([], [])
+        self.patch_layout: PatchLayout = build_layout(
+            *tris, spec.grid.patch_size if spec.grid else 1.0
+        )
+        """The surface patches of the wall meshes (``patches.py``)."""
+        self.moving_mesh = self._has_moving_mesh()
+        """Some wall mesh moves (a linear or angular velocity): its triangles move with it,
+        in each ``State``'s own copy of the wall pose."""
 
     @property
     def has_walls(self) -> bool:
         return bool(len(self.spec.triangles) or self.spec.planes or self.spec.cylinders)
+
+    def _has_moving_mesh(self) -> bool:
+        spec = self.spec
+        moving = {
+            k
+            for k, b in enumerate(spec.walls)
+            if np.any(np.asarray(b.velocity) != 0) or np.any(np.asarray(b.angular_velocity) != 0)
+        }
+        return bool(moving & set(np.asarray(spec.triangle_wall).tolist()))
+
+    def wall_struct(self) -> Walls:
+        """A new ``Walls`` struct holding the model's arrays (to give some fields other
+        arrays: a control's speeds, a state's pose)."""
+        out = Walls()
+        for name in WALL_FIELDS:
+            setattr(out, name, getattr(self.walls, name))
+        return out
 
     def _build_pairs(self) -> PairParams:
         t, d = self.pair_table, self.device
@@ -178,13 +217,14 @@ class Model:
         walls.tri_c = _vec3_array(tris[:, 2], d)
         walls.tri_normal = _vec3_array(normal, d)
         walls.tri_wall = _array(spec.triangle_wall, int, d)
-        self._mesh = None
+        self.mesh = None
+        """Warp BVH over all triangles (None when there are none)."""
         walls.mesh = wp.uint64(0)
         if len(tris):
             points = wp.array(tris.reshape(-1, 3).astype(np.float32), dtype=wp.vec3, device=d)
             indices = wp.array(np.arange(3 * len(tris), dtype=np.int32), dtype=int, device=d)
-            self._mesh = wp.Mesh(points=points, indices=indices)
-            walls.mesh = self._mesh.id
+            self.mesh = wp.Mesh(points=points, indices=indices)
+            walls.mesh = self.mesh.id
 
         walls.plane_count = len(spec.planes)
         pn = np.array([p.normal for p in spec.planes], dtype=np.float64).reshape(-1, 3)
@@ -202,19 +242,3 @@ class Model:
         walls.cyl_inside = _array([int(c.inside) for c in cyl], int, d)
         walls.cyl_wall = _array([c.wall for c in cyl], int, d)
         return walls
-
-    def set_belt_speed(self, wall: int, speed: float) -> None:
-        """Change a belt's surface speed [m/s] while running (no recompilation)."""
-        if not np.isfinite(speed):
-            raise ValueError(f"belt speed must be finite, got {speed}")
-        self.spec.walls[wall].belt_speed = float(speed)
-        self.walls.belt_speed.assign(
-            np.array([b.belt_speed for b in self.spec.walls], dtype=np.float32)
-        )
-
-    def set_angular_velocity(self, wall: int, angular_velocity) -> None:
-        """Change a wall body's angular velocity [rad/s] (roll feeder rpm, pulley speed)."""
-        self.spec.walls[wall].angular_velocity = tuple(float(a) for a in angular_velocity)
-        self.walls.angular_velocity.assign(
-            np.array([b.angular_velocity for b in self.spec.walls], dtype=np.float32)
-        )

@@ -1,12 +1,14 @@
-"""The solver: particle state on a device, neighbour lists, and the step loop.
+"""The solver: advances a ``State`` under a ``Model`` and a ``Control``.
 
-Host wrappers only: every kernel lives in a ``kernels_*`` module. A step is one launch of the
-fused step kernel (forces and integration) plus, when some particle moved more than half the
-skin since the last build, a neighbour rebuild. A batch of steps is captured once as a graph,
-with the rebuild as a conditional node (``wp.capture_if``), so the host neither launches nor
-synchronises per step: a CUDA graph on the GPU, and on the CPU Warp's recorded operation
-stream, replayed in C++ (which spares the Python argument packing of every launch: several
-times faster on small scenes, BENCHMARKS.md).
+Host wrappers only: every kernel lives in a ``kernels_*`` module, and list builds in
+``lists.py``. A step is one launch of the fused step kernel (forces and integration) plus,
+when some particle moved more than half the skin since the last build, a neighbour rebuild.
+A batch of steps is captured once as a graph, with the rebuild as a conditional node
+(``wp.capture_if``), so the host neither launches nor synchronises per step: a CUDA graph on
+the GPU, and on the CPU Warp's recorded operation stream, replayed in C++ (which spares the
+Python argument packing of every launch: several times faster on small scenes,
+BENCHMARKS.md). Graphs hold the addresses of the arrays they were captured with, so each is
+kept for the state and control it was captured for.
 """
 
 import logging
@@ -16,32 +18,23 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from . import kernels_neighbors as kn
 from . import kernels_particles as kp
-from .anomalies import AnomalyWindow, make_anomalies, read_and_reset
+from .anomalies import Anomalies
+from .control import Control
 from .kernels_step import make_step_kernel
+from .lists import ListBuilder, overflow
 from .model import Model
-from .patches import build_layout
-from .sensors import GridSpec, make_sensors
+from .state import ANOMALY_FIELDS, State
 from .types import (
     FAULT_ID_CAPACITY,
-    FLAG_COUNT,
     FLAG_FAULT_COUNT,
     FLAG_HELD_STEPS,
     FLAG_HOLD,
-    FLAG_NEIGHBOUR_OVERFLOW,
     FLAG_REBUILD,
-    FLAG_REBUILDS,
-    FLAG_REBUILDS_AT_SORT,
-    FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_REBUILD,
-    FLAG_WALL_REBUILDS,
     HOLD_OVERFLOW,
-    MAX_WALL_CONTACTS,
     TOUCH_CONTACT,
-    Contacts,
     EntryScratch,
-    Particles,
     StepParams,
 )
 
@@ -53,10 +46,6 @@ CPU_GRAPH_STEPS = 8
 """Largest graph on the CPU [steps]. Recording a step takes milliseconds there and replaying a
 graph tens of microseconds, so short graphs pay back sooner (feeder events cut batches, and a
 capture follows each growth of the lists)."""
-
-
-class ContactOverflowError(RuntimeError):
-    """A fixed-capacity contact buffer overflowed and could not be grown."""
 
 
 class NonFiniteStateError(RuntimeError):
@@ -87,8 +76,6 @@ class SolverOptions:
     domain_upper: tuple = (1e3, 1e3, 1e3)
     outlets: tuple = ()
     """Outlet boxes ((lower xyz), (upper xyz)) [m] that remove particles."""
-    grid: GridSpec | None = None
-    """Impact-energy grid; None records nothing."""
     bridge_reach: float = 0.0
     """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
     crease_angle: float = 20.0
@@ -118,15 +105,35 @@ SPLIT_STEP_MAX_CAPACITY = 16_000
 slots where it pays (the crossover, between that and 100k where it loses, is not measured)."""
 
 
-def _copy_entries(dst: wp.array, src: wp.array) -> None:
-    """Copy a per-entry array (``Solver._entries``) into another of the same shape."""
-    if not src.is_contiguous:  # particle-major: copy the contiguous storage
-        dst, src = dst.transpose(), src.transpose()
-    wp.copy(dst, src)
+class _Binding:
+    """What the launches of one (state, control) pair read: the walls the step sees (the
+    model's, with the control's speeds and the state's pose) and the anomaly counters with
+    the control's speed limit; and the graphs captured with them."""
+
+    def __init__(self, model: Model, state: State, control: Control):
+        self.state, self.control = state, control
+        pose = state.wall_pose
+        self.walls = control.wall_struct(pose.walls if pose is not None else None)
+        self.anomalies = Anomalies()
+        for name in ANOMALY_FIELDS:
+            setattr(self.anomalies, name, getattr(state.anomalies, name))
+        self.anomalies.speed_limit = control.speed_limit
+        self.graphs: dict[int, object] = {}
+        """Graphs by the (even, power-of-two) number of steps each replays."""
+        self.home = None
+        """The position buffer the graphs were captured with."""
+        self.contacts = state.contacts
+        """The lists the graphs were captured with (a growth makes new ones)."""
 
 
 class Solver:
-    """Particles in fixed-capacity slots on one device, advanced by ``step``."""
+    """Advances states of ``model`` with ``capacity`` particle slots by ``step``.
+
+    Args:
+        model: the static model.
+        capacity: particle slots of its states.
+        options: time step, skins, list sizes and kernel choices.
+    """
 
     def __init__(self, model: Model, capacity: int, options: SolverOptions):
         if capacity < 1:
@@ -140,23 +147,6 @@ class Solver:
         self.options = options
         self.capacity = capacity
         self.device = model.device
-        self.step_count = 0
-        self._next_id = 0
-        self.holds = 0
-        """Times graph steps held their state for the host to sort or grow the lists."""
-        self.held_steps = 0
-        """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
-        spec = model.spec
-        grid = options.grid
-        tris = (spec.triangles, spec.triangle_wall) if grid else ([], [])
-        self.patch_layout = build_layout(*tris, grid.patch_size if grid else 1.0)
-        """The surface patches of the wall meshes (``patches.py``)."""
-        self.sensors = make_sensors(
-            options.grid, len(spec.triangles), len(spec.walls), self.device, self.patch_layout
-        )
-        """Impact-energy grid, per-triangle and per-patch accumulators (``sensors.py``)."""
-        self.anomalies = make_anomalies(len(model.spec.walls), self.device)
-        """Deep overlaps, implausible impacts, dropped wall contacts, lost particles."""
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
         """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
@@ -173,15 +163,10 @@ class Solver:
             model.rolling_model,
             model.has_walls,
             model.capillary_model,
-            options.grid is not None,
+            model.grid is not None,
             self.half_lists,
             self.split_step,
         )
-        self._moving_mesh = self._has_moving_mesh()
-        self._allocate_particles()
-        self._allocate_contacts(options.neighbour_capacity, options.wall_candidate_capacity)
-        self._allocate_grid()
-        self._allocate_outlets()
         self.params = StepParams()
         self.params.dt = options.dt
         self.params.gravity = wp.vec3(*model.spec.gravity)
@@ -194,138 +179,98 @@ class Solver:
         self.params.bridge_reach = options.bridge_reach
         self.params.crease_cos = math.cos(math.radians(options.crease_angle))
         self.params.overlap_limit = options.overlap_limit
-        self._graphs: dict[int, object] = {}
-        """Graphs by the (even, power-of-two) number of steps each replays."""
-        self._graphs_failed = False
-        self._graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
-        self.overflow_events = 0
-        """Builds that overflowed a contact list (grown since)."""
-
-    # ----------------------------------------------------------------------------- allocation
-    def _zeros(self, shape, dtype):
-        return wp.zeros(shape, dtype=dtype, device=self.device)
-
-    def _entries(self, m: int, dtype, fill=0):
-        """A per-entry array (m entries per particle), indexed [entry, particle] in kernels.
-
-        Particle-major storage (the default), seen through a transposed view, keeps one
-        particle's entries in shared cache lines: 1.47 times faster on the CPU than
-        entry-major (BENCHMARKS.md). Entry-major storage should coalesce a warp's loads on CUDA
-        (its threads read one entry of neighbouring particles); ``dem-twin bench --layout``
-        measures it. Results are the same either way.
-        """
-        n = self.capacity
-        if self.options.entry_major:
-            return wp.full((m, n), fill, dtype=dtype, device=self.device)
-        return wp.full((n, m), fill, dtype=dtype, device=self.device).transpose()
-
-    def _allocate_particles(self) -> None:
-        n = self.capacity
-        self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
-        self.v = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
-        self.w = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
-        self.bridges = [self._zeros(n, int), self._zeros(n, int)]
-        """Liquid bridges per particle at the last step (double-buffered)."""
-        k = n if self.half_lists else 1
-        self._pair_sums = (self._zeros(k, wp.vec3), self._zeros(k, wp.vec3), self._zeros(k, int))
+        self.lists = ListBuilder(
+            model,
+            capacity,
+            2.0 * options.max_radius + options.skin,
+            options.skin,
+            self.params.wall_half_skin,
+            options.bridge_reach,
+            self.half_lists,
+            options.sort_interval,
+        )
+        """Neighbour and wall-candidate list builds (``lists.py``)."""
+        n = capacity if self.half_lists else 1
+        self._pair_sums = tuple(self._zeros(n, t) for t in (wp.vec3, wp.vec3, int))
         """Half lists: force, torque and bridges of each particle's pairs, summed by the pair
         kernel and cleared by the step kernel."""
-        self.particles = Particles()
-        self.particles.radius = self._zeros(n, float)
-        self.particles.mass = self._zeros(n, float)
-        self.particles.inertia = self._zeros(n, float)
-        self.particles.material = self._zeros(n, int)
-        self.particles.flags = self._zeros(n, int)
-        self.particles.liquid = self._zeros(n, float)
-        self.particles.id = self._zeros(n, int)
-        self.ids = self.particles.id
-        self._density = wp.array(self.model.material_density, dtype=float, device=self.device)
+        self._scratch: EntryScratch | None = None
+        self._density = wp.array(model.material_density, dtype=float, device=self.device)
+        self._outlet_lower, self._outlet_upper = self._outlet_boxes()
+        self._bindings: dict[tuple[int, int], _Binding] = {}
+        self._graphs_failed = False
+        self._graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
 
-    def _allocate_contacts(self, m: int, q: int) -> None:
-        n, h = self.capacity, MAX_WALL_CONTACTS  # a slot for every feature a particle keeps
-        rolling_c = self.model.rolling_model == 2
-        c = Contacts()
-        c.neighbour = self._entries(m, int)
-        c.neighbour_count = self._zeros(n, int)
-        c.touching = self._entries(m, int)
-        c.spring_t = self._entries(m, wp.vec3)
-        c.spring_r = self._entries(m, wp.vec3) if rolling_c else self._zeros((1, 1), wp.vec3)
-        c.wall_candidate = self._entries(q, int)
-        c.wall_candidate_count = self._zeros(n, int)
-        c.wall_slot_wall = self._entries(h, int, fill=-1)
-        c.wall_slot_normal = self._entries(h, wp.vec3)
-        c.wall_slot_spring_t = self._entries(h, wp.vec3)
-        c.wall_slot_spring_r = self._entries(h, wp.vec3)
-        c.wall_slot_state = self._entries(h, int)
-        c.last_wall = wp.full(n, -1, dtype=int, device=self.device)
-        c.position_at_build = self._zeros(n, wp.vec3)
-        c.wall_position_at_build = self._zeros(n, wp.vec3)
-        c.flags = self._zeros(FLAG_COUNT, int)
-        c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
-        c.max_overlap_ratio = self._zeros(1, float)
-        self.contacts = c
-        e = EntryScratch()
-        mm, qq = (m, q) if self.split_step else (1, 1)
-        e.force, e.torque = self._entries(mm, wp.vec3), self._entries(mm, wp.vec3)
-        e.ratio = self._entries(mm, float)
-        e.point, e.normal = self._entries(qq, wp.vec3), self._entries(qq, wp.vec3)
-        e.distance, e.body = self._entries(qq, float), self._entries(qq, int)
-        self.scratch = e
-        # History as it was before a rebuild (the rebuild reads it to carry springs over).
-        self._prev = {
-            "neighbour": self._entries(m, int),
-            "count": self._zeros(n, int),
-            "touching": self._entries(m, int),
-            "spring_t": self._entries(m, wp.vec3),
-            "spring_r": self._entries(m, wp.vec3) if rolling_c else self._zeros((1, 1), wp.vec3),
-        }
-        self._row_identity = wp.array(np.arange(n, dtype=np.int32), dtype=int, device=self.device)
-        self._row_of = self._row_identity
-        self._id_before_sort = self.ids
-        self._rebuild_flag = c.flags[FLAG_REBUILD : FLAG_REBUILD + 1]
-        self._wall_rebuild_flag = c.flags[FLAG_WALL_REBUILD : FLAG_WALL_REBUILD + 1]
+    # ----------------------------------------------------------------------------- objects
+    def state(self) -> State:
+        """A new, empty state for this solver's model and capacity."""
+        o = self.options
+        return State(
+            self.model,
+            self.capacity,
+            o.neighbour_capacity,
+            o.wall_candidate_capacity,
+            len(o.outlets),
+            o.entry_major,
+        )
 
-    def _allocate_grid(self) -> None:
-        n = self.capacity
-        self.cell_size = 2.0 * self.options.max_radius + self.options.skin
-        table = 1
-        while table < 2 * n:
-            table *= 2
-        self._table_mask = table - 1
-        self._grid_origin = wp.vec3(0.0, 0.0, 0.0)
-        self._keys = self._zeros(2 * n, int)
-        self._order = self._zeros(2 * n, int)
-        self._cells = self._zeros(n, wp.vec3i)
-        self._cell_start = self._zeros(table, int)
-        self._cell_end = self._zeros(table, int)
+    def control(self, moisture=(), feed_rate: dict | None = None) -> Control:
+        """A control at the model's initial wall speeds."""
+        return Control(self.model, moisture, feed_rate)
 
-    def _allocate_outlets(self) -> None:
+    def forget(self, state: State) -> None:
+        """Drop the graphs captured for ``state`` (a state no longer stepped)."""
+        self._bindings = {k: b for k, b in self._bindings.items() if b.state is not state}
+
+    def time(self, state: State) -> float:
+        """Simulated time of ``state`` [s]: its steps times the time step, so that it does not
+        depend on how the steps were batched (a sum of batch durations would, in its last
+        bits)."""
+        return state.step_count * self.options.dt
+
+    def _zeros(self, shape, dtype) -> wp.array:
+        return wp.zeros(shape, dtype=dtype, device=self.device)
+
+    def _outlet_boxes(self) -> tuple[wp.array, wp.array]:
         boxes = self.options.outlets
         lower = np.array([b[0] for b in boxes] or [(0, 0, 0)], dtype=np.float32)
         upper = np.array([b[1] for b in boxes] or [(0, 0, 0)], dtype=np.float32)
-        self._outlet_lower = wp.array(lower, dtype=wp.vec3, device=self.device)
-        self._outlet_upper = wp.array(upper, dtype=wp.vec3, device=self.device)
-        self.outlet_mass = self._zeros(len(boxes) + 1, float)
-        self.outlet_number = self._zeros(len(boxes) + 1, int)
+        return (
+            wp.array(lower, dtype=wp.vec3, device=self.device),
+            wp.array(upper, dtype=wp.vec3, device=self.device),
+        )
 
-    def _has_moving_mesh(self) -> bool:
-        spec = self.model.spec
-        moving = {
-            k
-            for k, b in enumerate(spec.walls)
-            if np.any(np.asarray(b.velocity) != 0) or np.any(np.asarray(b.angular_velocity) != 0)
-        }
-        return bool(moving & set(np.asarray(spec.triangle_wall).tolist()))
+    def _binding(self, state: State, control: Control) -> _Binding:
+        if state.model is not self.model or control.model is not self.model:
+            raise ValueError("the state and the control must belong to the solver's model")
+        if state.capacity != self.capacity:
+            raise ValueError(f"state of {state.capacity} slots, solver of {self.capacity}")
+        key = (id(state), id(control))
+        b = self._bindings.get(key)
+        if b is None or b.state is not state or b.control is not control:
+            b = self._bindings[key] = _Binding(self.model, state, control)
+        if b.contacts is not state.contacts:  # the lists grew: new arrays
+            b.graphs, b.home, b.contacts = {}, None, state.contacts
+        return b
+
+    def _entry_scratch(self, state: State) -> EntryScratch:
+        """Per-entry results of the split step, shaped for ``state``'s lists."""
+        m, q = state.neighbour_capacity, state.wall_candidate_capacity
+        mm, qq = (m, q) if self.split_step else (1, 1)
+        e = self._scratch
+        if e is None or e.force.shape[0] != mm or e.point.shape[0] != qq:
+            e = self._scratch = EntryScratch()
+            e.force, e.torque = state.entries(mm, wp.vec3), state.entries(mm, wp.vec3)
+            e.ratio = state.entries(mm, float)
+            e.point, e.normal = state.entries(qq, wp.vec3), state.entries(qq, wp.vec3)
+            e.distance, e.body = state.entries(qq, float), state.entries(qq, int)
+        return e
 
     # ----------------------------------------------------------------------------- particles
-    def free_slots(self) -> np.ndarray:
-        """Indices of unused particle slots."""
-        return np.flatnonzero(self.particles.flags.numpy() == 0)
-
     def add_particles(
-        self, position, velocity, angular_velocity, radius, material, liquid=None
+        self, state: State, position, velocity, angular_velocity, radius, material, liquid=None
     ) -> np.ndarray:
-        """Insert particles into free slots; returns their ids.
+        """Insert particles into free slots of ``state``; returns their ids.
 
         Args:
             position, velocity, angular_velocity: shape [k, 3] [m], [m/s], [rad/s].
@@ -343,17 +288,18 @@ class Solver:
             raise ValueError(f"particle radii must be in (0, {self.options.max_radius}] m")
         if np.any(material < 0) or np.any(material >= self.model.material_count):
             raise ValueError("particle material index out of range")
-        free = self.free_slots()
+        free = state.free_slots()
         if len(free) < k:
-            raise RuntimeError(f"particle capacity {self.capacity} exhausted ({k} to insert)")
+            raise RuntimeError(f"particle capacity {state.capacity} exhausted ({k} to insert)")
         slots = free[:k].astype(np.int32)
-        ids = np.arange(self._next_id, self._next_id + k, dtype=np.int32)
-        self._next_id += k
+        ids = np.arange(state.next_id, state.next_id + k, dtype=np.int32)
+        state.next_id += k
         d = self.device
 
         def arr(a, dtype):
             return wp.array(np.ascontiguousarray(a), dtype=dtype, device=d)
 
+        p, c = state.particles, state.contacts
         wp.launch(
             kp.scatter_particles,
             dim=k,
@@ -367,206 +313,33 @@ class Solver:
                 arr(ids, int),
                 arr(np.zeros(k) if liquid is None else np.asarray(liquid).reshape(k), float),
                 self._density,
-                self.x[0],
-                self.v[0],
-                self.w[0],
-                self.particles.radius,
-                self.particles.mass,
-                self.particles.inertia,
-                self.particles.material,
-                self.ids,
-                self.particles.flags,
-                self.particles.liquid,
-                self.bridges[0],
-                self.contacts.wall_slot_wall,
-                self.contacts.last_wall,
-                self.contacts.neighbour_count,
-                self.contacts.wall_candidate_count,
+                state.x[0],
+                state.v[0],
+                state.w[0],
+                p,
+                state.bridges[0],
+                c,
             ],
             device=d,
         )
-        self.request_rebuild()
+        self.lists.request_rebuild(state)
         return ids.astype(np.int64)
 
-    def remove_particles(self, slots) -> None:
-        """Free the given particle slots."""
+    def remove_particles(self, state: State, slots) -> None:
+        """Free the given particle slots of ``state``."""
         slots = np.asarray(slots, dtype=np.int32).reshape(-1)
         if len(slots):
             wp.launch(
                 kp.deactivate,
                 dim=len(slots),
-                inputs=[wp.array(slots, dtype=int, device=self.device), self.particles.flags],
+                inputs=[wp.array(slots, dtype=int, device=self.device), state.particles.flags],
                 device=self.device,
             )
 
-    def request_rebuild(self) -> None:
-        self._rebuild_flag.fill_(1)
-
-    # ----------------------------------------------------------------------------- neighbours
-    def _compute_order(self) -> None:
-        n = self.capacity
-        wp.launch(
-            kn.cell_keys,
-            dim=n,
-            inputs=[
-                self.x[0],
-                self.particles.flags,
-                self._grid_origin,
-                1.0 / self.cell_size,
-                self._table_mask,
-                self._keys,
-                self._order,
-                self._cells,
-            ],
-            device=self.device,
-        )
-        wp.utils.radix_sort_pairs(self._keys, self._order, n)
-
-    def _rebuild(self) -> None:
-        """Rebuild cell list, neighbour lists (carrying history) and wall candidates."""
-        c, p = self.contacts, self._prev
-        wp.copy(p["count"], c.neighbour_count)
-        for key, src in (
-            ("neighbour", c.neighbour),
-            ("touching", c.touching),
-            ("spring_t", c.spring_t),
-            ("spring_r", c.spring_r),
-        ):
-            _copy_entries(p[key], src)
-        self._build_lists()
-
-    def _build_lists(self) -> None:
-        """Build lists from positions, carrying history from ``_prev`` (rows ``_row_of``)."""
-        n, c, p = self.capacity, self.contacts, self._prev
-        self._compute_order()
-        self._cell_start.zero_()
-        self._cell_end.zero_()
-        wp.launch(
-            kn.cell_ranges,
-            dim=n,
-            inputs=[self._keys, n, self._table_mask, self._cell_start, self._cell_end],
-            device=self.device,
-        )
-        wp.launch(
-            kn.build_neighbour_lists,
-            dim=n,
-            inputs=[
-                self.x[0],
-                self.particles.radius,
-                self.particles.flags,
-                self._cells,
-                self._order,
-                self._cell_start,
-                self._cell_end,
-                self._table_mask,
-                self.options.skin,
-                int(self.half_lists),
-                self._row_of,
-                self._id_before_sort,
-                self.ids,
-                p["neighbour"],
-                p["count"],
-                p["touching"],
-                p["spring_t"],
-                p["spring_r"],
-                c.neighbour,
-                c.neighbour_count,
-                c.touching,
-                c.spring_t,
-                c.spring_r,
-                c.position_at_build,
-                c.flags,
-            ],
-            device=self.device,
-        )
-        if self.model.has_walls:
-            self._build_wall_candidates()
-        wp.launch(kn.end_rebuild, dim=1, inputs=[c.flags], device=self.device)
-
-    def _build_wall_candidates(self) -> None:
-        wp.launch(
-            kn.build_wall_candidates,
-            dim=self.capacity,
-            inputs=[
-                self.x[0],
-                self.particles.radius,
-                self.particles.flags,
-                self.model.walls,
-                self.params.wall_half_skin,
-                self.options.bridge_reach,
-                self.contacts,
-            ],
-            device=self.device,
-        )
-
-    def _rebuild_walls(self) -> None:
-        """Wall candidates alone (a particle moved half the wall skin), history kept."""
-        self._build_wall_candidates()
-        wp.launch(kn.end_wall_rebuild, dim=1, inputs=[self.contacts.flags], device=self.device)
-
-    def _rebuild_in_graph(self) -> None:
-        """A rebuild captured in a graph: held for the host if the spatial sort is due."""
-        flags = self.contacts.flags
-        interval = self.options.sort_interval
-        wp.launch(kn.hold_if_sort_due, dim=1, inputs=[flags, interval], device=self.device)
-        self._rebuild()
-
-    def _sort(self) -> None:
-        """Reorder particle slots along the cell hash so neighbours sit close in memory.
-
-        Each array is gathered into scratch and copied back, so every array keeps its place
-        and the captured graphs, which hold their addresses, stay valid (the state's double
-        buffers only swap, as a step does)."""
-        n, d = self.capacity, self.device
-        self._compute_order()
-        order = self._order[:n]
-        for buffers in (self.x, self.v, self.w):
-            wp.launch(kn.gather_vec3, dim=n, inputs=[buffers[0], order, buffers[1]], device=d)
-            buffers[0], buffers[1] = buffers[1], buffers[0]
-        wp.launch(kn.gather_int, dim=n, inputs=[self.bridges[0], order, self.bridges[1]], device=d)
-        self.bridges[0], self.bridges[1] = self.bridges[1], self.bridges[0]
-        pa = self.particles
-        for name, kernel in (
-            ("radius", kn.gather_float),
-            ("mass", kn.gather_float),
-            ("inertia", kn.gather_float),
-            ("material", kn.gather_int),
-            ("flags", kn.gather_int),
-            ("liquid", kn.gather_float),
-        ):
-            src = getattr(pa, name)
-            before = wp.clone(src)
-            wp.launch(kernel, dim=n, inputs=[before, order, src], device=d)
-        ids_before = wp.clone(self.ids)
-        wp.launch(kn.gather_int, dim=n, inputs=[ids_before, order, self.ids], device=d)
-        c = self.contacts
-        last_wall = wp.clone(c.last_wall)
-        wp.launch(kn.gather_int, dim=n, inputs=[last_wall, order, c.last_wall], device=d)
-        for name, kernel in (
-            ("wall_slot_wall", kn.gather_columns_int),
-            ("wall_slot_normal", kn.gather_columns_vec3),
-            ("wall_slot_spring_t", kn.gather_columns_vec3),
-            ("wall_slot_spring_r", kn.gather_columns_vec3),
-            ("wall_slot_state", kn.gather_columns_int),
-        ):
-            dst = getattr(c, name)
-            before = self._entries(dst.shape[0], dst.dtype)
-            _copy_entries(before, dst)
-            wp.launch(kernel, dim=dst.shape, inputs=[before, order, dst], device=d)
-        # The rebuild that follows maps the old rows' history onto the new rows.
-        self._row_of = wp.clone(order)
-        self._id_before_sort = ids_before
-        self._rebuild()
-        self._row_of = self._row_identity
-        self._id_before_sort = self.ids
-        self.contacts.flags[FLAG_REBUILDS_AT_SORT : FLAG_REBUILDS_AT_SORT + 1].fill_(
-            self.rebuild_count
-        )
-
-    def contact_counts(self) -> np.ndarray:
+    def contact_counts(self, state: State) -> np.ndarray:
         """Particle-particle contacts of each slot at the last step (both partners count the
         contact, with half lists and with full ones), shape [capacity]."""
-        c = self.contacts
+        c = state.contacts
         touching = (c.touching.numpy().T & TOUCH_CONTACT) != 0  # [particle, entry]
         entries = np.minimum(c.neighbour_count.numpy(), touching.shape[1])
         touching &= np.arange(touching.shape[1])[None, :] < entries[:, None]
@@ -575,334 +348,239 @@ class Solver:
             counts = counts + np.bincount(c.neighbour.numpy().T[touching], minlength=self.capacity)
         return counts
 
-    @property
-    def rebuild_count(self) -> int:
-        """Neighbour rebuilds so far (read from the device)."""
-        return int(self.contacts.flags.numpy()[FLAG_REBUILDS])
-
-    @property
-    def wall_rebuild_count(self) -> int:
-        """Wall-candidate builds on their own so far (read from the device)."""
-        return int(self.contacts.flags.numpy()[FLAG_WALL_REBUILDS])
-
-    def _sort_due(self) -> bool:
-        interval = self.options.sort_interval
-        f = self.contacts.flags.numpy()
-        return bool(interval) and f[FLAG_REBUILDS] - f[FLAG_REBUILDS_AT_SORT] >= interval
-
-    def _maybe_rebuild(self) -> None:
-        f = self.contacts.flags.numpy()  # one read of both requests
-        if f[FLAG_WALL_REBUILD] != 0 and f[FLAG_REBUILD] == 0 and self.model.has_walls:
-            self._rebuild_walls()
-            self._grow_if_overflowed()
-        if f[FLAG_REBUILD] != 0:
-            # The sort rides on a displacement rebuild: it happens at the same step however
-            # the steps are batched (the contact sums' order, and so the last bits, follow it).
-            if self._sort_due():
-                self._sort()
-            else:
-                self._rebuild()
-            self._grow_if_overflowed()
-
     # ----------------------------------------------------------------------------- stepping
-    def _launch_step(self) -> None:
-        k, c, n, d = self._kernels, self.contacts, self.capacity, self.device
-        state = [self.x[0], self.v[0], self.w[0], self.bridges[0]]
-        common = [
-            self.params, self.model.pairs, self.particles, *state, c, self.sensors, self.anomalies
-        ]  # fmt: skip
+    def step(
+        self,
+        state_in: State,
+        state_out: State,
+        control: Control,
+        count: int = 1,
+        use_graph: bool | None = None,
+    ) -> None:
+        """Advance ``count`` steps of ``dt`` from ``state_in`` into ``state_out`` under
+        ``control``. The two may be one state (advanced in place, the usual way); when they
+        are two, ``state_in`` is left as it was.
+
+        Args:
+            count: number of steps.
+            use_graph: capture the batch as a graph (default: when no mesh moves).
+
+        Raises:
+            NonFiniteStateError: some particles reached a non-finite state; they were
+                removed, and ``state_out`` is otherwise advanced.
+        """
+        if state_out is not state_in:
+            state_out.assign(state_in)
+        state = state_out
+        if count <= 0:
+            return
+        use_graph = self.uses_graphs if use_graph is None else use_graph
+        use_graph = use_graph and not self._graphs_failed
+        left = count
+        while left > 0:
+            b = self._binding(state, control)
+            skipped = self._step_graph(b, left) if use_graph else self._plain_steps(b, left)
+            held = self._release_hold(state) + skipped
+            state.step_count += left - held
+            left = held
+        self.check(state)
+
+    @property
+    def uses_graphs(self) -> bool:
+        """Whether ``step`` replays graphs by default (no mesh moves, capture works)."""
+        return not self.model.moving_mesh and not self._graphs_failed
+
+    def _launch_step(self, b: _Binding) -> None:
+        k, s, d = self._kernels, b.state, self.device
+        c, n = s.contacts, self.capacity
+        motion = [s.x[0], s.v[0], s.w[0], s.bridges[0]]
+        common = [self.params, self.model.pairs, s.particles, *motion, c, s.sensors, b.anomalies]
         if k.pairs_once is not None:
             wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
+        scratch = self._entry_scratch(s)
         if k.pair_entries is not None:
             dim = (c.neighbour.shape[0], n)
-            wp.launch(k.pair_entries, dim=dim, inputs=[*common, self.scratch], device=d)
+            wp.launch(k.pair_entries, dim=dim, inputs=[*common, scratch], device=d)
         if k.wall_entries is not None:
             wp.launch(
                 k.wall_entries,
                 dim=(c.wall_candidate.shape[0], n),
-                inputs=[self.particles, self.model.walls, self.x[0], c, self.scratch],
+                inputs=[s.particles, b.walls, s.x[0], c, scratch],
                 device=d,
             )
         wp.launch(
             k.step,
-            dim=self.capacity,
+            dim=n,
             inputs=[
                 self.params,
                 self.model.pairs,
-                self.particles,
-                self.model.walls,
-                self.x[0],
-                self.v[0],
-                self.w[0],
-                self.bridges[0],
-                self.contacts,
-                self.x[1],
-                self.v[1],
-                self.w[1],
-                self.bridges[1],
-                self.sensors,
-                self.anomalies,
+                s.particles,
+                b.walls,
+                *motion,
+                c,
+                s.x[1],
+                s.v[1],
+                s.w[1],
+                s.bridges[1],
+                s.sensors,
+                b.anomalies,
                 *self._pair_sums,
-                self.scratch,
+                scratch,
             ],
-            device=self.device,
+            device=d,
         )
-        for buffers in (self.x, self.v, self.w, self.bridges):
+        for buffers in (s.x, s.v, s.w, s.bridges):
             buffers[0], buffers[1] = buffers[1], buffers[0]
 
-    def _move_walls(self) -> None:
-        walls = self.model.walls
+    def _move_walls(self, b: _Binding) -> None:
+        pose, control = b.state.wall_pose, b.control
+        walls = pose.walls
         wp.launch(
             kp.move_triangles,
             dim=walls.triangle_count,
             inputs=[
                 walls.tri_wall,
-                walls.velocity,
-                walls.angular_velocity,
+                control.velocity,
+                control.angular_velocity,
                 walls.origin,
                 self.options.dt,
                 walls.tri_a,
                 walls.tri_b,
                 walls.tri_c,
                 walls.tri_normal,
-                self.model._mesh.points,
+                pose.points,
             ],
             device=self.device,
         )
-        origin = walls.origin.numpy() + walls.velocity.numpy() * self.options.dt
+        origin = walls.origin.numpy() + control.velocity.numpy() * self.options.dt
         walls.origin.assign(origin)
-        self.model._mesh.refit()
+        pose.mesh.refit()
         # Moving geometry invalidates wall candidates: rebuild every step it moves.
-        self.request_rebuild()
+        self.lists.request_rebuild(b.state)
 
-    def _remove_outside(self) -> None:
-        o = self.options
+    def _remove_outside(self, b: _Binding) -> None:
+        o, s = self.options, b.state
         wp.launch(
             kp.remove_at_outlets,
             dim=self.capacity,
             inputs=[
-                self.x[0],
-                self.particles.mass,
-                self.particles.flags,
-                self.ids,
-                self.contacts.last_wall,
+                s.x[0],
+                s.particles.mass,
+                s.particles.flags,
+                s.particles.id,
+                s.contacts.last_wall,
                 self._outlet_lower,
                 self._outlet_upper,
                 len(o.outlets),
                 wp.vec3(*o.domain_lower),
                 wp.vec3(*o.domain_upper),
-                self.outlet_mass,
-                self.outlet_number,
-                self.anomalies,
+                s.outlet_mass,
+                s.outlet_number,
+                b.anomalies,
             ],
             device=self.device,
         )
 
-    def step(self, count: int = 1, use_graph: bool | None = None) -> None:
-        """Advance ``count`` steps of ``dt``.
-
-        Args:
-            count: number of steps.
-            use_graph: capture the batch as a graph (default: when no mesh moves).
-        """
-        if count <= 0:
-            return
-        use_graph = (
-            self.uses_graphs if use_graph is None else use_graph and not self._graphs_failed
-        )
-        left = count
-        while left > 0:
-            skipped = self._step_graph(left) if use_graph else self._plain_steps(left)
-            held = self._release_hold() + skipped
-            self.step_count += left - held
-            left = held
-        self.check()
-
-    def _release_hold(self) -> int:
+    def _release_hold(self, state: State) -> int:
         """After a batch: if its steps held (``FLAG_HOLD``), do what they waited for (grow
         the lists, or sort) and return how many held, to run again."""
-        f = self.contacts.flags.numpy()
+        flags = state.contacts.flags
+        f = flags.numpy()
         hold, held = int(f[FLAG_HOLD]), int(f[FLAG_HELD_STEPS])
         if not hold:
             return 0
-        self.contacts.flags[FLAG_HOLD : FLAG_HELD_STEPS + 1].zero_()
-        self.holds += 1
-        self.held_steps += held
+        flags[FLAG_HOLD : FLAG_HELD_STEPS + 1].zero_()
+        state.holds += 1
+        state.held_steps += held
         if hold == HOLD_OVERFLOW:
-            self._grow_if_overflowed()
+            self.lists.grow_if_overflowed(state)
         else:
-            self._maybe_rebuild()  # the rebuild request stands, and the sort is due
+            self.lists.maybe_rebuild(state)  # the rebuild request stands, and the sort is due
         return held
 
-    @property
-    def uses_graphs(self) -> bool:
-        """Whether ``step`` replays graphs by default (no mesh moves, capture works)."""
-        return not self._moving_mesh and not self._graphs_failed
-
-    @property
-    def time(self) -> float:
-        """Simulated time [s]: steps times the time step, so that it does not depend on how
-        the steps were batched (a sum of batch durations would, in its last bits)."""
-        return self.step_count * self.options.dt
-
-    def _step_graph(self, count: int) -> int:
+    def _step_graph(self, b: _Binding, count: int) -> int:
         """``count`` steps as graphs of power-of-two sizes up to the device's largest (each
         captured once, so a batch cut short by a feeder event reuses the graphs instead of
         capturing anew); an odd last step runs plainly. After a graph whose steps held, the
         rest is left for after the host has acted (the hold flag is read after each graph:
         a sync on CUDA, where ``Twin.step`` syncs once a graph anyway). Returns the steps
         left."""
-        if self._graphs and self.x[0] is not self._graph_home:
+        s = b.state
+        if b.graphs and s.x[0] is not b.home:
             # An odd plain step left the state in the other buffer of each pair: the graphs
             # read the buffers they were captured with, so move the state back there.
-            for buffers in (self.x, self.v, self.w, self.bridges):
+            for buffers in (s.x, s.v, s.w, s.bridges):
                 wp.copy(buffers[1], buffers[0])
                 buffers[0], buffers[1] = buffers[1], buffers[0]
         left = count
         while left >= 2:
             size = min(1 << (left.bit_length() - 1), self._graph_steps)
-            graph = self._graphs.get(size) or self._capture(size)
+            graph = b.graphs.get(size) or self._capture(b, size)
             if graph is None:  # capture unsupported: the rest runs plainly
-                return self._plain_steps(left)
+                return self._plain_steps(b, left)
             wp.capture_launch(graph)
             left -= size
-            if self._holding():
+            if s.contacts.flags.numpy()[FLAG_HOLD]:
                 return left  # the host acts before any more steps
-        return self._plain_steps(left)
+        return self._plain_steps(b, left)
 
-    def _holding(self) -> bool:
-        return bool(self.contacts.flags.numpy()[FLAG_HOLD])
-
-    def _plain_steps(self, count: int) -> int:
+    def _plain_steps(self, b: _Binding, count: int) -> int:
         for _ in range(count):
-            self._maybe_rebuild()
-            self._launch_step()
-            if self._moving_mesh:
-                self._move_walls()
-            self._remove_outside()
+            self.lists.maybe_rebuild(b.state)
+            b = self._binding(b.state, b.control)  # a growth made new lists
+            self._launch_step(b)
+            if b.state.wall_pose is not None:
+                self._move_walls(b)
+            self._remove_outside(b)
         return 0
 
-    def _capture(self, size: int):
+    def _capture(self, b: _Binding, size: int):
         """Capture ``size`` (even) steps as a graph; None if this build cannot capture."""
-        self._maybe_rebuild()
+        s, lists = b.state, self.lists
+        lists.maybe_rebuild(s)
+        b = self._binding(s, b.control)
         # Sort once outside the capture so the radix sort's scratch memory already exists
         # at full size: memory allocated while capturing would be baked into the graph.
-        self._compute_order()
+        lists.compute_order(s)
+        self._entry_scratch(s)
+        flags = s.contacts.flags
+        rebuild = flags[FLAG_REBUILD : FLAG_REBUILD + 1]
+        wall_rebuild = flags[FLAG_WALL_REBUILD : FLAG_WALL_REBUILD + 1]
         try:
             with wp.ScopedCapture(device=self.device) as capture:
                 for _ in range(size):
-                    wp.capture_if(self._rebuild_flag, on_true=self._rebuild_in_graph)
+                    wp.capture_if(rebuild, on_true=lambda: lists.rebuild_in_graph(s))
                     if self.model.has_walls:  # a full rebuild above cleared this one
-                        wp.capture_if(self._wall_rebuild_flag, on_true=self._rebuild_walls)
-                    self._launch_step()
-                    self._remove_outside()
+                        wp.capture_if(wall_rebuild, on_true=lambda: lists.rebuild_walls(s))
+                    self._launch_step(b)
+                    self._remove_outside(b)
         except Exception as exc:  # capture is unsupported by this driver or build
             log.warning("graph capture failed (%s); stepping without graphs", exc)
             self._graphs_failed = True
             return None
-        self._graphs[size] = capture.graph
-        self._graph_home = self.x[0]
+        b.graphs[size] = capture.graph
+        b.home = s.x[0]
         return capture.graph  # capturing recorded the launches without running them
 
     # ----------------------------------------------------------------------------- checks
-    def flags(self) -> dict:
-        """Device-side counters (overflows, faults) as a dict of ints."""
-        f = self.contacts.flags.numpy()
-        return {
-            "neighbour_overflow": int(f[FLAG_NEIGHBOUR_OVERFLOW]),
-            "wall_candidate_overflow": int(f[FLAG_WALL_CANDIDATE_OVERFLOW]),
-            "faults": int(f[FLAG_FAULT_COUNT]),
-        }
-
-    def _grow_if_overflowed(self) -> None:
-        """After a build that overflowed a list, grow the buffers to fit and rebuild."""
-        f = self.flags()
-        if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
-            self.overflow_events += 1
-            m = max(self.contacts.neighbour.shape[0], int(1.25 * f["neighbour_overflow"]) + 1)
-            q = max(
-                self.contacts.wall_candidate.shape[0],
-                int(1.25 * f["wall_candidate_overflow"]) + 1,
-            )
-            self._grow_contacts(m, q)
-
-    def check(self) -> None:
+    def check(self, state: State) -> None:
         """Grow overflowing contact buffers; report non-finite particles.
 
         A neighbour or wall-candidate overflow means a build dropped entries. Stepping without
         a graph grows the lists after every build that overflowed; inside a graph the steps
         after it hold their state until the host has grown them (``FLAG_HOLD``). So no step
-        runs with a truncated list, and ``overflow_events`` counts each growth.
+        runs with a truncated list, and ``State.overflow_events`` counts each growth.
         """
-        self._grow_if_overflowed()
-        f = self.flags()
+        self.lists.grow_if_overflowed(state)
+        f = overflow(state.contacts)
         if f["faults"]:
-            ids_slots = self.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
-            self.remove_particles(ids_slots)
-            ids = self.ids.numpy()[ids_slots].tolist()
-            self.contacts.flags[FLAG_FAULT_COUNT : FLAG_FAULT_COUNT + 1].zero_()
+            ids_slots = state.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
+            self.remove_particles(state, ids_slots)
+            ids = state.particles.id.numpy()[ids_slots].tolist()
+            flags = state.contacts.flags
+            flags[FLAG_FAULT_COUNT : FLAG_FAULT_COUNT + 1].zero_()
             raise NonFiniteStateError(
-                f"{f['faults']} particle(s) reached a non-finite state at t={self.time:.6g} s "
-                f"and were removed; particle ids {ids}",
+                f"{f['faults']} particle(s) reached a non-finite state at "
+                f"t={self.time(state):.6g} s and were removed; particle ids {ids}",
                 ids,
             )
-
-    def _grow_contacts(self, m: int, q: int) -> None:
-        """Reallocate neighbour and wall-candidate buffers and rebuild, keeping history."""
-        old = self.contacts
-        self._allocate_contacts(m, q)
-        c, p = self.contacts, self._prev
-        counters = old.flags.numpy().copy()  # faults and counts carry over
-        counters[[FLAG_NEIGHBOUR_OVERFLOW, FLAG_WALL_CANDIDATE_OVERFLOW, FLAG_HOLD]] = 0
-        c.flags.assign(counters)
-        c.fault_ids, c.max_overlap_ratio = old.fault_ids, old.max_overlap_ratio
-        c.last_wall = old.last_wall
-        c.wall_slot_wall, c.wall_slot_normal = old.wall_slot_wall, old.wall_slot_normal
-        c.wall_slot_spring_t, c.wall_slot_spring_r = old.wall_slot_spring_t, old.wall_slot_spring_r
-        c.wall_slot_state = old.wall_slot_state
-        # Old entries become a prefix of the wider history the rebuild reads.
-        for key, src in (
-            ("neighbour", old.neighbour),
-            ("touching", old.touching),
-            ("spring_t", old.spring_t),
-            ("spring_r", old.spring_r),
-        ):
-            wide = np.zeros_like(p[key].numpy())
-            wide[: src.shape[0], : src.shape[1]] = src.numpy()
-            p[key].assign(wide)
-        wp.copy(p["count"], old.neighbour_count)
-        self._build_lists()
-        self._graphs = {}
-        f = self.flags()
-        if f["neighbour_overflow"] or f["wall_candidate_overflow"]:
-            raise ContactOverflowError(f"contact buffers still overflow after growing: {f}")
-
-    # ----------------------------------------------------------------------------- output
-    def particle_arrays(self) -> dict[str, np.ndarray]:
-        """Host copies of the active particles' state."""
-        active = self.particles.flags.numpy() == 1
-        return {
-            "position": self.x[0].numpy()[active].astype(np.float64),
-            "velocity": self.v[0].numpy()[active].astype(np.float64),
-            "angular_velocity": self.w[0].numpy()[active].astype(np.float64),
-            "radius": self.particles.radius.numpy()[active].astype(np.float64),
-            "mass": self.particles.mass.numpy()[active].astype(np.float64),
-            "material": self.particles.material.numpy()[active].astype(np.int64),
-            "id": self.ids.numpy()[active].astype(np.int64),
-        }
-
-    def set_speed_limit(self, speed: float) -> None:
-        """Fastest a particle can move in the scene [m/s] (``core.anomalies``; inf: no
-        check). A device value, so captured graphs read the new one."""
-        self.anomalies.speed_limit.fill_(float(speed))
-
-    def read_anomalies(self) -> AnomalyWindow:
-        """The anomalies since the last read (then zeroed; see ``core.anomalies``)."""
-        return read_and_reset(self.anomalies)
-
-    def max_overlap_ratio(self, reset: bool = True) -> float:
-        """Largest overlap / radius since the last reset."""
-        value = float(self.contacts.max_overlap_ratio.numpy()[0])
-        if reset:
-            self.contacts.max_overlap_ratio.zero_()
-        return value

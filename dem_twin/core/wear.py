@@ -52,6 +52,22 @@ def wear_depth_rate(
     }
 
 
+def triangle_wear(channels: dict, areas: np.ndarray, window: float, coefficients: dict) -> dict:
+    """Wear depth rates [mm/year] per triangle (``wear_depth_rate``) from sensor channels
+    accumulated over ``window`` seconds (``tri_shear_work`` and ``tri_erosion``; the first
+    ``len(areas)`` entries are the triangles) with the ``coefficients`` of each triangle."""
+    count = len(areas)
+    return wear_depth_rate(
+        channels["tri_shear_work"][:count],
+        channels["tri_erosion"][:count],
+        areas,
+        window,
+        coefficients["archard"],
+        coefficients["finnie"],
+        coefficients["hardness"],
+    )
+
+
 def coefficients(materials) -> dict[str, np.ndarray]:
     """Archard and Finnie coefficients [-] and hardness [Pa] of each of ``materials``."""
     return {

@@ -450,9 +450,12 @@ def _run(args) -> tuple[dict, dict]:
     samples = sample_run(twin, args.warm_up, args.duration, args.every)
     wall = time.perf_counter() - began
     d = twin.diagnostics()
-    belts = {w.name: w.belt_speed for w in twin.scene.walls if w.kind == "belt"}
+    belts = {w.name: twin.belt_speed(w.name) for w in twin.scene.walls if w.kind == "belt"}
     feeders = {
-        f.spec.name: {"mass_flow_t_h": round(f.mass_flow * 3.6, 3), "seed": f.spec.seed}
+        f.spec.name: {
+            "mass_flow_t_h": round(twin.feed_rate(f.spec.name) * 3.6, 3),
+            "seed": f.spec.seed,
+        }
         for f in twin.feeders
     }
     run = {

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.wear import patch_map, triangle_wear
+
 TONNES_PER_HOUR_PER_KG_S = 3.6
 
 
@@ -161,21 +163,9 @@ class FileSink:
 
     def _run_wear(self) -> dict[str, np.ndarray]:
         """Wear rates [mm/year] over the summary's span."""
-        from ..core.wear import wear_depth_rate
-
-        cum = self._cumulative()
         start, end = self._span()
-        count = len(self.meta["triangles"])
-        c = self.meta["wear_coefficients"]
-        return wear_depth_rate(
-            cum["tri_shear_work"][:count],
-            cum["tri_erosion"][:count],
-            self.meta["areas"],
-            end - start,
-            c["archard"],
-            c["finnie"],
-            c["hardness"],
-        )
+        m = self.meta
+        return triangle_wear(self._cumulative(), m["areas"], end - start, m["wear_coefficients"])
 
     def _wear(self, summary) -> None:
         cum = self._cumulative()
@@ -254,8 +244,6 @@ class FileSink:
     def _patch_map(self) -> dict[str, np.ndarray]:
         """The wear map per surface patch over the summary's span (``core.wear.patch_map``):
         impact power [W/m^2] and energy [J/m^2], impacts, wear rates [mm/year]."""
-        from ..core.wear import patch_map
-
         cum = self._cumulative()
         start, end = self._span()
         p = self.meta["patches"]

@@ -73,7 +73,7 @@ def test_impact_faster_than_the_scene_allows_is_kept_out_of_the_grid():
     for limit, implausible in ((None, False), (1.0, True)):
         twin = make(_drop(2.0, sensors=grid))
         if limit is not None:
-            twin.solver.set_speed_limit(limit)
+            twin.control.set_speed_limit(limit)
         twin.run(0.02)
         a = twin.diagnostics()["anomalies"]
         cumulative = twin.sensor_window()["cumulative"]

@@ -190,7 +190,7 @@ def test_wet_pile_settles_without_energy_growth():
         energies.append(twin.diagnostics()["kinetic_energy"])
     assert max(energies[-10:]) < 0.05 * max(energies)
     assert energies[-1] <= energies[-10] + 1e-9
-    assert twin.solver.bridges[0].numpy().sum() > 0
+    assert twin.state.bridges[0].numpy().sum() > 0
 
 
 def test_explosive_rejection_case_stays_bounded():
@@ -218,16 +218,16 @@ def test_moisture_change_applies_to_new_material():
     s = _pile(moisture=2.0)
     s["liquid"]["max_moisture"] = 10.0
     twin = make(s)
-    active = twin.solver.particles.flags.numpy() == 1
-    before = twin.solver.particles.liquid.numpy().copy()
+    active = twin.state.particles.flags.numpy() == 1
+    before = twin.state.particles.liquid.numpy().copy()
     twin.set_moisture(8.0)
-    assert np.array_equal(twin.solver.particles.liquid.numpy(), before)
+    assert np.array_equal(twin.state.particles.liquid.numpy(), before)
     mass = 4 / 3 * np.pi * 0.002**3 * 4000.0
     np.testing.assert_allclose(
         twin._liquid(np.array([0.002]), np.array([0]))[0], mass * 0.08 / 0.92 / 1000.0, rtol=1e-9
     )
     twin.set_moisture(8.0, existing=True)
-    after = twin.solver.particles.liquid.numpy()
+    after = twin.state.particles.liquid.numpy()
     np.testing.assert_allclose(after[active] / before[active], (8 / 92) / (2 / 98), rtol=1e-5)
     with pytest.raises(ValueError, match="max_moisture"):
         twin.set_moisture(12.0)

@@ -24,9 +24,9 @@ def test_neighbour_overflow_grows_and_matches_a_roomy_run():
     small, roomy = make(_pile(4)), make(_pile(64))
     for twin in (small, roomy):
         twin.step(600)
-    assert small.solver.overflow_events > 0
-    assert roomy.solver.overflow_events == 0
-    assert small.solver.contacts.neighbour.shape[0] > 4
+    assert small.state.overflow_events > 0
+    assert roomy.state.overflow_events == 0
+    assert small.state.contacts.neighbour.shape[0] > 4
     a, b = small.particles(), roomy.particles()
     np.testing.assert_array_equal(
         a["position"][np.argsort(a["id"])], b["position"][np.argsort(b["id"])]
@@ -37,12 +37,12 @@ def test_non_finite_state_caught_with_id_and_contained():
     twin = make(_pile(24))
     twin.step(300)
     p = twin.particles()
-    touching = twin.solver.contacts.touching.numpy().sum(axis=0)
+    touching = twin.state.contacts.touching.numpy().sum(axis=0)
     slot = int(np.flatnonzero(touching >= 2)[0])  # a particle with contacts
-    bad_id = int(twin.solver.ids.numpy()[slot])
-    v = twin.solver.v[0].numpy()
+    bad_id = int(twin.state.particles.id.numpy()[slot])
+    v = twin.state.v[0].numpy()
     v[slot] = [np.nan, 0.0, 0.0]
-    twin.solver.v[0].assign(v)
+    twin.state.v[0].assign(v)
     twin.step(1)
     assert twin.faults and twin.faults[0]["particle_ids"] == [bad_id]
     after = twin.particles()

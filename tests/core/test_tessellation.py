@@ -101,7 +101,7 @@ def test_demo_chute_at_four_tessellations_holds_and_agrees_within_seed_noise(tmp
                 ]
             )
             maps[(triangles, seed)] = cumulative["impact_energy"]
-            lay = twin.solver.patch_layout
+            lay = twin.model.patch_layout
             patch_maps[(triangles, seed)] = (lay, cumulative["patch_impact_energy"] / lay.area)
         figures.append(row)
     figures = np.array(figures)  # [tessellation, seed, figure]

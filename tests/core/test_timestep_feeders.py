@@ -73,7 +73,7 @@ def test_feeder_mass_flow_and_no_overlap():
     assert f.mass_owed < 0.02 * expected  # the region was never blocked
     np.testing.assert_allclose(p["mass"].sum(), inserted, rtol=1e-5)
     # Freshly inserted particles never overlap: check the positions right after an event.
-    pos, rad, _ = f.plan(twin.time + f.period, p["position"], p["radius"])
+    pos, rad, _ = f.plan(twin.time + f.period, twin.feed_rate(), p["position"], p["radius"])
     allp, allr = np.concatenate([p["position"], pos]), np.concatenate([p["radius"], rad])
     new = np.arange(len(p["radius"]), len(allr))
     d = np.linalg.norm(allp[new, None] - allp[None], axis=2)
@@ -92,7 +92,7 @@ def test_outlet_removes_and_slots_are_reused():
         diag["outlet_mass"]["exit"] + twin.particles()["mass"].sum(), inserted, rtol=1e-4
     )
     assert twin.feeders[0].count_inserted > twin.solver.capacity / 10
-    assert twin.solver.step_count > 0 and len(twin.solver.free_slots()) > 0
+    assert twin.state.step_count > 0 and len(twin.state.free_slots()) > 0
 
 
 def test_size_distributions():

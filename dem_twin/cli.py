@@ -50,7 +50,7 @@ COMMANDS = {
         "the seed's repose validation against Zhou et al., measured automatically",
     ),
     "bench": (
-        "dem_twin.cli_bench",
+        "dem_twin.bench",
         "main",
         "throughput on a dense bed; bench live|liggghts|speed-error|soak SCENE: the live "
         "loop's real-time factor, against LIGGGHTS, speed against error, a long run",

@@ -15,6 +15,16 @@ from .twin import Twin
 TICK_PERIOD = 0.02
 """Wall-clock period [s] of the real-time loop's ticks (the node's timer)."""
 
+INPUT_RANGES: dict[str, tuple[str, float, float]] = {
+    "belt_speed": ("m/s", 0.0, 10.0),
+    "moisture": ("wt %", 0.0, 15.0),
+    "feed_rate": ("t/h", 0.0, 5000.0),
+}
+"""The plant inputs: unit and the values accepted by default, [low, high] in that unit. The
+node's ``<input>_range`` parameters default to these; moisture is also bounded by the scene's
+``liquid.max_moisture``."""
+INPUTS = tuple(INPUT_RANGES)
+
 
 @dataclass
 class InputChannel:
@@ -111,13 +121,15 @@ class LiveTwin:
         self._sim_anchor = 0.0
         self.lag_dropped = 0.0
         self._last_rates = None
-        defaults = {
-            "belt_speed": ("m/s", 0.0, 10.0, self.belt_speed()),
-            "moisture": ("wt %", 0.0, scene.liquid.max_moisture, self.moisture()),
-            "feed_rate": ("t/h", 0.0, 5000.0, self.feed_rate()),
+        values = {
+            "belt_speed": self.belt_speed(),
+            "moisture": self.moisture(),
+            "feed_rate": self.feed_rate(),
         }
-        for name, (unit, low, high, value) in defaults.items():
-            self.inputs.setdefault(name, InputChannel(name, unit, low, high, value))
+        for name, (unit, low, high) in INPUT_RANGES.items():
+            if name == "moisture":
+                high = min(high, scene.liquid.max_moisture)
+            self.inputs.setdefault(name, InputChannel(name, unit, low, high, values[name]))
 
     # --------------------------------------------------------------------------- inputs
     def belt_speed(self) -> float:

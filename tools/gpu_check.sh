@@ -12,7 +12,7 @@ OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
 live() {  # the 633 chute's live loop, each kernel's device time per step
-    timeout 60 python3 -m dem_twin.bench_live ${SCENE:-config/scenes/chute_633.yaml} \
+    timeout 60 python3 -m dem_twin.bench live ${SCENE:-config/scenes/chute_633.yaml} \
         --device cuda --fill 2 --wall 5 --profile "$@" >> "$OUT/live.jsonl" 2>> "$OUT/live.err"
 }
 bench() {

@@ -7,7 +7,7 @@ set -x
 OUT=${OUT:-gpu_out}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total --format=csv | tee "$OUT/gpu.txt"
-timeout ${SPEED_ERROR_TIMEOUT:-540} python3 -c "from dem_twin.speed_error import main; main()" \
+timeout ${SPEED_ERROR_TIMEOUT:-540} python3 -m dem_twin.bench speed-error \
     config/scenes/chute_633.yaml config/scenes/roll_feeder.yaml --device cuda \
     --duration ${DURATION:-8} --steady-after ${STEADY_AFTER:-4} --repose ${REPOSE:-600} \
     --out /tmp/speed_error 2>&1 | grep -v "^Module" | tee "$OUT/speed_error.log"

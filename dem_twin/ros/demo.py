@@ -212,9 +212,8 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
             if monitor.grids and finish == math.inf:
                 last = monitor.grids[-1]
                 end = seconds_of(last.header.stamp)
-                played = player.done or (
-                    player._start is not None and player._now() - player._start >= duration
-                )  # the player's clock can lag the node's: let it play the whole span
+                # The player's clock can lag the node's: let it play the whole span.
+                played = player.done or player.played_for() >= duration
                 if end + 0.5 * last.window_duration > duration and played:
                     wall = time.monotonic() - start
                     finish = time.monotonic() + 1.0  # its sound levels may still be in flight

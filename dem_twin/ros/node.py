@@ -31,10 +31,10 @@ from std_msgs.msg import Float32
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
 from ..health import anomaly_lines, event_count
-from ..live import TICK_PERIOD, LiveTwin
+from ..live import INPUTS, TICK_PERIOD, LiveTwin
 from ..sinks.recorder import Recorder
 from . import messages
-from .parameters import INPUTS, PARAMETERS, declare, validate
+from .parameters import PARAMETERS, declare, validate
 
 ANOMALY_HOLD_S = 60.0
 """Wall seconds an anomaly keeps the twin's level at WARN."""

@@ -12,7 +12,7 @@ from rcl_interfaces.msg import (
     ParameterType,
 )
 
-INPUTS = ("belt_speed", "moisture", "feed_rate")
+from ..live import INPUT_RANGES
 
 D, N, B, S, DA = (
     ParameterType.PARAMETER_DOUBLE,
@@ -21,6 +21,12 @@ D, N, B, S, DA = (
     ParameterType.PARAMETER_STRING,
     ParameterType.PARAMETER_DOUBLE_ARRAY,
 )
+
+
+def _range(name: str) -> list[float]:
+    """The live loop's default [low, high] of an input (``dem_twin.live.INPUT_RANGES``)."""
+    return list(INPUT_RANGES[name][1:])
+
 
 # name: (type, default, (low, high) or None, description); N: integer, D: double
 PARAMETERS = {
@@ -111,14 +117,19 @@ PARAMETERS = {
     ),
     "moisture_topic": (S, "moisture", None, "std_msgs/Float32 moisture [wt %] (at configure)"),
     "feed_rate_topic": (S, "feed_rate", None, "std_msgs/Float32 feed rate [t/h] (at configure)"),
-    "belt_speed_range": (DA, [0.0, 10.0], None, "accepted belt speeds [m/s]: [low, high]"),
+    "belt_speed_range": (
+        DA,
+        _range("belt_speed"),
+        None,
+        "accepted belt speeds [m/s]: [low, high]",
+    ),
     "moisture_range": (
         DA,
-        [0.0, 15.0],
+        _range("moisture"),
         None,
         "accepted moisture [wt %]: [low, high] (the scene's liquid.max_moisture also bounds it)",
     ),
-    "feed_rate_range": (DA, [0.0, 5000.0], None, "accepted feed rates [t/h]: [low, high]"),
+    "feed_rate_range": (DA, _range("feed_rate"), None, "accepted feed rates [t/h]: [low, high]"),
 }
 
 _DEVICE = re.compile(r"^(cpu|cuda(:\d+)?)$")

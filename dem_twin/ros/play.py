@@ -9,6 +9,7 @@ recorded at.
 
 import argparse
 import importlib
+import math
 import sys
 import time
 
@@ -92,6 +93,10 @@ class Player(Node):
 
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
+
+    def played_for(self) -> float:
+        """Seconds of the player's clock since the first message was due (-inf before)."""
+        return -math.inf if self._start is None else self._now() - self._start
 
     def _play(self) -> None:
         if self.done:

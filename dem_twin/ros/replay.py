@@ -25,11 +25,10 @@ from mcap_ros2.decoder import DecoderFactory
 from dem_msgs.msg import TwinStatus
 
 from ..helptext import first_paragraph
-from ..live import LiveTwin
+from ..live import INPUTS, LiveTwin
 from ..twin import Twin
 from .bag import APPLIED, WindowWriter
 from .messages import TOPICS, seconds_of
-from .parameters import INPUTS
 
 GRID, STATUS = f"/dem_twin/{TOPICS['grid']}", f"/dem_twin/{TOPICS['status']}"
 

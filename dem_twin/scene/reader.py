@@ -54,7 +54,7 @@ class Section:
         value = self.raw(key, default)
         if value is None and default is None:
             return None
-        value = _yaml11_float(value)
+        value = yaml11_float(value)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(key, f"expected a number{what}, got {value!r}")
         value = float(value)
@@ -138,7 +138,7 @@ class Section:
             )
 
 
-def _yaml11_float(value: Any) -> Any:
+def yaml11_float(value: Any) -> Any:
     """PyYAML follows YAML 1.1, which reads ``5.0e7`` (no exponent sign) as a string."""
     if isinstance(value, str):
         try:
@@ -146,6 +146,23 @@ def _yaml11_float(value: Any) -> Any:
         except ValueError:
             return value
     return value
+
+
+def box(sec: Section, with_name: bool = False):
+    """A box ``lower``, ``upper`` [m] (``name`` first with ``with_name``): every component of
+    ``upper`` above ``lower``'s."""
+    lower, upper = sec.vector("lower"), sec.vector("upper")
+    sec.check(
+        "upper",
+        all(u > lo for u, lo in zip(upper, lower, strict=True)),
+        f"every component must exceed lower {list(lower)}",
+    )
+    return (sec.string("name"), lower, upper) if with_name else (lower, upper)
+
+
+def or_inf(value: float | None) -> float:
+    """``value``, or infinity for an absent (None) bound."""
+    return math.inf if value is None else value
 
 
 def each(items: list[Section], read: Callable[[Section], Any]) -> list[Any]:

@@ -291,8 +291,8 @@ def test_settled_heap_does_not_creep(rolling, bound):
     steps (by 40,000 a last sphere may still be finding its place), then left for 1e5 more:
     it stays at rest, its centre of mass drops and its footprint (rms distance from its
     axis) widens by less than ``bound`` of a diameter."""
-    from dem_twin.bench import granular_solver
-    from dem_twin.bench_liggghts import heap_particles
+    from dem_twin.bench.bed import granular_solver
+    from dem_twin.bench.liggghts import heap_particles
 
     pos, radius, floor = heap_particles(600)
     solver = granular_solver(pos, radius, floor, DEVICE, rolling=rolling)

@@ -4,7 +4,7 @@ contact storage layout does not change results."""
 import numpy as np
 import pytest
 
-from dem_twin.bench import dense_bed
+from dem_twin.bench.bed import dense_bed
 
 from .helpers import DEVICE, ROCK, make
 

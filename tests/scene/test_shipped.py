@@ -92,13 +92,13 @@ def test_live_preset_is_the_reports_knobs_on_its_base():
     """chute_633_live.yaml is chute_633.yaml with the speed-against-error report's live
     knobs (E / 10, time-step factor 0.1): if the base or the library lime changes, the
     preset says so here instead of drifting from what the report measured."""
-    from dem_twin import speed_error as se
+    from dem_twin.bench.speed_error_runs import apply_knobs
     from dem_twin.scene.scene import scene_dict
 
     path = ROOT / "config" / "scenes" / "chute_633.yaml"
     base = dem_twin.load_scene(path)
     knobs = {"stiffness": 0.1, "factor": 0.1}
-    expected = dem_twin.load_scene(se.apply_knobs(scene_dict(path), knobs, base))
+    expected = dem_twin.load_scene(apply_knobs(scene_dict(path), knobs, base))
     live = dem_twin.load_scene(ROOT / "config" / "scenes" / "chute_633_live.yaml")
     assert live.solver.time_step_factor == expected.solver.time_step_factor
     for a, b in zip(live.materials, expected.materials, strict=True):

@@ -5,8 +5,8 @@ without overlaps, and the heap angle is measured right on a cone of known slope.
 import numpy as np
 import pytest
 
-from dem_twin import bench_liggghts as bl
-from dem_twin.bench import LIME, STEEL, bed_particles
+from dem_twin.bench import liggghts as bl
+from dem_twin.bench.bed import LIME, STEEL, bed_particles
 
 
 def test_input_script_carries_the_same_physics():

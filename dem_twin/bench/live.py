@@ -17,13 +17,13 @@ import time
 import numpy as np
 import warp as wp
 
-from .bench import kernel_profile
-from .core.solver import GRAPH_STEPS
-from .helptext import first_paragraph
-from .live import TICK_PERIOD, LiveTwin
-from .scene import find_scene
-from .scene.scene import load_scene, parse_overrides
-from .twin import Twin
+from ..core.solver import GRAPH_STEPS
+from ..helptext import first_paragraph
+from ..live import TICK_PERIOD, LiveTwin
+from ..scene import find_scene
+from ..scene.scene import load_scene, parse_overrides
+from ..twin import Twin
+from .bed import kernel_profile
 
 
 def _synced(twin: Twin) -> float:

@@ -1,6 +1,7 @@
 """The speed-against-error report: its error measures against hand calculations, the knobs
 it turns, and its runs (a repeated run has no error; a coarser one has)."""
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -9,13 +10,32 @@ import numpy as np
 import pytest
 
 import dem_twin
-from dem_twin import speed_error as se
+from dem_twin.bench import speed_error, speed_error_report
+from dem_twin.bench.speed_error_measures import (
+    ANALYSIS_LIMITS,
+    LIVE_LIMITS,
+    compare,
+    noise_l1,
+    pareto,
+    preset,
+    resolution,
+    result_row,
+    span_energy,
+)
+from dem_twin.bench.speed_error_runs import (
+    FRAMES_FILE,
+    RunResult,
+    Variant,
+    apply_knobs,
+    run_all,
+    run_variant,
+)
 from dem_twin.scene.scene import scene_dict
 
-ROOT = Path(__file__).parents[1]
+ROOT = Path(__file__).parents[2]
 
 
-def _fake_run(folder: Path, energy, peak, levels, flow, wall) -> se.RunResult:
+def _fake_run(folder: Path, energy, peak, levels, flow, wall) -> RunResult:
     folder.mkdir(parents=True)
     np.savez(folder / "grids.npz", impact_energy=np.asarray(energy, float))
     summary = {
@@ -25,13 +45,13 @@ def _fake_run(folder: Path, energy, peak, levels, flow, wall) -> se.RunResult:
         "simulated_s": 2.0,
         "total_impact_energy_J": float(np.sum(energy)),
     }
-    return se.RunResult(se.Variant("x"), folder, summary, wall, 100, 1e-4, 1e4)
+    return RunResult(Variant("x"), folder, summary, wall, 100, 1e-4, 1e4)
 
 
 def test_errors_against_hand_calculations(tmp_path):
     ref = _fake_run(tmp_path / "ref", [[4.0, 0.0], [6.0, 0.0]], [0, 0, 0], {"a": 90.0}, 500, 8)
     run = _fake_run(tmp_path / "run", [[3.0, 1.0], [6.0, 2.0]], [0.3, 0.4, 0], {"a": 90.7}, 450, 2)
-    e = se.compare(run, ref)
+    e = compare(run, ref)
     assert e["energy_l1"] == pytest.approx((1 + 1 + 0 + 2) / 10)
     assert e["peak_shift_m"] == pytest.approx(0.5)
     assert e["sound_db"] == pytest.approx(0.7)
@@ -41,22 +61,22 @@ def test_errors_against_hand_calculations(tmp_path):
 
 def test_pareto_front_and_presets():
     points = [(1, 0.5), (2, 0.3), (3, 0.4), (4, 0.1), (0.5, 0.05)]
-    assert se.pareto(points) == [4, 3]
+    assert pareto(points) == [4, 3]
     rows = [
         {"name": "reference", "speed_up": 1, "energy_l1": 0, "sound_db": 0, "mass_flow": 0},
         {"name": "a", "speed_up": 12, "energy_l1": 0.08, "sound_db": 0.9, "mass_flow": 0.01},
         {"name": "b", "speed_up": 30, "energy_l1": 0.15, "sound_db": 0.4, "mass_flow": 0.01},
         {"name": "c", "speed_up": 5, "energy_l1": 0.03, "sound_db": 0.2, "mass_flow": 0.01},
     ]
-    assert se.preset(rows, se.LIVE_LIMITS)["name"] == "a"
-    assert se.preset(rows, se.ANALYSIS_LIMITS)["name"] == "c"
+    assert preset(rows, LIVE_LIMITS)["name"] == "a"
+    assert preset(rows, ANALYSIS_LIMITS)["name"] == "c"
 
 
 def test_knobs_scale_the_scene():
     path = ROOT / "config" / "scenes" / "chute_633.yaml"
     base = dem_twin.load_scene(path)
     knobs = {"coarse": 2.0, "stiffness": 0.1, "factor": 0.2, "seed": 1}
-    scene = dem_twin.load_scene(se.apply_knobs(scene_dict(path), knobs, base))
+    scene = dem_twin.load_scene(apply_knobs(scene_dict(path), knobs, base))
     f0, f1 = base.feeders[0], scene.feeders[0]
     assert f1.sizes.largest == pytest.approx(2 * f0.sizes.largest)
     assert f1.sizes.smallest == pytest.approx(2 * f0.sizes.smallest)
@@ -74,15 +94,15 @@ def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
     path = ROOT / "tests" / "ros" / "wet_plate.yaml"
     data, base = scene_dict(path), dem_twin.load_scene(path)
     runs = [
-        se.run_variant(data, v, base, "cpu", 0.6, 0.2, 0.2, tmp_path / name)
+        run_variant(data, v, base, "cpu", 0.6, 0.2, 0.2, tmp_path / name)
         for name, v in (
-            ("a", se.Variant("reference")),
-            ("b", se.Variant("reference")),
-            ("c", se.Variant("dt x2", {"factor": 0.1})),
+            ("a", Variant("reference")),
+            ("b", Variant("reference")),
+            ("c", Variant("dt x2", {"factor": 0.1})),
         )
     ]
     assert runs[0].summary["total_impact_energy_J"] > 0
-    same, coarse = se.compare(runs[1], runs[0]), se.compare(runs[2], runs[0])
+    same, coarse = compare(runs[1], runs[0]), compare(runs[2], runs[0])
     assert same["energy_l1"] == 0.0 and same["mass_flow"] == 0.0
     assert coarse["energy_l1"] > 0.0 and runs[2].dt == pytest.approx(2 * runs[0].dt)
     rows = [
@@ -91,13 +111,13 @@ def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
             "knobs": "",
             "dt_s": r.dt,
             "wall_s": r.wall_s,
-            **se.compare(r, runs[0]),
+            **compare(r, runs[0]),
         }
         for r in runs
     ]
     block = {"rows": rows, "live": None, "analysis": None}
-    se.plot({"wet_plate": rows}, tmp_path / "speed_error.png")
-    md = se.report(
+    speed_error_report.plot({"wet_plate": rows}, tmp_path / "speed_error.png")
+    md = speed_error_report.report(
         {"wet_plate": block},
         {"command": "test", "device": "cpu", "date": "-", "duration": 0.6, "steady_after": 0.2},
         tmp_path,
@@ -107,7 +127,7 @@ def test_repeated_run_has_no_error_and_a_coarser_step_has(tmp_path):
     rows[1]["name"] = "noise floor"
     meta = {"command": "test", "device": "cpu", "date": "-", "duration": 0.6, "steady_after": 0.2}
     (tmp_path / "speed_error.json").write_text(json.dumps({"meta": meta, "wet_plate": block}))
-    se.main(["--rebuild", "--out", str(tmp_path)])
+    speed_error.main(["--rebuild", "--out", str(tmp_path)])
     text = md.read_text()
     assert "**Noise floor:**" in text and ("cannot tell" in text) == (rows[1]["energy_l1"] > 0.05)
 
@@ -116,12 +136,12 @@ def test_noise_floor_sets_the_span_that_resolves_a_limit():
     """A floor of 13 % over 4.5 s: half the 10 % limit (5 %) needs (13 / 5)^2 times the span;
     a floor of 4 % is resolved already."""
     rows = [{"name": "reference", "energy_l1": 0.0}, {"name": "noise floor", "energy_l1": 0.13}]
-    r = se.resolution(rows, 4.5)
+    r = resolution(rows, 4.5)
     assert r["resolved"] is False
     assert r["span_needed_s"] == pytest.approx(4.5 * (0.13 / 0.05) ** 2)
     rows[1]["energy_l1"] = 0.04
-    assert se.resolution(rows, 4.5)["resolved"] is True
-    assert se.resolution(rows[:1], 4.5)["resolved"] is None
+    assert resolution(rows, 4.5)["resolved"] is True
+    assert resolution(rows[:1], 4.5)["resolved"] is None
 
 
 def test_a_time_step_capped_by_stability_is_flagged(tmp_path):
@@ -130,10 +150,10 @@ def test_a_time_step_capped_by_stability_is_flagged(tmp_path):
     path = ROOT / "tests" / "ros" / "wet_plate.yaml"
     data, base = scene_dict(path), dem_twin.load_scene(path)
     capped, free = (
-        se.run_variant(data, se.Variant(n, k), base, "cpu", 0.1, 0.0, 0.1, tmp_path / n)
+        run_variant(data, Variant(n, k), base, "cpu", 0.1, 0.0, 0.1, tmp_path / n)
         for n, k in (("wide", {"factor": 0.5}), ("shipped", {}))
     )
-    twin = dem_twin.Twin(se.apply_knobs(data, {"factor": 0.5}, base))
+    twin = dem_twin.Twin(apply_knobs(data, {"factor": 0.5}, base))
     report = twin.time_step_report
     assert capped.dt == pytest.approx(0.9 * report.stable_limit)
     assert capped.dt < 0.5 * report.contact_time
@@ -144,32 +164,32 @@ def test_runs_in_worker_processes_equal_runs_in_turn(tmp_path):
     """``--jobs 2`` runs each variant in a process of its own: on the CPU the runs repeat bit
     for bit, so their maps and summaries equal those run one after another."""
     path = ROOT / "tests" / "ros" / "wet_plate.yaml"
-    variants = [se.Variant("as shipped"), se.Variant("dt x2", {"factor": 0.1})]
+    variants = [Variant("as shipped"), Variant("dt x2", {"factor": 0.1})]
     runs = {}
     for jobs in (1, 2):
-        args = se.argparse.Namespace(
+        args = argparse.Namespace(
             jobs=jobs, device="cpu", duration=0.4, steady_after=0.1, report_every=0.1
         )
-        runs[jobs] = se.run_all(path, variants, args, tmp_path / str(jobs), "wet_plate")
+        runs[jobs] = run_all(path, variants, args, tmp_path / str(jobs), "wet_plate")
     for a, b in zip(runs[1], runs[2], strict=True):
         assert a.variant == b.variant and a.steps == b.steps
         assert a.summary["total_impact_energy_J"] > 0
         assert a.summary["total_impact_energy_J"] == b.summary["total_impact_energy_J"]
-        assert se.compare(b, a)["energy_l1"] == 0.0
+        assert compare(b, a)["energy_l1"] == 0.0
     # A report without seed noise, rebuilt beside the runs' folders: each row's seed noise
     # from their frames, as the runs' own rows give it.
-    rows = [se.result_row(r, runs[2][0], 0.1, 0.1) for r in runs[2]]
+    rows = [result_row(r, runs[2][0], 0.1, 0.1) for r in runs[2]]
     expected = [r.pop("noise_l1") for r in rows]
     meta = {"command": "test", "device": "cpu", "date": "-", "duration": 0.4}
     meta.update(steady_after=0.1, block_s=0.1)
     block = {"rows": rows, "runs": str(tmp_path / "2" / "wet_plate")}
     (tmp_path / "speed_error.json").write_text(json.dumps({"meta": meta, "wet_plate": block}))
-    se.rebuild(tmp_path)
+    speed_error.rebuild(tmp_path)
     rebuilt = json.loads((tmp_path / "speed_error.json").read_text())["wet_plate"]["rows"]
     assert [r["noise_l1"] for r in rebuilt] == expected and expected[1] > 0
 
 
-def _stationary_run(folder: Path, rng, rates, frames=61, every=0.5) -> se.RunResult:
+def _stationary_run(folder: Path, rng, rates, frames=61, every=0.5) -> RunResult:
     """A run whose frames record a steady flow: in each frame, Poisson-many impacts per cell
     (``rates``) of log-normal energies (heavy-tailed, as hard lumps are), independent frame
     to frame."""
@@ -178,10 +198,10 @@ def _stationary_run(folder: Path, rng, rates, frames=61, every=0.5) -> se.RunRes
     energies = rng.lognormal(0.0, 1.0, size=(*hits.shape, hits.max()))
     increments = np.where(np.arange(hits.max()) < hits[..., None], energies, 0.0).sum(axis=2)
     cumulative = np.cumsum(increments, axis=0)
-    np.savez(folder / se.FRAMES_FILE, time=every * np.arange(1, frames + 1), energy=cumulative)
+    np.savez(folder / FRAMES_FILE, time=every * np.arange(1, frames + 1), energy=cumulative)
     span = cumulative[-1] - cumulative[0]  # the span starts at the first frame (0.5 s)
     np.savez(folder / "grids.npz", impact_energy=span)
-    return se.RunResult(se.Variant("x"), folder, {}, 1.0, 1, 1e-4, 1.0)
+    return RunResult(Variant("x"), folder, {}, 1.0, 1, 1e-4, 1.0)
 
 
 def test_noise_estimate_from_one_pair_matches_independent_realisations(tmp_path):
@@ -191,20 +211,20 @@ def test_noise_estimate_from_one_pair_matches_independent_realisations(tmp_path)
     rates = rng.choice([0.05, 0.5, 5.0], size=300)  # sparse, middling and busy cells
     a = _stationary_run(tmp_path / "a", rng, rates)
     b = _stationary_run(tmp_path / "b", rng, rates)
-    predicted = se.noise_l1(a.out, b.out, steady_after=0.5, block_s=1.0)
+    predicted = noise_l1(a.out, b.out, steady_after=0.5, block_s=1.0)
     pairs = [
-        [se._energy(_stationary_run(tmp_path / f"{k}{n}", rng, rates)) for n in "pq"]
+        [span_energy(_stationary_run(tmp_path / f"{k}{n}", rng, rates)) for n in "pq"]
         for k in range(100)
     ]
     brute = np.mean([np.abs(p - q).sum() / q.sum() for p, q in pairs])
     assert predicted == pytest.approx(brute, rel=0.1)
-    assert math.isnan(se.noise_l1(a.out, b.out, steady_after=0.5, block_s=30.0))  # one block
+    assert math.isnan(noise_l1(a.out, b.out, steady_after=0.5, block_s=30.0))  # one block
 
 
 _ORPHAN = """
 import os, sys, time
-from dem_twin import speed_error as se
-pool = se.worker_pool(1)
+from dem_twin.bench.speed_error_runs import worker_pool
+pool = worker_pool(1)
 print(pool.submit(os.getpid).result(), flush=True)
 pool.submit(time.sleep, 60)
 time.sleep(60)

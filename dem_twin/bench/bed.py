@@ -17,11 +17,11 @@ import time
 import numpy as np
 import warp as wp
 
-from .core.materials import Material
-from .core.model import Model, ModelSpec, WallBody
-from .core.solver import GRAPH_STEPS, Solver, SolverOptions
-from .core.timestep import time_step_limits
-from .helptext import first_paragraph
+from ..core.materials import Material
+from ..core.model import Model, ModelSpec, WallBody
+from ..core.solver import GRAPH_STEPS, Solver, SolverOptions
+from ..core.timestep import time_step_limits
+from ..helptext import first_paragraph
 
 RADIUS = 0.005
 """Largest particle radius [m]."""

@@ -14,9 +14,9 @@ import resource
 import time
 from pathlib import Path
 
-from .helptext import first_paragraph
-from .scene import find_scene
-from .twin import Twin
+from ..helptext import first_paragraph
+from ..scene import find_scene
+from ..twin import Twin
 
 
 def resident_mib() -> float:

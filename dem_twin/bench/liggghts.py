@@ -31,9 +31,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from .bench import LIME, RADIUS, STEEL, bed_particles, granular_solver
-from .calibration.fit import fit_heap
-from .helptext import first_paragraph
+from ..calibration.fit import fit_heap
+from ..helptext import first_paragraph
+from .bed import LIME, RADIUS, STEEL, bed_particles, granular_solver
 
 LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+)")
 

@@ -35,6 +35,12 @@ dem_twin:
     # node loses at most the last second); SIGINT and SIGTERM finish it.
     record: false                        # at configure
     record_path: ""                      # empty: bags/dem_twin_<UTC time>.mcap, at configure
+    # Continue from a checkpoint of this scene (empty: from its start), and write one to
+    # checkpoint_path every checkpoint_period seconds and at shutdown (empty: off): after a
+    # crash, start again with checkpoint set to that file.
+    checkpoint: ""                       # at configure
+    checkpoint_path: ""                  # at configure
+    checkpoint_period: 60.0              # 1 - 86400 [s, wall clock], at activate
     # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine
     # only unless changed; connect with rerun rerun+http://127.0.0.1:PORT/proxy), and/or save
     # it to view_rrd. At most view_max_particles particles are sent per window.

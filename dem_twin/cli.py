@@ -73,10 +73,12 @@ def _run(args) -> int:
 
     try:
         path = find_scene(args.scene)
-        twin = Twin(path, device=args.device)
+        twin = Twin(path, device=args.device, checkpoint=args.resume)
     except (SceneError, ValueError) as exc:
         print(f"dem-twin run: {exc}", file=sys.stderr)
         return 2
+    if args.resume:
+        print(f"continuing from checkpoint {args.resume} at t={twin.time:.4g} s")
     r = twin.time_step_report
     print(
         f"scene {twin.scene.name} ({path}) on {args.device}: dt {twin.dt:.3e} s "
@@ -93,6 +95,7 @@ def _run(args) -> int:
         args.record,
         args.rrd,
         progress=lambda line: print(line, flush=True),
+        checkpoint=args.checkpoint,
     )
     summary.pop("run", None)
     print(json.dumps(summary, indent=2))
@@ -136,6 +139,12 @@ def _parser() -> argparse.ArgumentParser:
         help="record an MCAP (default bags/dem_twin_<UTC time>.mcap), replayable",
     )
     p.add_argument("--rrd", default=None, help="save a rerun recording to this .rrd file")
+    p.add_argument(
+        "--checkpoint",
+        default=None,
+        help="write a checkpoint of the run to this file after each report (and at the end)",
+    )
+    p.add_argument("--resume", default=None, help="continue from this checkpoint of the scene")
     p.add_argument("--duration", type=float, default=4.0, help="simulated seconds (default 4)")
     p.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     p.add_argument(

@@ -109,6 +109,28 @@ class AnomalyLog:
         self.lost_wall_mass += window.lost_wall_mass
         self.max_overlap_ratio = max(self.max_overlap_ratio, max_overlap)
 
+    def snapshot(self) -> dict:
+        """The run's anomalies so far as JSON values (for a checkpoint)."""
+        return {
+            "counts": dict(self.counts),
+            "records": list(self.records),
+            "implausible_energy": self.implausible_energy,
+            "lost_face_mass": dict(self.lost_face_mass),
+            "lost_wall_mass": self.lost_wall_mass.tolist(),
+            "max_overlap_ratio": self.max_overlap_ratio,
+            "frame_counts": dict(self._frame_counts),
+        }
+
+    def restore(self, values: dict) -> None:
+        """Continue from a ``snapshot``."""
+        self.counts = {k: int(v) for k, v in values["counts"].items()}
+        self.records = list(values["records"])
+        self.implausible_energy = float(values["implausible_energy"])
+        self.lost_face_mass = {k: float(v) for k, v in values["lost_face_mass"].items()}
+        self.lost_wall_mass = np.asarray(values["lost_wall_mass"], float)
+        self.max_overlap_ratio = float(values["max_overlap_ratio"])
+        self._frame_counts = {k: int(v) for k, v in values["frame_counts"].items()}
+
     def take_frame_counts(self) -> dict[str, int]:
         """Events of each kind since the last call (one frame's)."""
         out, self._frame_counts = self._frame_counts, dict.fromkeys(KINDS, 0)

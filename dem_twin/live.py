@@ -136,17 +136,17 @@ class LiveTwin:
         """Surface speed [m/s] of the driven belt (0 when the scene has none)."""
         walls = [w for w in self.twin.scene.walls if w.kind == "belt"]
         driven = [w for w in walls if self.belt in (None, w.name)]
-        return float(driven[0].belt_speed) if driven else 0.0
+        return self.twin.belt_speed(driven[0].name) if driven else 0.0
 
     def moisture(self) -> float:
         """Moisture [wt %] of the fed material (of the first material without feeders)."""
         scene = self.twin.scene
         index = scene.feeders[0].material if scene.feeders else 0
-        return float(scene.materials[index].moisture)
+        return self.twin.moisture(index)
 
     def feed_rate(self) -> float:
         """Total mass flow of the feeders [t/h]."""
-        return sum(f.mass_flow for f in self.twin.feeders) / TONNES_PER_HOUR
+        return self.twin.feed_rate() / TONNES_PER_HOUR
 
     def offer(self, name: str, value: float) -> str:
         """Check and apply one input value; returns "" or why it was rejected (the last good
@@ -187,7 +187,7 @@ class LiveTwin:
         """Anchor simulated time to the wall clock now (also after a pause)."""
         self._wall_anchor = self.clock()
         self._sim_anchor = self.twin.time
-        self._last_rates = (self._wall_anchor, self.twin.time, self.twin.solver.step_count)
+        self._last_rates = (self._wall_anchor, self.twin.time, self.twin.state.step_count)
 
     def wall_of(self, sim_time: float) -> float:
         """Wall time [s, of ``clock``] that simulated instant ``sim_time`` stands for."""
@@ -240,7 +240,7 @@ class LiveTwin:
 
     def rates(self) -> Rates:
         """Real-time factor and step rate since the last call (or since ``start``)."""
-        now, sim, steps = self.clock(), self.twin.time, self.twin.solver.step_count
+        now, sim, steps = self.clock(), self.twin.time, self.twin.state.step_count
         if self._last_rates is None:
             self._last_rates = (now, sim, steps)
         wall0, sim0, steps0 = self._last_rates

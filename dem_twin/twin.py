@@ -256,7 +256,8 @@ class Twin(Outputs):
     # ----------------------------------------------------------------------------- checkpoints
     def save_checkpoint(self, path) -> None:
         """Write the run so far to ``path``: the device state, the live inputs, the feeders'
-        planning and the outputs' running totals (``core.state.State.save``). A twin of the
+        planning, the anomalies so far and the outputs' running totals
+        (``core.state.State.save``). A twin of the
         same scene started from it (``checkpoint=``) continues exactly as this one would: bit
         for bit on the CPU."""
         host = {
@@ -264,6 +265,7 @@ class Twin(Outputs):
             "feeders": {f.spec.name: f.snapshot() for f in self.feeders},
             "insertion_shortfall": self.insertion_shortfall,
             "faults": self.faults,
+            "anomalies": self.anomalies.snapshot(),
             "outputs": self._output_marks(),
         }
         self.state.save(path, self.fingerprint, {"host": host, **self._output_totals()})
@@ -286,5 +288,6 @@ class Twin(Outputs):
             f.restore(feeders[f.spec.name])
         self.insertion_shortfall = int(host["insertion_shortfall"])
         self.faults = list(host["faults"])
+        self.anomalies.restore(host["anomalies"])
         self._restore_outputs(host["outputs"], extra)
         log.info("continuing from checkpoint %s at t=%.6g s", path, self.time)

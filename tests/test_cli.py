@@ -168,3 +168,23 @@ def test_cuda_without_a_gpu_is_a_clear_error(tmp_path):
     assert run.returncode == 2
     assert "device 'cuda' is not available here (no CUDA device; devices: ['cpu'])" in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_run_writes_a_checkpoint_that_a_second_run_continues(tmp_path):
+    """``--checkpoint`` leaves the run's last part in a file; ``--resume`` continues it: the
+    second run starts at the first one's end and ends a duration later, with the particles
+    the first one fed still there; a checkpoint of another scene is a clear error."""
+    ck = tmp_path / "demo.ckpt"
+    first = _run("demo_transfer", "--duration", "0.04", "--report-every", "0.02",
+                 "--checkpoint", str(ck))  # fmt: skip
+    assert first.returncode == 0, first.stderr
+    before = _last_json(first.stdout[: first.stdout.rindex("}") + 1])
+    second = _run("demo_transfer", "--duration", "0.02", "--resume", str(ck))
+    assert second.returncode == 0, second.stderr
+    after = _last_json(second.stdout[: second.stdout.rindex("}") + 1])
+    assert f"continuing from checkpoint {ck} at t=0.04 s" in second.stdout
+    assert after["simulated_s"] == pytest.approx(before["simulated_s"] + 0.02, abs=1e-6)
+    assert after["inserted_kg"] >= before["inserted_kg"] > 0
+    other = _run(_scene_file(tmp_path), "--duration", "0.01", "--resume", str(ck))
+    assert other.returncode == 2
+    assert f"{ck}: taken from another scene or model" in other.stderr

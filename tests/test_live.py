@@ -131,7 +131,7 @@ def test_fast_mode_works_a_tick_at_a_time():
     """As fast as possible: each advance does max_tick of work at the measured step cost."""
     live = _live(0.5, realtime=False, window=1.0)
     live.advance()  # measures the cost
-    before = live.twin.solver.step_count
+    before = live.twin.state.step_count
     live.advance()
-    steps = live.twin.solver.step_count - before
+    steps = live.twin.state.step_count - before
     assert steps == pytest.approx(0.02 / (0.5 * live.twin.dt), rel=0.01)

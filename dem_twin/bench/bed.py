@@ -13,13 +13,16 @@ contacts per particle, memory, and whether graphs were used.
 import argparse
 import json
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import warp as wp
 
+from ..core.control import Control
 from ..core.materials import Material
 from ..core.model import Model, ModelSpec, WallBody
 from ..core.solver import GRAPH_STEPS, Solver, SolverOptions
+from ..core.state import State
 from ..core.timestep import time_step_limits
 from ..helptext import first_paragraph
 
@@ -71,7 +74,7 @@ STEEL = Material("steel", 7850.0, 2e11, 0.3, 0.5, 0.4, 0.1)
 """The walls' material."""
 
 
-def granular_solver(
+def granular_bed(
     position: np.ndarray,
     radius: np.ndarray,
     triangles: np.ndarray,
@@ -117,10 +120,23 @@ def granular_solver(
     }
     options = SolverOptions(**{**settings, **options})
     solver = Solver(model, count, options)
-    solver.add_particles(
-        position, np.zeros((count, 3)), np.zeros((count, 3)), radius, np.zeros(count, np.int32)
-    )
-    return solver
+    bed = Bed(solver, solver.state(), solver.control())
+    zeros = np.zeros((count, 3))
+    solver.add_particles(bed.state, position, zeros, zeros, radius, np.zeros(count, np.int32))
+    return bed
+
+
+@dataclass
+class Bed:
+    """A solver with the state and control it advances."""
+
+    solver: Solver
+    state: State
+    control: Control
+
+    def step(self, count: int, use_graph: bool | None = None) -> None:
+        """Advance ``count`` steps in place."""
+        self.solver.step(self.state, self.state, self.control, count, use_graph)
 
 
 def bed_particles(count: int, seed: int = 0, wall_triangles: int = 10):
@@ -147,7 +163,7 @@ def dense_bed(
     """A solver holding ``count`` spheres in the dense bed (``bed_particles``); the Verlet
     skin is ``skin`` largest radii. ``options`` override SolverOptions fields."""
     pos, radius, triangles = bed_particles(count, seed, wall_triangles)
-    return granular_solver(pos, radius, triangles, device, rolling, skin, **options)
+    return granular_bed(pos, radius, triangles, device, rolling, skin, **options)
 
 
 def _synced(device) -> float:
@@ -155,43 +171,13 @@ def _synced(device) -> float:
     return time.perf_counter()
 
 
-def _array_bytes(solver: Solver) -> int:
-    """Bytes of the solver's device arrays (elements times element size: a transposed view
-    of a whole array reports a smaller ``capacity`` than the storage it sees)."""
-    seen, total = set(), 0
-
-    def add(a):
-        nonlocal total
-        if isinstance(a, wp.array) and id(a) not in seen:
-            seen.add(id(a))
-            total += a.size * wp.types.type_size_in_bytes(a.dtype)
-
-    for group in (solver.x, solver.v, solver.w):
-        for a in group:
-            add(a)
-    for obj in (solver.particles, solver.contacts, solver.scratch):
-        for name in dir(obj):
-            if not name.startswith("_"):
-                add(getattr(obj, name, None))
-    for a in list(solver._prev.values()) + [
-        solver._keys,
-        solver._order,
-        solver._cells,
-        solver._cell_start,
-        solver._cell_end,
-        solver.ids,
-    ]:
-        add(a)
-    return total
-
-
-def step_traffic_bytes(solver: Solver) -> float:
+def step_traffic_bytes(state: State) -> float:
     """Compulsory memory traffic of one step [bytes]: each array element the step kernel reads
     or writes, counted once (a neighbour's state that other threads also read counts as
     cached). The step can move no less, so bytes / time is a lower bound of the bandwidth used.
     """
-    c = solver.contacts
-    active = solver.particles.flags.numpy() == 1
+    c = state.contacts
+    active = state.particles.flags.numpy() == 1
     entries = np.minimum(c.neighbour_count.numpy(), c.neighbour.shape[0])[active].sum()
     touching = (c.touching.numpy() != 0).sum()
     candidates = np.minimum(c.wall_candidate_count.numpy(), c.wall_candidate.shape[0])[active]
@@ -211,12 +197,12 @@ def step_traffic_bytes(solver: Solver) -> float:
     )
 
 
-def kernel_profile(solver: Solver, steps: int) -> dict[str, float]:
+def kernel_profile(bed: Bed, steps: int) -> dict[str, float]:
     """Device time of each kernel and memory operation [ms per step], from Warp's activity
     timing over ``steps`` plain (graph-free) steps that include one forced rebuild."""
-    solver.request_rebuild()
+    bed.solver.lists.request_rebuild(bed.state)
     wp.timing_begin(cuda_filter=wp.TIMING_KERNEL | wp.TIMING_MEMCPY | wp.TIMING_MEMSET)
-    solver.step(steps, use_graph=False)
+    bed.step(steps, use_graph=False)
     results = wp.timing_end()
     totals: dict[str, float] = {}
     for r in results:
@@ -241,7 +227,7 @@ def run(
     """Settle a bed, then time ``steps`` steps and each phase separately."""
     wp.init()
     half = {"auto": None, "half": True, "full": False}[lists]
-    solver = dense_bed(
+    bed = dense_bed(
         count,
         device,
         rolling,
@@ -251,29 +237,31 @@ def run(
         split_step=split == "on",
         wall_triangles=wall_triangles,
     )
+    solver, state = bed.solver, bed.state
     dev = solver.device
     batch = GRAPH_STEPS  # one graph per batch
-    solver.step(batch, use_graph=graph)  # compile and capture
+    bed.step(batch, use_graph=graph)  # compile and capture
     for _ in range(max(settle // batch, 0)):
-        solver.step(batch, use_graph=graph)
-    rebuilds0 = solver.rebuild_count
+        bed.step(batch, use_graph=graph)
+    rebuilds0 = state.rebuild_count
     t0 = _synced(dev)
     for _ in range(max(steps // batch, 1)):
-        solver.step(batch, use_graph=graph)
+        bed.step(batch, use_graph=graph)
     t1 = _synced(dev)
     timed = max(steps // batch, 1) * batch
+    rebuilds = state.rebuild_count - rebuilds0
     # Phases, timed alone: the step's kernels, and one neighbour rebuild.
     t2 = _synced(dev)
     for _ in range(timed):
-        solver._launch_step()
+        solver.step_kernels(state, bed.control)
     t3 = _synced(dev)
     for _ in range(10):
-        solver._rebuild()
+        solver.lists.rebuild(state)
     t4 = _synced(dev)
-    contacts = solver.contact_counts().sum()
-    traffic = step_traffic_bytes(solver)
+    contacts = solver.contact_counts(state).sum()
+    traffic = step_traffic_bytes(state)
     total = t1 - t0
-    extra = {"kernel_ms_per_step": kernel_profile(solver, batch)} if profile else {}
+    extra = {"kernel_ms_per_step": kernel_profile(bed, batch)} if profile else {}
     return {
         "device": dev.name if dev.is_cuda else "cpu (1 thread)",
         "device_alias": dev.alias,
@@ -284,12 +272,12 @@ def run(
         "graph": bool(graph),
         "rolling_model": rolling,
         "skin_radii": skin,
-        "entry_major": solver.contacts.neighbour.is_contiguous,
+        "entry_major": state.contacts.neighbour.is_contiguous,
         "ms_per_step": 1e3 * total / timed,
         "ms_per_step_by_phase": {
             "step_kernel": 1e3 * (t3 - t2) / timed,
             "rebuild_each": 1e3 * (t4 - t3) / 10,
-            "rebuilds_per_step": (solver.rebuild_count - rebuilds0) / timed,
+            "rebuilds_per_step": rebuilds / timed,
         },
         "particle_steps_per_s": count * timed / total,
         "step_traffic_bytes": traffic,
@@ -297,8 +285,8 @@ def run(
         "contacts_per_particle": float(contacts) / count,
         "half_lists": solver.half_lists,
         "split_step": solver.split_step,
-        "device_array_bytes": _array_bytes(solver),
-        "bytes_per_particle": _array_bytes(solver) / count,
+        "device_array_bytes": solver.device_bytes(state),
+        "bytes_per_particle": solver.device_bytes(state) / count,
         **extra,
     }
 

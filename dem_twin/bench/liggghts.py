@@ -33,7 +33,7 @@ import trimesh
 
 from ..calibration.fit import fit_heap
 from ..helptext import first_paragraph
-from .bed import LIME, RADIUS, STEEL, bed_particles, granular_solver
+from .bed import LIME, RADIUS, STEEL, bed_particles, granular_bed
 
 LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+)")
 
@@ -149,16 +149,17 @@ def run_liggghts(
 
 def run_dem_twin(position, radius, triangles, skin_radii, settle, steps) -> dict:
     """The same case on dem_twin's CPU path (one Warp thread)."""
-    solver = granular_solver(position, radius, triangles, "cpu", skin=skin_radii)
-    solver.step(settle)
+    bed = granular_bed(position, radius, triangles, "cpu", skin=skin_radii)
+    bed.step(settle)
     t0 = time.perf_counter()
-    solver.step(steps)
+    bed.step(steps)
     loop = time.perf_counter() - t0
-    p = solver.particle_arrays()  # the particles still in the domain
-    contacts = solver.contact_counts()[solver.particles.flags.numpy() == 1]
+    p = bed.state.particle_arrays()  # the particles still in the domain
+    active = bed.state.particles.flags.numpy() == 1
+    contacts = bed.solver.contact_counts(bed.state)[active]
     order = np.argsort(p["id"])
     return {
-        "solver": solver,
+        "solver": bed.solver,
         "loop_s": loop,
         "position": p["position"][order],
         "radius": p["radius"][order],
@@ -241,8 +242,8 @@ def _heap_angle(position, radius) -> dict:
 def heap_case(exe: str, count: int, seconds: float, skin: float, work: Path) -> dict:
     """The same collapsing column in both codes, its heap's angle fitted alike."""
     position, radius, floor = heap_particles(count)
-    probe = granular_solver(position[:1], radius[:1], floor, "cpu", skin=skin)
-    steps = int(round(seconds / probe.options.dt))
+    probe = granular_bed(position[:1], radius[:1], floor, "cpu", skin=skin)
+    steps = int(round(seconds / probe.solver.options.dt))
     ours = run_dem_twin(position, radius, floor, skin, 0, steps)
     solver = ours.pop("solver")
     folder = work / f"heap_{count}"

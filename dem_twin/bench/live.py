@@ -54,7 +54,7 @@ def run(
     t2 = _synced(twin)
     fast_rtf = (twin.time - sim0) / (t2 - t1)
     fast_steps = round((twin.time - sim0) / twin.dt)
-    rebuilds = twin.solver.rebuild_count
+    rebuilds = twin.state.rebuild_count
     extra = {"kernel_ms_per_step": kernel_profile(twin.solver, GRAPH_STEPS)} if profile else {}
 
     live = LiveTwin(twin, realtime=True, window=window)
@@ -67,7 +67,7 @@ def run(
         next_tick += TICK_PERIOD
         time.sleep(max(next_tick - time.monotonic(), 0.0))
     elapsed = time.monotonic() - begin
-    active = int(np.sum(twin.solver.particles.flags.numpy() == 1))
+    active = int(np.sum(twin.state.particles.flags.numpy() == 1))
     dev = twin.solver.device
     return {
         "device": dev.name if dev.is_cuda else "cpu (1 thread)",
@@ -80,7 +80,7 @@ def run(
         "fast_real_time_factor": fast_rtf,
         "fast_particle_steps_per_s": active * fast_span / twin.dt / (t2 - t1),
         "fast_ms_per_step": 1e3 * (t2 - t1) / fast_steps,
-        "rebuilds_per_step": rebuilds / max(twin.solver.step_count, 1),
+        "rebuilds_per_step": rebuilds / max(twin.state.step_count, 1),
         "live_wall_s": elapsed,
         "live_real_time_factor": (twin.time - sim_start) / elapsed,
         "live_lag_dropped_s": live.lag_dropped,

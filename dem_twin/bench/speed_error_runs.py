@@ -112,13 +112,13 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
     twin.step(1)  # compile before timing
     sink = FileSink(out, steady_after)
     sink.open(twin.sink_meta())
-    particle_steps, steps0 = 0.0, twin.solver.step_count
+    particle_steps, steps0 = 0.0, twin.state.step_count
     times, maps = [], []
     start = time.perf_counter()
     for _ in twin.run_in_parts(duration, round(duration / report_every)):
         frame = twin.frame()
         # Particles in flight at the end of each part, times its steps (an estimate).
-        steps, steps0 = twin.solver.step_count - steps0, twin.solver.step_count
+        steps, steps0 = twin.state.step_count - steps0, twin.state.step_count
         particle_steps += frame["diagnostics"]["particle_count"] * steps
         sink.write(frame)
         times.append(frame["time"])
@@ -132,7 +132,7 @@ def run_variant(data, variant, base, device, duration, steady_after, report_ever
     summary = sink.close()
     np.savez_compressed(out / FRAMES_FILE, time=np.asarray(times), energy=np.asarray(maps))
     capped = twin.scene.solver.time_step is None and twin.time_step_report.capped
-    steps = twin.solver.step_count
+    steps = twin.state.step_count
     return RunResult(variant, out, summary, wall, steps, twin.dt, particle_steps, capped)
 
 

@@ -75,36 +75,58 @@ def cell_ranges(
         cell_end[k] = s + 1
 
 
+@wp.struct
+class CellGrid:
+    """The hashed cell list of one build: each slot's cell, the slots sorted by cell key and
+    each key's range in that order."""
+
+    cells: wp.array(dtype=wp.vec3i)
+    order: wp.array(dtype=int)
+    cell_start: wp.array(dtype=int)
+    cell_end: wp.array(dtype=int)
+    table_mask: int
+
+
+@wp.struct
+class History:
+    """The lists as they were before a build, indexed by the old rows (``row_of``), with the
+    ids the old rows held."""
+
+    row_of: wp.array(dtype=int)
+    id: wp.array(dtype=int)
+    neighbour: wp.array2d(dtype=int)
+    count: wp.array(dtype=int)
+    touching: wp.array2d(dtype=int)
+    spring_t: wp.array2d(dtype=wp.vec3)
+    spring_r: wp.array2d(dtype=wp.vec3)
+
+
 @wp.kernel(enable_backward=False)
 def build_neighbour_lists(
     x: wp.array(dtype=wp.vec3),
     radius: wp.array(dtype=float),
     flags: wp.array(dtype=int),
-    cells: wp.array(dtype=wp.vec3i),
-    order: wp.array(dtype=int),
-    cell_start: wp.array(dtype=int),
-    cell_end: wp.array(dtype=int),
-    table_mask: int,
+    id_new: wp.array(dtype=int),
+    grid: CellGrid,
     skin: float,
     half: int,
-    # History before the build, indexed by old rows:
-    row_of: wp.array(dtype=int),
-    id_old: wp.array(dtype=int),
-    id_new: wp.array(dtype=int),
-    neighbour_old: wp.array2d(dtype=int),
-    count_old: wp.array(dtype=int),
-    touching_old: wp.array2d(dtype=int),
-    spring_t_old: wp.array2d(dtype=wp.vec3),
-    spring_r_old: wp.array2d(dtype=wp.vec3),
-    # Lists after the build:
-    neighbour: wp.array2d(dtype=int),
-    count_out: wp.array(dtype=int),
-    touching: wp.array2d(dtype=int),
-    spring_t: wp.array2d(dtype=wp.vec3),
-    spring_r: wp.array2d(dtype=wp.vec3),
-    position_at_build: wp.array(dtype=wp.vec3),
-    solver_flags: wp.array(dtype=int),
+    old: History,
+    contacts: Contacts,
 ):
+    """Verlet lists of every slot (pairs within r_i + r_j + skin), carrying the springs and
+    bridges of pairs that were touching from the old lists."""
+    cells, order, table_mask = grid.cells, grid.order, grid.table_mask
+    cell_start, cell_end = grid.cell_start, grid.cell_end
+    row_of, id_old, count_old = old.row_of, old.id, old.count
+    neighbour_old, touching_old = old.neighbour, old.touching
+    spring_t_old, spring_r_old = old.spring_t, old.spring_r
+    neighbour, count_out, touching = (
+        contacts.neighbour,
+        contacts.neighbour_count,
+        contacts.touching,
+    )
+    spring_t, spring_r = contacts.spring_t, contacts.spring_r
+    position_at_build, solver_flags = contacts.position_at_build, contacts.flags
     i = wp.tid()
     if solver_flags[FLAG_HOLD] == HOLD_SORT:
         return  # the host sorts and builds

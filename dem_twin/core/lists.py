@@ -11,7 +11,7 @@ import warp as wp
 
 from . import kernels_neighbors as kn
 from .model import ROLLING_C, Model
-from .state import State, copy_entries
+from .state import State, array_bytes, copy_entries
 from .types import (
     FLAG_FAULT_COUNT,
     FLAG_HOLD,
@@ -92,12 +92,21 @@ class ListBuilder:
         self._cells = self._zeros(n, wp.vec3i)
         self._cell_start = self._zeros(table, int)
         self._cell_end = self._zeros(table, int)
+        self._grid = kn.CellGrid()
+        self._grid.cells, self._grid.order = self._cells, self._order
+        self._grid.cell_start, self._grid.cell_end = self._cell_start, self._cell_end
+        self._grid.table_mask = self.table_mask
         self._row_identity = wp.array(np.arange(n, dtype=np.int32), dtype=int, device=self.device)
         self._prev: dict[str, wp.array] = {}
         """History as it was before a build (the build reads it to carry springs over)."""
 
     def _zeros(self, shape, dtype) -> wp.array:
         return wp.zeros(shape, dtype=dtype, device=self.device)
+
+    def device_bytes(self) -> int:
+        """Bytes of the build scratch (cell grid, history before a build)."""
+        grid = [self._keys, self._order, self._cells, self._cell_start, self._cell_end]
+        return array_bytes([*grid, self._row_identity, *self._prev.values()])
 
     def _history_for(self, state: State) -> dict[str, wp.array]:
         """The before-build history arrays, shaped for ``state``'s lists."""
@@ -158,6 +167,11 @@ class ListBuilder:
             inputs=[self._keys, n, self.table_mask, self._cell_start, self._cell_end],
             device=self.device,
         )
+        history = kn.History()
+        history.row_of = self._row_identity if row_of is None else row_of
+        history.id = state.particles.id if id_before is None else id_before
+        for name in ("neighbour", "count", "touching", "spring_t", "spring_r"):
+            setattr(history, name, p[name])
         wp.launch(
             kn.build_neighbour_lists,
             dim=n,
@@ -165,28 +179,12 @@ class ListBuilder:
                 state.x[0],
                 state.particles.radius,
                 state.particles.flags,
-                self._cells,
-                self._order,
-                self._cell_start,
-                self._cell_end,
-                self.table_mask,
+                state.particles.id,
+                self._grid,
                 self.skin,
                 int(self.half_lists),
-                self._row_identity if row_of is None else row_of,
-                state.particles.id if id_before is None else id_before,
-                state.particles.id,
-                p["neighbour"],
-                p["count"],
-                p["touching"],
-                p["spring_t"],
-                p["spring_r"],
-                c.neighbour,
-                c.neighbour_count,
-                c.touching,
-                c.spring_t,
-                c.spring_r,
-                c.position_at_build,
-                c.flags,
+                history,
+                c,
             ],
             device=self.device,
         )

@@ -24,7 +24,7 @@ from .control import Control
 from .kernels_step import make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
-from .state import ANOMALY_FIELDS, State
+from .state import ANOMALY_FIELDS, State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_FAULT_COUNT,
@@ -199,7 +199,8 @@ class Solver:
         self._outlet_lower, self._outlet_upper = self._outlet_boxes()
         self._bindings: dict[tuple[int, int], _Binding] = {}
         self._graphs_failed = False
-        self._graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
+        self.graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
+        """Largest graph [steps]: longer batches replay it repeatedly."""
 
     # ----------------------------------------------------------------------------- objects
     def state(self) -> State:
@@ -221,6 +222,10 @@ class Solver:
     def forget(self, state: State) -> None:
         """Drop the graphs captured for ``state`` (a state no longer stepped)."""
         self._bindings = {k: b for k, b in self._bindings.items() if b.state is not state}
+
+    def graphs_captured(self, state: State) -> int:
+        """Graphs held for ``state`` (with any control)."""
+        return sum(len(b.graphs) for b in self._bindings.values() if b.state is state)
 
     def time(self, state: State) -> float:
         """Simulated time of ``state`` [s]: its steps times the time step, so that it does not
@@ -390,6 +395,19 @@ class Solver:
         """Whether ``step`` replays graphs by default (no mesh moves, capture works)."""
         return not self.model.moving_mesh and not self._graphs_failed
 
+    def step_kernels(self, state: State, control: Control) -> None:
+        """One step's force and integration kernels alone: no list build, no outlets, no
+        checks (for timing them; ``step`` is the way to advance a run)."""
+        self._launch_step(self._binding(state, control))
+        state.step_count += 1
+
+    def device_bytes(self, state: State) -> int:
+        """Bytes of device memory ``state`` and this solver's scratch for it hold."""
+        scratch = self._entry_scratch(state)
+        fields = ("force", "torque", "ratio", "point", "normal", "distance", "body")
+        own = [*self._pair_sums, self._density, *(getattr(scratch, f) for f in fields)]
+        return state.device_bytes() + self.lists.device_bytes() + array_bytes(own)
+
     def _launch_step(self, b: _Binding) -> None:
         k, s, d = self._kernels, b.state, self.device
         c, n = s.contacts, self.capacity
@@ -514,7 +532,7 @@ class Solver:
                 buffers[0], buffers[1] = buffers[1], buffers[0]
         left = count
         while left >= 2:
-            size = min(1 << (left.bit_length() - 1), self._graph_steps)
+            size = min(1 << (left.bit_length() - 1), self.graph_steps)
             graph = b.graphs.get(size) or self._capture(b, size)
             if graph is None:  # capture unsupported: the rest runs plainly
                 return self._plain_steps(b, left)

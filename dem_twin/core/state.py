@@ -239,6 +239,12 @@ class State:
             out["wall_pose.points"] = self.wall_pose.points
         return out
 
+    def device_bytes(self) -> int:
+        """Bytes of the state's device arrays, both buffers of each double-buffered one."""
+        arrays = list(self._arrays().values())
+        arrays += [getattr(self, name)[1] for name in MOTION_FIELDS]
+        return array_bytes(arrays)
+
     def assign(self, other: "State") -> None:
         """Make this state equal to ``other`` (a state of the same model and capacity),
         reallocating the contact lists where ``other``'s have grown."""
@@ -340,6 +346,13 @@ class State:
         extra = {k[len("extra.") :]: data[k] for k in data.files if k.startswith("extra.")}
         extra["host"] = header["host"]
         return state, extra
+
+
+def array_bytes(arrays) -> int:
+    """Bytes of distinct arrays: elements times element size (a transposed view of a whole
+    array reports a smaller ``capacity`` than the storage it sees)."""
+    seen = {id(a): a for a in arrays if isinstance(a, wp.array)}
+    return sum(a.size * wp.types.type_size_in_bytes(a.dtype) for a in seen.values())
 
 
 def copy_entries(dst: wp.array, src: wp.array) -> None:

@@ -119,11 +119,15 @@ class TwinNode(LifecycleNode):
 
         try:
             path = find_scene(self.p("scene"))
-            twin = Twin(path, device=self.p("device"))
+            twin = Twin(path, device=self.p("device"), checkpoint=self.p("checkpoint") or None)
             self.get_logger().info(
                 f"scene {twin.scene.name} ({path}) on {self.p('device')}: dt {twin.dt:.3e} s, "
                 f"capacity {twin.solver.capacity} particles; compiling kernels"
             )
+            if self.p("checkpoint"):
+                self.get_logger().info(
+                    f"continuing from checkpoint {self.p('checkpoint')} at t={twin.time:.4g} s"
+                )
             twin.step(1)  # compiles (or loads) the kernels now, not on the first tick
             belt = self.p("belt") or None
             self.live = LiveTwin(twin, self.p("realtime"), self.p("window"), belt=belt)
@@ -192,7 +196,18 @@ class TwinNode(LifecycleNode):
             self._run_timers.append(
                 self.create_timer(1.0 / self.p("particles_rate"), self._publish_particles)
             )
+        if self.p("checkpoint_path"):
+            period = self.p("checkpoint_period")
+            self._run_timers.append(self.create_timer(period, self._write_checkpoint))
         return super().on_activate(state)
+
+    def _write_checkpoint(self) -> None:
+        """The run so far to ``checkpoint_path`` (a failure is logged; the run goes on)."""
+        path = self.p("checkpoint_path")
+        try:
+            self.live.twin.save_checkpoint(path)
+        except OSError as exc:
+            self.get_logger().error(f"checkpoint not written to {path}: {exc}")
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
@@ -210,6 +225,8 @@ class TwinNode(LifecycleNode):
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
+        if self.live is not None and self.p("checkpoint_path"):
+            self._write_checkpoint()
         self._close_recordings()
         return super().on_shutdown(state)
 

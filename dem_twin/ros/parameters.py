@@ -83,6 +83,26 @@ PARAMETERS = {
         None,
         "the MCAP file; empty: bags/dem_twin_<UTC time>.mcap under the working directory",
     ),
+    "checkpoint": (
+        S,
+        "",
+        None,
+        "continue from this checkpoint file of the scene (Twin.save_checkpoint); empty: from "
+        "the scene's start (at configure)",
+    ),
+    "checkpoint_path": (
+        S,
+        "",
+        None,
+        "write a checkpoint of the run here every checkpoint_period and at shutdown (replaced "
+        "whole each time); empty: off (at configure)",
+    ),
+    "checkpoint_period": (
+        D,
+        60.0,
+        (1.0, 86400.0),
+        "seconds of wall clock between checkpoints (at activate)",
+    ),
     "view_port": (
         N,
         0,

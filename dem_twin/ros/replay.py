@@ -130,8 +130,8 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
         + [(int(round(t / twin.dt)), 1, k) for k, t in enumerate(applied)]
     )
     for target, kind, k in events:
-        if target > twin.solver.step_count:
-            twin.step(target - twin.solver.step_count)
+        if target > twin.state.step_count:
+            twin.step(target - twin.state.step_count)
         if kind == 0:
             frame = twin.frame()
             writer.write(frame, start, twin.time, live)

@@ -5,6 +5,8 @@ polydisperse pile settles."""
 import numpy as np
 import pytest
 
+from dem_twin.core.lists import overflow
+
 from .helpers import DEVICE, make
 
 L = 0.1
@@ -179,12 +181,12 @@ def test_ten_to_one_polydisperse_pile_settles():
         f"RELIABILITY pile: {len(parts)} spheres, kinetic energy {max(energies):.3e} J at most, "
         f"{np.mean(energies[-10:]):.2e} J on average and {max(energies[-10:]):.2e} J at most "
         f"over the last 0.25 s, neighbour lists of "
-        f"{twin.solver.contacts.neighbour.shape[0]} entries"
+        f"{twin.state.contacts.neighbour.shape[0]} entries"
     )
     assert max(energies) > 1e-3  # it fell
     assert np.mean(energies[-10:]) < 0.01 * max(energies)  # down a hundredfold
     assert max(energies[-10:]) < 0.02 * max(energies)  # and staying down
-    assert twin.solver.flags()["faults"] == 0
+    assert overflow(twin.state.contacts)["faults"] == 0
     assert np.all(twin.particles()["position"][:, 2] < L)  # inside the box, below the lid
 
 
@@ -291,14 +293,14 @@ def test_settled_heap_does_not_creep(rolling, bound):
     steps (by 40,000 a last sphere may still be finding its place), then left for 1e5 more:
     it stays at rest, its centre of mass drops and its footprint (rms distance from its
     axis) widens by less than ``bound`` of a diameter."""
-    from dem_twin.bench.bed import granular_solver
+    from dem_twin.bench.bed import granular_bed
     from dem_twin.bench.liggghts import heap_particles
 
     pos, radius, floor = heap_particles(600)
-    solver = granular_solver(pos, radius, floor, DEVICE, rolling=rolling)
+    bed = granular_bed(pos, radius, floor, DEVICE, rolling=rolling)
 
     def state():
-        p = solver.particle_arrays()
+        p = bed.state.particle_arrays()
         x = p["position"][np.argsort(p["id"])]
         centre = x.mean(axis=0)
         footprint = np.sqrt(np.mean(np.sum((x[:, :2] - centre[:2]) ** 2, axis=1)))
@@ -307,9 +309,9 @@ def test_settled_heap_does_not_creep(rolling, bound):
         ke = 0.5 * np.sum(p["mass"] * np.sum(p["velocity"] ** 2, 1))
         return x, centre, footprint, ke
 
-    solver.step(60_000)
+    bed.step(60_000)
     x0, centre0, footprint0, _ = state()
-    solver.step(100_000)
+    bed.step(100_000)
     x1, centre1, footprint1, ke = state()
     diameter = 2 * radius.max()
     assert len(x1) == 600 and np.ptp(x0[:, 0]) > 8 * diameter  # a heap, not a column
@@ -320,5 +322,5 @@ def test_settled_heap_does_not_creep(rolling, bound):
         f"{widening:.2e} m over 1e5 steps, KE {ke:.2e} J"
     )
     assert drift < bound * diameter and abs(widening) < bound * diameter
-    weight = np.sum(solver.particle_arrays()["mass"]) * 9.81 * diameter
+    weight = np.sum(bed.state.particle_arrays()["mass"]) * 9.81 * diameter
     assert ke < 1e-6 * weight  # at rest: far below lifting the heap by one diameter

@@ -25,8 +25,8 @@ def _random_cloud(count, seed):
 
 
 def _lists_by_id(twin):
-    s = twin.solver
-    ids = s.ids.numpy()
+    s = twin.state
+    ids = s.particles.id.numpy()
     flags = s.particles.flags.numpy()
     nbr, count = s.contacts.neighbour.numpy().T, s.contacts.neighbour_count.numpy()
     pairs = set()
@@ -38,16 +38,16 @@ def _lists_by_id(twin):
 
 
 def _brute_force(twin):
-    s = twin.solver
+    s = twin.state
     flags = s.particles.flags.numpy() == 1
     x = s.contacts.position_at_build.numpy()[flags].astype(np.float64)
     r = s.particles.radius.numpy()[flags]
-    ids = s.ids.numpy()[flags]
+    ids = s.particles.id.numpy()[flags]
     d = np.linalg.norm(x[:, None] - x[None], axis=2)
-    cut = r[:, None] + r[None] + s.options.skin
+    cut = r[:, None] + r[None] + twin.solver.options.skin
     i, j = np.nonzero((d < cut) & ~np.eye(len(x), dtype=bool))
     pairs = {(int(ids[a]), int(ids[b])) for a, b in zip(i, j, strict=True)}
-    if s.half_lists:  # each pair once, in the list of its lower id
+    if twin.solver.half_lists:  # each pair once, in the list of its lower id
         pairs = {(a, b) for a, b in pairs if a < b}
     return pairs
 
@@ -65,9 +65,9 @@ def test_neighbour_lists_equal_brute_force():
     twin = make(_scene(_random_cloud(600, 1), sort_interval=3))
     for _ in range(6):
         twin.step(40)
-        twin.solver._rebuild()  # lists from the current positions
+        twin.solver.lists.rebuild(twin.state)  # lists from the current positions
         assert _lists_by_id(twin) == _brute_force(twin)
-    assert twin.solver.rebuild_count > 3  # the displacement trigger fired and sorts ran
+    assert twin.state.rebuild_count > 3  # the displacement trigger fired and sorts ran
 
 
 def test_contact_history_survives_sorting():
@@ -98,14 +98,15 @@ def test_storage_layout_does_not_change_results():
     every rebuild."""
     runs = []
     for entry_major in (True, False):
-        solver = dense_bed(
+        bed = dense_bed(
             800, DEVICE, neighbour_capacity=4, sort_interval=1, entry_major=entry_major
         )
-        solver.step(300)
-        assert solver.contacts.neighbour.is_contiguous == entry_major
-        assert solver.overflow_events > 0 and solver.rebuild_count > 2
-        order = np.argsort(solver.ids.numpy())
-        runs.append(np.concatenate([a[0].numpy()[order] for a in (solver.x, solver.v, solver.w)]))
+        bed.step(300)
+        s = bed.state
+        assert s.contacts.neighbour.is_contiguous == entry_major
+        assert s.overflow_events > 0 and s.rebuild_count > 2
+        order = np.argsort(s.particles.id.numpy())
+        runs.append(np.concatenate([a[0].numpy()[order] for a in (s.x, s.v, s.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])
 
@@ -122,20 +123,21 @@ def test_graph_batches_equal_plain_steps(sort_interval, capacity, wall_skin):
     its own, smaller than the pairs', so that wall candidates are rebuilt alone in between."""
     runs = []
     for batches, graph in (((300,), False), ((64, 1, 37, 2, 128, 68), True)):
-        solver = dense_bed(
+        bed = dense_bed(
             800, DEVICE, sort_interval=sort_interval, neighbour_capacity=capacity,
             wall_skin=wall_skin,
         )  # fmt: skip
         for count in batches:
-            solver.step(count, use_graph=graph)
-        assert solver.step_count == 300 and solver.rebuild_count > 2
-        assert bool(solver._graphs) == graph and not solver._graphs_failed
-        assert (solver.held_steps > 0) == (graph and sort_interval > 0)
+            bed.step(count, use_graph=graph)
+        s, solver = bed.state, bed.solver
+        assert s.step_count == 300 and s.rebuild_count > 2
+        assert (solver.graphs_captured(s) > 0) == graph and solver.uses_graphs
+        assert (s.held_steps > 0) == (graph and sort_interval > 0)
         # Each hold costs at most the rest of one graph, not the rest of the batch.
-        assert solver.held_steps <= solver.holds * solver._graph_steps
-        assert (solver.overflow_events > 0) == (capacity < 24)
-        assert (solver.wall_rebuild_count > 0) == (wall_skin is not None)
-        runs.append(np.concatenate([a[0].numpy() for a in (solver.x, solver.v, solver.w)]))
+        assert s.held_steps <= s.holds * solver.graph_steps
+        assert (s.overflow_events > 0) == (capacity < 24)
+        assert (s.wall_rebuild_count > 0) == (wall_skin is not None)
+        runs.append(np.concatenate([a[0].numpy() for a in (s.x, s.v, s.w)]))
     assert np.abs(runs[0][800:1600]).max() > 1e-3  # the bed moves
     assert np.array_equal(runs[0], runs[1])
 
@@ -151,15 +153,16 @@ def test_half_lists_equal_full_lists():
     too). A wrong share of a pair for either particle moves the bed by millimetres."""
 
     def run(half, nudge=False):
-        solver = dense_bed(800, DEVICE, sort_interval=1, half_lists=half)
+        bed = dense_bed(800, DEVICE, sort_interval=1, half_lists=half)
+        s = bed.state
         if nudge:
-            x = solver.x[0].numpy()
-            solver.x[0].assign(np.nextafter(x, np.float32(np.inf)))
-        solver.step(300)
-        assert solver.half_lists == half and solver.rebuild_count > 2
-        order = np.argsort(solver.ids.numpy())
-        state = [a[0].numpy()[order].astype(float) for a in (solver.x, solver.v, solver.w)]
-        return state, solver.contact_counts()[order]
+            x = s.x[0].numpy()
+            s.x[0].assign(np.nextafter(x, np.float32(np.inf)))
+        bed.step(300)
+        assert bed.solver.half_lists == half and s.rebuild_count > 2
+        order = np.argsort(s.particles.id.numpy())
+        state = [a[0].numpy()[order].astype(float) for a in (s.x, s.v, s.w)]
+        return state, bed.solver.contact_counts(s)[order]
 
     (half, half_contacts), (full, full_contacts) = run(True), run(False)
     nudged, _ = run(False, nudge=True)

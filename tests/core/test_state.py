@@ -26,6 +26,9 @@ def _outputs(twin) -> dict[str, np.ndarray]:
         out.update({f"w.{k}": v for k, v in w["window"].items()})
         out.update({f"c.{k}": v for k, v in w["cumulative"].items()})
     out["outlets"] = twin.state.outlet_mass.numpy()
+    d = twin.diagnostics()
+    out["anomalies"] = np.array(repr(d["anomalies"]))
+    out["inserted"] = np.array([d["inserted_mass"], *d["feeder_mass_owed"].values()])
     return out
 
 

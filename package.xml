@@ -27,6 +27,7 @@
   <exec_depend>python3-warp-lang-pip</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-mcap-ros2-support-pip</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-rerun-sdk-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -38,7 +38,7 @@ def run_offline(
         sink = FileSink(out, steady_after)
         sink.open(twin.sink_meta())
     if record is not None:
-        from .ros.bag import OfflineRecording
+        from .sinks.mcap_run import OfflineRecording
 
         recording = OfflineRecording(record, scene_path, twin, duration / reports, device)
     if rrd is not None:

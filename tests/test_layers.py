@@ -47,8 +47,6 @@ ROS_LAYERS = {"ros"}
 """The only layers that may import ROS packages (rclpy, *_msgs, *_interfaces, mcap_ros2)."""
 
 KNOWN = {
-    ("offline.py", "ros/bag.py"): "issue 22 item 4: an offline run records its MCAP through "
-    "the ROS layer's bag writer (offline.py imports dem_twin.ros.bag); being removed",
     ("core/patches.py", "trimesh"): "DESIGN.md: core imports warp and numpy only; patches "
     "subdivides a wall mesh with trimesh (inside a function)",
 }

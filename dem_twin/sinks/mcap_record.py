@@ -1,18 +1,17 @@
 """MCAP recordings that ros2 bag, Foxglove, rosbags and rerun read (profile ros2, ros2msg
 schemas, cdr messages, chunked with CRCs), and that stay readable if the recorder is killed.
 
-Messages arrive already serialized (CDR, as they travel on the wire: the ROS layer
-serializes); this module needs no ROS. Schemas are the installed .msg files with every nested
-type appended, as rosbag2 writes them.
+Messages arrive already serialized (CDR, as they travel on the wire: rclpy serializes the
+node's, ``cdr`` those of runs recorded without ROS); this module needs no ROS. Schemas are the
+installed .msg files with every nested type appended, as rosbag2 writes them.
 
-Crash safety: every ``checkpoint_period`` the chunk in progress is written and a provisional
-summary and footer follow it on disk (fsynced), so the file is a complete MCAP at every
-checkpoint; the next write replaces that trailer. A process killed with SIGKILL leaves the
-recording as of its last checkpoint. ``close`` writes the final trailer with the rosbag2
-metadata record.
+Crash safety: every ``checkpoint_period`` the chunk in progress ends and goes to disk with a
+provisional summary and footer after it, in one write over the previous ones, fsynced
+(``mcap_checkpoint.CheckpointFile``), so the file on disk is a complete MCAP as of its last
+checkpoint at every moment: a process killed with SIGKILL loses only what came after it.
+``close`` writes the final trailer, with the rosbag2 metadata record, through mcap's writer.
 """
 
-import copy
 import json
 import os
 import re
@@ -22,6 +21,8 @@ from pathlib import Path
 
 import yaml
 from mcap.writer import CompressionType, Writer
+
+from .mcap_checkpoint import CheckpointFile
 
 ROS_DISTRO = "jazzy"
 PRIMITIVES = {
@@ -115,56 +116,15 @@ def qos_profile(reliable: bool = True, depth: int = 10, latched: bool = False) -
     ]
 
 
-class _Stream:
-    """The writer's output: data is appended where the data section ends, replacing the
-    provisional trailer a checkpoint left there."""
-
-    def __init__(self, f):
-        self.f, self.end, self.trailer = f, 0, False
-
-    def write(self, data: bytes) -> int:
-        if self.trailer:
-            self.f.seek(self.end)
-            self.f.truncate()
-            self.trailer = False
-        self.f.write(data)
-        self.end += len(data)
-        return len(data)
-
-    def tell(self) -> int:
-        return self.end
-
-    def flush(self) -> None:
-        self.f.flush()
-
-
-class _Capture:
-    """Collects what ``Writer.finish`` writes, as if at ``start`` in the file."""
-
-    def __init__(self, start: int):
-        self.start, self.data = start, bytearray()
-
-    def write(self, data: bytes) -> int:
-        self.data += data
-        return len(data)
-
-    def tell(self) -> int:
-        return self.start + len(self.data)
-
-    def flush(self) -> None:
-        pass
-
-
 class McapRecorder:
     """One recording. ``write`` takes CDR bytes with their log and publish times [ns]."""
 
     def __init__(self, path: str | Path, checkpoint_period: float = 1.0, clock=time.monotonic):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = open(self.path, "wb")  # noqa: SIM115 (closed by close())
-        self._stream = _Stream(self._file)
+        self._file = CheckpointFile(self.path)
         self._writer = Writer(
-            self._stream,
+            self._file,
             chunk_size=1 << 40,  # chunks end at checkpoints, not by size
             compression=CompressionType.ZSTD,
             enable_crcs=True,
@@ -177,6 +137,9 @@ class McapRecorder:
         self.period, self.clock = checkpoint_period, clock
         self._last_checkpoint = clock()
         self.first_ns = self.last_ns = None
+        self.message_count = 0
+        self.saved = 0
+        """Messages on disk as of the last checkpoint (a SIGKILL loses only the others)."""
         self.checkpoint()
 
     def channel(self, topic: str, type_name: str, qos: list[dict] | None = None) -> int:
@@ -202,6 +165,7 @@ class McapRecorder:
     ) -> None:
         channel = self.channel(topic, type_name)
         self.topics[topic]["count"] += 1
+        self.message_count += 1
         self._writer.add_message(
             channel, log_ns, bytes(data), log_ns if publish_ns is None else publish_ns
         )
@@ -218,24 +182,11 @@ class McapRecorder:
         self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
 
     def checkpoint(self) -> None:
-        """Write the chunk in progress and a provisional trailer, and fsync: the file on disk
-        is now a complete MCAP."""
+        """End the chunk in progress and put it on disk with a provisional trailer (fsynced):
+        the file on disk is now a complete MCAP with every message written so far."""
         self._writer.flush()
-        shadow = copy.copy(self._writer)
-        capture = _Capture(self._stream.end)
-        for name, value in vars(self._writer).items():
-            if isinstance(value, list):
-                setattr(shadow, name, list(value))  # finish() appends to its offset lists
-        shadow._Writer__stream = capture
-        shadow._Writer__record_builder = type(self._writer._Writer__record_builder)()
-        shadow._Writer__should_close = False
-        shadow.finish()
-        self._file.seek(self._stream.end)
-        self._file.truncate()
-        self._file.write(capture.data)
-        self._file.flush()
-        os.fsync(self._file.fileno())
-        self._stream.trailer = True
+        self._file.checkpoint()
+        self.saved = self.message_count
         self._last_checkpoint = self.clock()
 
     def close(self) -> Path:
@@ -243,12 +194,9 @@ class McapRecorder:
         self.metadata(
             "rosbag2", {"serialized_metadata": self._rosbag2_metadata(), "ROS_DISTRO": ROS_DISTRO}
         )
-        if self._stream.trailer:
-            self._file.seek(self._stream.end)
-            self._file.truncate()
-            self._stream.trailer = False
         self._writer.finish()
         self._file.close()
+        self.saved = self.message_count
         return self.path
 
     def _rosbag2_metadata(self) -> str:

@@ -1,8 +1,9 @@
 """The node's MCAP recording, read back by mcap (CRCs validated) and rosbags; replays of it
 (identical to each other and to the recorded run, window for window); another
-scene under the same inputs; offline runs' recordings; dem-twin play driving a node; and a
-recording cut short by SIGKILL."""
+scene under the same inputs; offline runs' recordings, made without rclpy and decoded by it
+to the node's messages; dem-twin play driving a node; and a recording cut short by SIGKILL."""
 
+import importlib
 import math
 import os
 import signal
@@ -16,8 +17,15 @@ import pytest
 import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
+from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float32
+
+from dem_msgs.msg import TwinStatus
+from dem_twin.ros import messages
+from dem_twin.ros.bag import type_name
+from dem_twin.sinks import window_messages
+from dem_twin.sinks.cdr import CdrEncoder
 
 from ..sinks.test_rerun_view import rerun_cli
 from .test_msgs_roundtrip import next_domain_id, ros_env
@@ -224,6 +232,126 @@ def test_offline_run_records_a_replayable_mcap_and_an_rrd(tmp_path):
     assert len(original) == 3 and list(original) == list(again)
     for key in original:
         np.testing.assert_array_equal(original[key], again[key])
+
+
+def _synthetic_window() -> tuple[dict, dict, dict]:
+    """A frame, the sink metadata and the microphones of a 4 x 3 x 2 grid with five wall
+    patches, from seeded random numbers (float64 where the twin's may be, cast on packing)."""
+    rng = np.random.default_rng(22)
+    energy = rng.gamma(2.0, 0.5, 24) * (rng.random(24) < 0.5)  # half the cells struck
+    normal = rng.normal(size=(5, 3))
+    meta = {
+        "grid": {"lower": (-0.6, -0.6, -2.0), "cell_size": 0.1, "shape": (4, 3, 2)},
+        "patches": {
+            "centre": rng.random((5, 3)),
+            "normal": normal / np.linalg.norm(normal, axis=1, keepdims=True),
+            "area": rng.random(5) * 0.0025,
+        },
+    }
+    frame = {
+        "sensors": {
+            "start": 0.5,
+            "end": 1.25,
+            "window": {
+                "impact_energy": energy,
+                "impact_count": rng.integers(0, 40, 24, dtype=np.int32),
+                "outside_count": np.array([3], np.int32),
+            },
+        },
+        "patches": {
+            name: rng.random(5)
+            for name in window_messages.WEAR_CHANNELS.values()
+            if name is not None
+        },
+        "sound_levels": {"mic_hood": 91.25, "mic_walkway": -math.inf},
+    }
+    mics = {"mic_hood": (2.0, 0.0, -0.5), "mic_walkway": (-1.5, 1.5, -1.5)}
+    return frame, meta, mics
+
+
+def test_window_messages_without_ros_decode_with_rclpy_to_the_nodes():
+    """Reference: the node's own packing (dem_twin/ros/messages.py, rosidl classes) of the same
+    window. The ROS-free packing (sinks/window_messages.py), serialized from the .msg files
+    by rosbags, decodes with rclpy's typesupport to messages equal to the node's, field for
+    field (grid, cloud, wear map, sound levels, status); and to the frame's own numbers."""
+    frame, meta, mics = _synthetic_window()
+    centres = messages.cell_centres(meta)
+    node = messages.window(frame, meta, centres, mics, 0.75, 1.25, "chute")
+    free = window_messages.window(frame, meta, centres, mics, 0.75, 1.25, "chute")
+    fields = {
+        "scene": "demo_transfer", "mode": TwinStatus.MODE_OFFLINE, "sim_time": 1.25,
+        "real_time_factor": 0.0, "time_step": 3.7e-5, "steps_per_second": 0.0,
+        "particle_count": 125, "particle_capacity": 4000, "particle_mass": 21.75,
+        "belt_speed": 0.0, "moisture": 0.0, "feed_rate": 0.0, "input_age": math.inf,
+        "level": "WARN", "message": "offline: anomaly", "lost_mass": 0.0, "anomaly_count": 2,
+    }  # fmt: skip
+    node.append(("status", messages.status(fields, 1.25)))
+    free.append(("status", window_messages.status(fields, 1.25)))
+    assert (
+        [k for k, _ in free]
+        == [k for k, _ in node]
+        == ["grid", "cloud", "wear", "sound"] + ["status"]
+    )
+    encoder = CdrEncoder()
+    decoded = {}
+    for (key, expected), (_, values) in zip(node, free, strict=True):
+        topic, kind = window_messages.OUTPUTS[key]
+        assert (topic, kind) == (messages.TOPICS[key], type_name(expected))
+        decoded[key] = deserialize_message(encoder.encode(kind, values), type(expected))
+        assert decoded[key] == expected, key
+    grid = decoded["grid"]
+    assert (grid.header.stamp.sec, grid.header.stamp.nanosec) == (1, 250_000_000)
+    window = frame["sensors"]["window"]
+    np.testing.assert_array_equal(grid.energy, window["impact_energy"].astype(np.float32))
+    assert grid.impact_count_total == window["impact_count"].sum()
+    assert decoded["cloud"].width == np.count_nonzero(window["impact_energy"])
+    assert decoded["status"].level == TwinStatus.WARN
+    assert decoded["sound"].levels[1].sound_pressure_level == -math.inf
+
+
+NO_RCLPY = """
+import sys
+sys.modules["rclpy"] = None  # any import of rclpy now fails
+from dem_twin.cli import main
+code = main(sys.argv[1:])
+ros = ("rclpy.", "dem_msgs", "mcap_ros2", "dem_twin.ros")
+print("loaded:", [m for m in sys.modules if m.startswith(ros)])
+sys.exit(code)
+"""
+
+
+def test_offline_recording_needs_no_rclpy_and_decodes_with_it(tmp_path):
+    """``dem-twin run --record`` in a process where importing rclpy fails (and which loads no
+    dem_msgs, mcap_ros2 or dem_twin.ros): the file is complete (CRCs, statistics), every
+    message decodes with rclpy to its channel's type, and the windows' impact counts add up
+    to the run's own totals in grids.npz (written by the file sink, not through ROS)."""
+    bag, out = tmp_path / "offline.mcap", tmp_path / "run"
+    scene = Path(__file__).resolve().parents[2] / "config" / "scenes" / "demo_transfer.yaml"
+    run = subprocess.run(
+        [sys.executable, "-c", NO_RCLPY, "run", str(scene), "--duration", "0.2"]
+        + ["--report-every", "0.1", "--record", str(bag), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "loaded: []" in run.stdout
+    decoded: dict[str, list] = {}
+    with open(bag, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        for schema, channel, message in reader.iter_messages():
+            package, _, name = schema.name.split("/")
+            cls = getattr(importlib.import_module(f"{package}.msg"), name)
+            decoded.setdefault(channel.topic, []).append(deserialize_message(message.data, cls))
+    assert summary.statistics.message_count == sum(len(v) for v in decoded.values()) == 10
+    status = decoded["/dem_twin/status"]
+    assert [s.sim_time for s in status] == pytest.approx([0.1, 0.2], abs=1e-4)
+    assert {s.mode for s in status} == {TwinStatus.MODE_OFFLINE}
+    counts = sum(np.array(g.impact_count, np.int64) for g in decoded["/dem_twin/impact_energy"])
+    totals = np.load(out / "grids.npz")["impact_count"].reshape(-1)
+    assert counts.sum() > 0
+    np.testing.assert_array_equal(counts, totals)
 
 
 def test_play_drives_a_node_in_another_process(tmp_path):

@@ -17,6 +17,7 @@ def run_offline(
     record=None,
     rrd=None,
     progress: Callable[[str], None] | None = print,
+    checkpoint=None,
 ) -> dict:
     """Run ``twin`` (loaded from ``scene_path``) for ``duration`` simulated seconds and return
     the run's summary (with the file sink's summary under ``run`` when ``out`` is given). The
@@ -29,6 +30,8 @@ def run_offline(
         record: MCAP path ("" for bags/dem_twin_<UTC time>.mcap), replayable.
         rrd: rerun recording path.
         progress: called with one line per part (None: quiet).
+        checkpoint: write a checkpoint here after each part (``Twin.save_checkpoint``): a run
+            that dies is continued from its last part with ``Twin(..., checkpoint=)``.
     """
     reports = max(int(round(duration / report_every)), 1)
     sink = recording = view = None
@@ -48,7 +51,7 @@ def run_offline(
         view.open(twin.sink_meta())
     # The first step compiles (or loads) every kernel: timed apart, so the real-time factor
     # is the simulation's own. The parts end where they would without it.
-    total, first = twin.steps_for(duration), twin.solver.step_count
+    total, first = twin.steps_for(duration), twin.state.step_count
     start = time.perf_counter()
     twin.step(min(total, 1))
     compile_s = time.perf_counter() - start
@@ -56,7 +59,7 @@ def run_offline(
     simulated_from = twin.time
     for k in range(reports):
         begin = twin.time if k else first * twin.dt
-        twin.step(first + total * (k + 1) // reports - twin.solver.step_count)
+        twin.step(first + total * (k + 1) // reports - twin.state.step_count)
         if sink is not None or recording is not None or view is not None:
             frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
             if sink is not None:
@@ -68,6 +71,8 @@ def run_offline(
             d = frame["diagnostics"]
         else:
             d = twin.diagnostics()
+        if checkpoint is not None:
+            twin.save_checkpoint(checkpoint)
         if progress is not None:
             outflow = sum(d["outlet_mass"].values())
             progress(
@@ -85,7 +90,7 @@ def run_offline(
         "wall_s": wall,
         "first_step_s": compile_s,
         "real_time_factor": (twin.time - simulated_from) / wall,
-        "steps": twin.solver.step_count,
+        "steps": twin.state.step_count,
         "dt_s": twin.dt,
         "particles": d["particle_count"],
         "inserted_kg": d["inserted_mass"],

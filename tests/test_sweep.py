@@ -167,18 +167,41 @@ def test_joins_an_existing_cluster(tmp_path):
         head.communicate("", timeout=60)  # end of stdin: the holder exits, the cluster stops
 
 
-def test_each_case_gets_a_gpu_where_the_cluster_has_them(tmp_path):
-    """With GPUs in the cluster (here one the local instance is told it has) a case asks for
-    one and runs on CUDA: on this machine, without CUDA, that fails with Warp's error, and the
-    sweep reports it instead of stopping."""
-    import warp as wp
-
+def _gpu_sweep(tmp_path) -> tuple[list[dict], list[str]]:
+    """The dry and the wet case on a local instance told it has one GPU (device auto)."""
     spec = load_spec(write_spec(tmp_path, {"moisture": [0.0, 5.0]}, device="auto"))
     lines = []
     records = sweep(spec, tmp_path / "out", workers=2, gpus=1, log=lines.append)
     assert "on Ray: 2 CPUs, 1 GPUs" in lines
-    assert [r["device"] for r in records] == ["cuda", "cuda"]
+    assert [r["device"] for r in records] == ["cuda", "cuda"]  # each case asked for the GPU
+    return records, lines
+
+
+def test_each_case_gets_a_gpu_where_the_cluster_has_them(tmp_path):
+    """With a GPU in the cluster each case asks for it and runs on CUDA, to the end: the same
+    physics as on the CPU (reference: the plate's dry and wet behaviour, as in
+    test_four_cases_on_two_workers: dry fines leave downhill, at over 3 times the wet rate).
+    Without CUDA it is skipped: a case that fails there must not pass it."""
+    import warp as wp
+
     if wp.get_cuda_device_count() == 0:
-        assert all(r["status"] == "failed" and "CUDA" in r["error"] for r in records)
-    else:
-        assert all(r["status"] == "ok" for r in records)
+        pytest.skip("no CUDA device: the GPU cases cannot run here")
+    records, _ = _gpu_sweep(tmp_path)
+    for r in records:
+        assert r["status"] == "ok", (r["case"], r.get("error"))  # ran on device cuda, to the end
+        assert r["run"]["simulated_s"] == pytest.approx(DURATION, abs=1e-3)
+    dry, wet = (r["figures"]["downhill_t_per_h"] for r in records)
+    assert dry > 0 and dry > 3 * wet
+
+
+def test_a_gpu_case_without_cuda_is_reported_failed(tmp_path):
+    """Where the cluster claims a GPU the machine lacks (CI's case), each case still asks for
+    CUDA, fails with the device's error, and is reported while the sweep goes on."""
+    import warp as wp
+
+    if wp.get_cuda_device_count() > 0:
+        pytest.skip("a CUDA device is here: test_each_case_gets_a_gpu_... runs instead")
+    records, lines = _gpu_sweep(tmp_path)
+    assert [r["status"] for r in records] == ["failed", "failed"]
+    assert all("CUDA" in r["error"] for r in records), [r["error"] for r in records]
+    assert sum("FAILED" in s for s in lines) == 2

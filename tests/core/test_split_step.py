@@ -5,6 +5,7 @@ for bit: the 633 chute with wet lime on a belt, over the head pulley and onto th
 import dataclasses
 
 import numpy as np
+import pytest
 
 import dem_twin
 from dem_twin.core.solver import SPLIT_STEP_MAX_CAPACITY, Solver
@@ -14,18 +15,20 @@ from dem_twin.scene.scene import load_scene, parse_overrides
 from .helpers import DEVICE
 
 
-def _run(split: bool) -> dict:
+def _run(split: bool | None, half: bool | None = False, duration: float = 0.8) -> dict:
+    """The 633 chute fed at 250 t/h for ``duration`` [s] with these ``SolverOptions`` (None:
+    the solver's default choice); its particles (by id), sensor window, bridges, rebuilds."""
     scene = load_scene(
         shipped_scene("chute_633.yaml"),
         parse_overrides(["solver.particle_capacity=1200"]),
     )
     twin = dem_twin.Twin(scene, device=DEVICE)
     twin.set_feed_rate(250.0)
-    s = twin.solver  # the same scene on full lists, split or fused
-    options = dataclasses.replace(s.options, half_lists=False, split_step=split)
+    s = twin.solver  # the same scene, on the lists and step asked for
+    options = dataclasses.replace(s.options, half_lists=half, split_step=split)
     twin.solver = Solver(s.model, s.capacity, options)
-    assert twin.solver.split_step == split
-    twin.run(0.8)
+    assert split is None or twin.solver.split_step == split
+    twin.run(duration)
     out = twin.solver.particle_arrays()
     order = np.argsort(out["id"])
     out = {k: v[order] for k, v in out.items()}
@@ -47,11 +50,27 @@ def test_split_step_equals_fused_step():
 
 
 def test_split_step_by_default_only_for_small_scenes_on_cuda():
-    """The default (``split_step`` None) splits on CUDA up to SPLIT_STEP_MAX_CAPACITY slots,
-    where it was measured to pay, and never on the CPU (half lists, which it cannot take)."""
+    """The default (``split_step`` and ``half_lists`` None) runs, on the CPU, the fused step on
+    half lists (each pair computed once), which the split step cannot take; on CUDA, full lists
+    and, up to 16,000 slots (where it was measured to pay, BENCHMARKS.md), the split step.
+    Reference: the run with those options set explicitly, bit for bit, and not the run of the
+    other list layout (whose sums of pair forces differ in their last bits)."""
+    on_cuda = DEVICE.startswith("cuda")
+    default = _run(None, None, duration=0.25)
+    stated = _run(on_cuda, not on_cuda, duration=0.25)
+    other = _run(False, on_cuda, duration=0.25)
+    assert len(default["id"]) > 150 and default["rebuilds"] > 0
+    for key, value in default.items():
+        assert np.array_equal(value, stated[key]), key
+    assert not np.array_equal(default["velocity"], other["velocity"])  # the check can tell
+    # The split step on full lists gives the fused step's bits (above), so on CUDA its choice
+    # shows only in the solver's flag: split up to 16,000 slots, fused above.
     twin = dem_twin.Twin(load_scene(shipped_scene("chute_633.yaml")), device=DEVICE)
     s = twin.solver
-    assert s.options.split_step is None
-    assert s.split_step == (s.device.is_cuda and s.capacity <= SPLIT_STEP_MAX_CAPACITY)
-    big = Solver(s.model, SPLIT_STEP_MAX_CAPACITY + 1, s.options)
-    assert not big.split_step
+    assert s.options.split_step is None and s.options.half_lists is None
+    assert SPLIT_STEP_MAX_CAPACITY == 16_000
+    assert Solver(s.model, 16_000, s.options).split_step is on_cuda
+    assert Solver(s.model, 16_001, s.options).split_step is False
+    if not on_cuda:  # half lists by default: asked for alone, the split step is refused
+        with pytest.raises(ValueError, match="full lists"):
+            Solver(s.model, s.capacity, dataclasses.replace(s.options, split_step=True))

@@ -178,31 +178,34 @@ def _on_a_cylinder(part, axis, radius, rpm, inside, length):
     return make(s)
 
 
-def _contact_slip(twin, axis, radius, rpm, inside):
-    """(speed [m/s] of the sphere's contact point relative to the surface under it, its
-    distance [m] from the axis, the surface's speed [m/s] there)."""
+def _contact_point_velocity(twin, axis, inside):
+    """(velocity [m/s] of the sphere's contact point with the cylinder, measured from its
+    motion: v + w x (contact - centre); the unit tangent along which a surface turning
+    positively about ``axis`` moves there; the sphere's distance [m] from the axis)."""
     p = twin.particles()
     x, v, w, r = p["position"][0], p["velocity"][0], p["angular_velocity"][0], p["radius"][0]
     a = np.asarray(axis, float)
     radial = x - a * (x @ a)
     out = radial / np.linalg.norm(radial)  # from the axis to the sphere
     v_cp = v + np.cross(w, (r if inside else -r) * out)
-    v_surface = np.cross(2 * np.pi * rpm / 60 * a, radius * out)
-    return np.linalg.norm(v_cp - v_surface), np.linalg.norm(radial), np.linalg.norm(v_surface)
+    return v_cp, np.cross(a, out), np.linalg.norm(radial)
 
 
 def test_drum_surface_speed_delivered():
-    """A sphere at the bottom of a rotating drum ends rolling without slip on its surface."""
-    r, radius, surface_speed = 0.01, 0.2, 1.0
-    rpm = surface_speed / radius * 60 / (2 * np.pi)
+    """A sphere at the bottom of a drum turning at 47.75 rpm ends rolling without slip on its
+    surface: its contact point moves at the surface speed, 2 pi x 47.75 / 60 s x 0.2 m =
+    1.000 m/s, along the surface (reference: no-slip kinematics)."""
+    r, radius, rpm = 0.01, 0.2, 47.7465  # rpm: 1 m/s / 0.2 m = 5 rad/s, x 60 / (2 pi)
+    surface_speed = 1.000  # m/s, as above
     part = {"position": [0, 0, -(radius - r) * 0.9999], "radius": r, "material": "lime"}
     twin = _on_a_cylinder(part, [1, 0, 0], radius, rpm, True, 0.2)
     twin.run(0.6)
-    slips = []
+    measured = []
     for _ in range(20):
         twin.step(10)
-        slips.append(_contact_slip(twin, [1, 0, 0], radius, rpm, True)[0])
-    assert np.mean(slips) < 0.02 * surface_speed
+        v_cp, tangent, _ = _contact_point_velocity(twin, [1, 0, 0], True)
+        measured.append(v_cp - surface_speed * tangent)
+    assert np.mean(np.linalg.norm(measured, axis=1)) < 0.02 * surface_speed
 
 
 def test_belt_speed_change_takes_effect():
@@ -286,11 +289,22 @@ def test_new_edge_contact_does_not_inherit_another_plates_side(tmp_path):
     assert np.linalg.norm(twin.particles()["velocity"][0]) < 0.5  # no energy from nowhere
 
 
+def _hertz_static_overlap(r, material, g=9.81):
+    """Overlap [m] at which a sphere of radius ``r`` [m] rests on a rigid wall under gravity
+    ``g`` [m/s^2]: Hertz's 4/3 E* sqrt(r) delta^(3/2) = m g, so delta = (3 m g / (4 E*
+    sqrt(r)))^(2/3), E* = E / (1 - nu^2) (the wall's share is nil). For lime of r = 10 mm:
+    m = 2600 x 4/3 pi 0.01^3 = 10.9 g, E* = 5e7 / (1 - 0.25^2) = 53.3 MPa: 6.09 um."""
+    mass = material["density"] * 4.0 / 3.0 * np.pi * r**3
+    e_star = material["youngs_modulus"] / (1.0 - material["poisson_ratio"] ** 2)
+    return (3.0 * mass * g / (4.0 * e_star * np.sqrt(r))) ** (2.0 / 3.0)
+
+
 def test_inverted_and_non_manifold_meshes_need_no_repair(tmp_path):
     """A floor whose two triangles face opposite ways, with a fin on their shared diagonal
     (an edge of three faces: non-manifold), loads as it is: the wall model assumes no inside
     or outside and takes the side from contact history. Spheres dropped on either triangle
-    come to rest where they rest on a plane, and one dropped on the fin's edge stays above."""
+    come to rest where they rest on a plane, and one dropped onto the fin's apex balances on
+    it. Each rests on a single contact sunk by the Hertz static overlap, not more."""
     v = np.array([[-100, -100, 0], [100, -100, 0], [100, 100, 0], [-100, 100, 0], [0, 0, 60]])
     faces = [[0, 1, 2], [0, 3, 2], [0, 2, 4]]  # the second face is wound the other way
     path = tmp_path / "odd.stl"
@@ -308,29 +322,40 @@ def test_inverted_and_non_manifold_meshes_need_no_repair(tmp_path):
         twin.run(0.5)
         ends.append(np.sort(twin.particles()["position"][:, 2]))
     np.testing.assert_allclose(ends[0], ends[1], rtol=1e-4)
-    assert np.all(ends[0] > 0.9 * r)
+    overlap = _hertz_static_overlap(r, LIME)
+    assert overlap == pytest.approx(6.09e-6, rel=1e-3)  # 0.06 % of r
+    # 1 %: settled to 0.02 % by 0.5 s. Sunk 10 % of r is 160 times too deep; pushed by both
+    # faces at a shared edge, the overlap would be 2^(-2/3) = 0.63 of it.
+    np.testing.assert_allclose(r - ends[0], overlap, rtol=0.01)
     fin = [{"position": [0.0, 0.0, 0.09], "radius": r, "material": "lime"}]  # onto the apex
     twin = make(_scene(fin, mesh))
     twin.run(0.5)
-    assert twin.particles()["position"][0, 2] > 0.0  # did not fall through the fin or floor
+    x = twin.particles()["position"][0]
+    np.testing.assert_array_equal(x[:2], 0.0)  # a vertical push only: balanced on the apex
+    np.testing.assert_allclose(0.06 + r - x[2], overlap, rtol=0.01)  # the apex at z = 60 mm
 
 
 def test_roll_feeder_roll_at_10_rpm_delivers_its_surface_speed():
     """The roll feeder's roll (1.2 m diameter, a solid roll outside which material moves) at
     its 10 rpm maximum: a parcel set on its top is dragged along, stops slipping, and its
-    contact point then moves with the roll's surface (0.63 m/s) until it leaves the roll."""
+    contact point, measured from the parcel's own motion (v + w x r), then moves with the
+    roll's surface, 2 pi x 10 / 60 s x 0.6 m = 0.6283 m/s, along the surface, until it leaves
+    the roll. Reference: no-slip kinematics, with the scene's rpm and radius."""
     radius, rpm, r = 0.6, 10.0, 0.0125
-    surface_speed = 2 * np.pi * rpm / 60 * radius
+    surface_speed = 0.6283  # m/s, as above
     part = {"position": [0, 0, (radius + r) * 0.99999], "radius": r, "material": "lime"}
     twin = _on_a_cylinder(part, [0, 1, 0], radius, rpm, False, 0.5)
     twin.run(0.15)  # the slip phase: friction brings the parcel up to speed
-    slips, speeds = [], []
+    along, across = [], []
     for _ in range(20):
         twin.step(200)
-        slip, distance, speed = _contact_slip(twin, [0, 1, 0], radius, rpm, False)
+        v_cp, tangent, distance = _contact_point_velocity(twin, [0, 1, 0], False)
         if distance > radius + r:  # left the roll
             break
-        slips.append(slip)
-        speeds.append(speed)
-    assert len(slips) >= 5 and np.mean(speeds) == pytest.approx(surface_speed, rel=1e-6)
-    assert np.mean(slips) < 0.02 * surface_speed
+        along.append(v_cp @ tangent)
+        across.append(np.linalg.norm(v_cp - (v_cp @ tangent) * tangent))
+    assert len(along) >= 5
+    # 0.5 %: the tangential spring's creep, 0.03 % here (and the literal's rounding, 0.003 %);
+    # 1 rpm off, or the radius taken as the diameter, is 10 % or 100 %.
+    np.testing.assert_allclose(along, surface_speed, rtol=0.005)
+    assert np.max(across) < 0.005 * surface_speed

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 import pytest
 import rerun.blueprint as rrb
@@ -97,13 +98,39 @@ def test_server_binds_to_localhost_unless_told_otherwise(tmp_path):
         sink.close()
 
 
+def colormap_position(rgba: np.ndarray, cmap: str = "inferno") -> np.ndarray:
+    """Where on ``cmap`` [0-1] each RGBA colour lies: the centre of the nearest of its entries
+    (an inverse lookup, independent of how ``colours`` computes its positions)."""
+    table = matplotlib.colormaps[cmap]
+    centres = (np.arange(table.N) + 0.5) / table.N
+    distance = np.linalg.norm(
+        rgba[:, None, :3].astype(float) - table(centres)[None, :, :3] * 255.0, axis=2
+    )
+    return centres[np.argmin(distance, axis=1)]
+
+
 def test_colours_follow_a_log_scale():
-    rgba = colours(np.array([0.0, 1e-6, 1e-3, 1.0]))
-    assert rgba.shape == (4, 4) and rgba.dtype == np.uint8
-    # Zero and anything three decades below the top share the bottom colour; the top differs.
+    """Reference: a log scale gives each decade the same step along the colormap. Values at
+    top x 1e-3, 1e-2, 1e-1 and 1 (top 50, not 1) are decades apart: a log map puts them at
+    equal steps, where a linear map would put the lowest three within 10 % of the range (0.05,
+    0.5 and 5 of 50); half a decade below the top (10^-0.5) lies midway between two of them.
+    Positions are read back by inverse lookup, to within one of the colormap's 256 entries."""
+    top = 50.0
+    values = top * np.array([0.0, 1e-4, 1e-3, 1e-2, 1e-1, 10**-0.5, 1.0])
+    rgba = colours(values)
+    assert rgba.shape == (7, 4) and rgba.dtype == np.uint8
+    entry = 1.0 / matplotlib.colormaps["inferno"].N
+    zero, below, *decades, half, at_top = colormap_position(rgba)
+    steps = np.diff([*decades, at_top])
+    assert np.all(steps > 0.2), steps  # each decade a visible step (linear: 0.008, 0.08)
+    np.testing.assert_allclose(steps, steps.mean(), atol=1.5 * entry)
+    np.testing.assert_allclose(half, (decades[2] + at_top) / 2, atol=1.5 * entry)
+    np.testing.assert_allclose(at_top, 1.0, atol=entry)  # the top: the colormap's end
+    # Zero and anything three decades or more below the top share the bottom colour, kept off
+    # the colormap's black end (more than 10 % up it) so bare walls show on a dark background.
     np.testing.assert_array_equal(rgba[0], rgba[1])
     np.testing.assert_array_equal(rgba[1], rgba[2])
-    assert not np.array_equal(rgba[2], rgba[3])
+    assert zero == below == decades[0] and zero > 0.1
 
 
 def test_needs_a_file_or_a_port():

@@ -46,12 +46,6 @@ THIRD_PARTY = {
 ROS_LAYERS = {"ros"}
 """The only layers that may import ROS packages (rclpy, *_msgs, *_interfaces, mcap_ros2)."""
 
-KNOWN = {
-    ("core/patches.py", "trimesh"): "DESIGN.md: core imports warp and numpy only; patches "
-    "subdivides a wall mesh with trimesh (inside a function)",
-}
-"""Known violations, each to be fixed where its reason says: (module, what it imports)."""
-
 
 def _modules() -> dict[str, str]:
     """Dotted module name: path relative to dem_twin/ (a package: its ``__init__.py``)."""
@@ -148,22 +142,8 @@ def test_every_module_has_a_layer():
 def test_imports_point_down(relative):
     if layer_of(relative) is None:
         pytest.skip("not in LAYERS (test_every_module_has_a_layer fails)")
-    found = [v for v in violations(relative) if (relative, v[1]) not in KNOWN]
+    found = violations(relative)
     assert not found, "\n".join(f"dem_twin/{relative}:{n}: {t} ({why})" for n, t, why in found)
-
-
-@pytest.mark.parametrize(
-    "edge",
-    [
-        pytest.param(edge, marks=pytest.mark.xfail(reason=why), id=" -> ".join(edge))
-        for edge, why in KNOWN.items()
-    ],
-)
-def test_known_violation_is_gone(edge):
-    """Fails (expected) while the known violation is there. Once it is fixed this passes
-    (XPASS in the summary): then take its entry out of KNOWN, or it would hide its return."""
-    relative, target = edge
-    assert target not in [t for _, t, _ in violations(relative)]
 
 
 def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:

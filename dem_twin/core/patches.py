@@ -295,25 +295,6 @@ def locate(layout: PatchLayout, points, normals, walls) -> np.ndarray:
     return out
 
 
-def display_mesh(triangles, triangle_wall, layout: PatchLayout):
-    """The walls cut so that no triangle edge is longer than a patch, for drawing a patch
-    map: vertices [V, 3] [m], faces [F, 3] and the patch of each face (-1: none)."""
-    import trimesh
-
-    tris = np.asarray(triangles, float).reshape(-1, 3, 3)
-    if layout.count == 0 or len(tris) == 0:
-        return np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0, np.int64)
-    vertices, faces, source = trimesh.remesh.subdivide_to_size(
-        tris.reshape(-1, 3), np.arange(3 * len(tris)).reshape(-1, 3), layout.size,
-        max_iter=20, return_index=True,
-    )  # fmt: skip
-    corners = vertices[faces]
-    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    normal /= np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
-    wall = np.asarray(triangle_wall)[source]
-    return vertices, faces, locate(layout, corners.mean(axis=1), normal, wall)
-
-
 @wp.struct
 class PatchGrid:
     """A ``PatchLayout`` on the device, with its accumulators."""

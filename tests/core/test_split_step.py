@@ -29,14 +29,14 @@ def _run(split: bool | None, half: bool | None = False, duration: float = 0.8) -
     twin.solver = Solver(s.model, s.capacity, options)
     assert split is None or twin.solver.split_step == split
     twin.run(duration)
-    out = twin.solver.particle_arrays()
+    out = twin.state.particle_arrays()
     order = np.argsort(out["id"])
     out = {k: v[order] for k, v in out.items()}
     window = twin.sensor_window()["window"]
     out["impact_energy"] = window["impact_energy"]
     out["tri_impact_energy"] = window["tri_impact_energy"]
-    out["bridges"] = twin.solver.bridges[0].numpy()[twin.solver.particles.flags.numpy() == 1]
-    out["rebuilds"] = twin.solver.rebuild_count
+    out["bridges"] = twin.state.bridges[0].numpy()[twin.state.particles.flags.numpy() == 1]
+    out["rebuilds"] = twin.state.rebuild_count
     return out
 
 

@@ -32,6 +32,7 @@ from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
 
 from ..health import anomaly_lines, event_count
 from ..live import INPUTS, TICK_PERIOD, LiveTwin
+from ..sinks import window_messages
 from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import PARAMETERS, declare, validate
@@ -148,7 +149,7 @@ class TwinNode(LifecycleNode):
             )
         meta = twin.sink_meta()
         self._meta = meta
-        self._centres = messages.cell_centres(meta)
+        self._centres = window_messages.cell_centres(meta)
         self._mics = {m.name: m.position for m in twin.scene.microphones}
         recorder = Recorder(
             self.p("record_dir"),

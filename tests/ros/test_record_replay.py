@@ -270,12 +270,12 @@ def _synthetic_window() -> tuple[dict, dict, dict]:
 
 
 def test_window_messages_without_ros_decode_with_rclpy_to_the_nodes():
-    """Reference: the node's own packing (dem_twin/ros/messages.py, rosidl classes) of the same
-    window. The ROS-free packing (sinks/window_messages.py), serialized from the .msg files
-    by rosbags, decodes with rclpy's typesupport to messages equal to the node's, field for
-    field (grid, cloud, wear map, sound levels, status); and to the frame's own numbers."""
+    """The ROS-free packing (sinks/window_messages.py), serialized from the .msg files by
+    rosbags, decodes with rclpy's typesupport to the messages the node publishes (the same
+    dicts made rclpy messages by ros/messages.py's ``to_message``), field for field (grid,
+    cloud, wear map, sound levels, status); and to the frame's own numbers."""
     frame, meta, mics = _synthetic_window()
-    centres = messages.cell_centres(meta)
+    centres = window_messages.cell_centres(meta)
     node = messages.window(frame, meta, centres, mics, 0.75, 1.25, "chute")
     free = window_messages.window(frame, meta, centres, mics, 0.75, 1.25, "chute")
     fields = {

@@ -2,7 +2,7 @@
 
 Each query returns the closest point on the element, the feature it lies on (face, edge or
 vertex) and the element's face normal, so that contacts on shared edges and vertices can be
-told apart from face contacts (see ``kernels_step``).
+told apart from face contacts (see ``step_walls``).
 """
 
 import warp as wp

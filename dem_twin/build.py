@@ -18,7 +18,7 @@ import numpy as np
 from .core.capillary import CAPILLARY_MODELS, CAPILLARY_NONE, liquid_volume
 from .core.materials import build_pair_table
 from .core.model import Cylinder, ModelSpec, Plane, WallBody
-from .core.solver import SolverOptions
+from .core.options import SolverOptions
 from .core.timestep import (
     TimeStepReport,
     UnstableTimeStepError,

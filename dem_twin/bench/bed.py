@@ -21,7 +21,8 @@ import warp as wp
 from ..core.control import Control
 from ..core.materials import Material
 from ..core.model import Model, ModelSpec, WallBody
-from ..core.solver import GRAPH_STEPS, Solver, SolverOptions
+from ..core.options import SolverOptions
+from ..core.solver import GRAPH_STEPS, Solver
 from ..core.state import State
 from ..core.timestep import time_step_limits
 from ..helptext import first_paragraph

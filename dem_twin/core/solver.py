@@ -13,7 +13,6 @@ kept for the state and control it was captured for.
 
 import logging
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import warp as wp
@@ -24,6 +23,7 @@ from .control import Control
 from .kernels_step import make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
+from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions
 from .state import ANOMALY_FIELDS, State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
@@ -54,55 +54,6 @@ class NonFiniteStateError(RuntimeError):
     def __init__(self, message: str, particle_ids: list[int]):
         super().__init__(message)
         self.particle_ids = particle_ids
-
-
-@dataclass
-class SolverOptions:
-    dt: float
-    """Time step [s]."""
-    skin: float
-    """Neighbour-list skin [m]: pairs closer than r_i + r_j + skin are listed."""
-    max_radius: float
-    """Largest particle radius the scene can hold [m] (sets the cell size)."""
-    wall_skin: float | None = None
-    """Wall-candidate skin [m] (None: the pairs' skin): wall elements within r + half of it
-    are listed, rebuilt when a particle has moved half of it."""
-    neighbour_capacity: int = 24
-    wall_candidate_capacity: int = 16
-    sort_interval: int = 50
-    """Spatially sort particles every this many neighbour rebuilds (0: never)."""
-    domain_lower: tuple = (-1e3, -1e3, -1e3)
-    """Particles leaving this box [m] are removed and counted as lost."""
-    domain_upper: tuple = (1e3, 1e3, 1e3)
-    outlets: tuple = ()
-    """Outlet boxes ((lower xyz), (upper xyz)) [m] that remove particles."""
-    bridge_reach: float = 0.0
-    """Largest liquid-bridge rupture distance [m]; the skin must not be smaller."""
-    crease_angle: float = 20.0
-    """Wall contacts whose normals differ by less than this [deg] are one smooth surface
-    feature (see ``kernels_step``): above the facet angles of a CAD export of a curved liner,
-    below the bends of a chute's plates."""
-    overlap_limit: float = 0.5
-    """Overlap over radius beyond which a contact is counted as an anomaly [-]."""
-    entry_major: bool = False
-    """Store per-contact arrays entry-major instead of particle-major (see
-    ``Solver._entries``); off until a GPU measurement shows it pays."""
-    half_lists: bool | None = None
-    """List each pair once (by the lower id) and compute it once, adding its force to both
-    particles atomically; None: on the CPU (where this halves the pair work and stays
-    deterministic), not on CUDA (where the step gathers each pair from both sides)."""
-    split_step: bool | None = None
-    """Give each pair entry and wall candidate a thread of its own, before the step kernel
-    sums them (full lists only; the same results bit for bit, see ``make_step_kernel``).
-    None: on CUDA for up to ``SPLIT_STEP_MAX_CAPACITY`` particle slots, else not. Measured on
-    an H100 (BENCHMARKS.md): 2.05 times faster on the live 633 chute (8,000 slots, 2,300
-    particles, where one fused thread walks dozens of entries while the GPU idles), 2.1 and
-    3.2 times slower on the dense bed at 100k and 1M. On the CPU it is much slower."""
-
-
-SPLIT_STEP_MAX_CAPACITY = 16_000
-"""Largest capacity that gets the split step by default on CUDA: twice the measured 8,000
-slots where it pays (the crossover, between that and 100k where it loses, is not measured)."""
 
 
 class _Binding:

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import dem_twin
-from dem_twin.core.solver import SPLIT_STEP_MAX_CAPACITY, Solver
+from dem_twin.core.options import SPLIT_STEP_MAX_CAPACITY
+from dem_twin.core.solver import Solver
 from dem_twin.resources import shipped_scene
 from dem_twin.scene.scene import load_scene, parse_overrides
 

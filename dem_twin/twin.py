@@ -70,7 +70,7 @@ class Twin(Outputs):
                 p["angular_velocity"],
                 p["radius"],
                 p["material"],
-                self._liquid(p["radius"], p["material"]),
+                self.liquid_volume(p["radius"], p["material"]),
             )
         for w in self.scene.walls:
             if w.follow_belt is not None:
@@ -79,8 +79,9 @@ class Twin(Outputs):
         if checkpoint is not None:
             self.load_checkpoint(checkpoint)
 
-    def _liquid(self, radius, material) -> np.ndarray:
-        """Liquid volume [m^3] each new particle carries at its material's moisture."""
+    def liquid_volume(self, radius, material) -> np.ndarray:
+        """Liquid volume [m^3] new particles of these radii [m] and material indices carry,
+        at their materials' moisture now (``Control.moisture``)."""
         mats = self.scene.materials
         density = np.array([mats[k].density for k in material])
         moisture = self.control.moisture[np.asarray(material, dtype=int)]
@@ -108,7 +109,7 @@ class Twin(Outputs):
                 self.control.moisture[k] = float(moisture)
         if existing:
             p = self.state.particles
-            liquid = self._liquid(p.radius.numpy(), p.material.numpy())
+            liquid = self.liquid_volume(p.radius.numpy(), p.material.numpy())
             p.liquid.assign(liquid.astype(np.float32))
 
     def moisture(self, material: int) -> float:
@@ -246,7 +247,7 @@ class Twin(Outputs):
                 pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
                 mats = np.full(len(pos), f.spec.material)
-                liquid = self._liquid(rad, mats)
+                liquid = self.liquid_volume(rad, mats)
                 self.solver.add_particles(
                     s, pos - self.origin, vel, np.zeros_like(vel), rad, mats, liquid
                 )

@@ -33,7 +33,7 @@ class SolverOptions:
     """Overlap over radius beyond which a contact is counted as an anomaly [-]."""
     entry_major: bool = False
     """Store per-contact arrays entry-major instead of particle-major (see
-    ``Solver._entries``); off until a GPU measurement shows it pays."""
+    ``State.entries``); off until a GPU measurement shows it pays."""
     half_lists: bool | None = None
     """List each pair once (by the lower id) and compute it once, adding its force to both
     particles atomically; None: on the CPU (where this halves the pair work and stays

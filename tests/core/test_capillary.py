@@ -223,9 +223,8 @@ def test_moisture_change_applies_to_new_material():
     twin.set_moisture(8.0)
     assert np.array_equal(twin.state.particles.liquid.numpy(), before)
     mass = 4 / 3 * np.pi * 0.002**3 * 4000.0
-    np.testing.assert_allclose(
-        twin._liquid(np.array([0.002]), np.array([0]))[0], mass * 0.08 / 0.92 / 1000.0, rtol=1e-9
-    )
+    volume = twin.liquid_volume(np.array([0.002]), np.array([0]))[0]
+    np.testing.assert_allclose(volume, mass * 0.08 / 0.92 / 1000.0, rtol=1e-9)
     twin.set_moisture(8.0, existing=True)
     after = twin.state.particles.liquid.numpy()
     np.testing.assert_allclose(after[active] / before[active], (8 / 92) / (2 / 98), rtol=1e-5)

@@ -171,7 +171,7 @@ def test_half_lists_equal_full_lists():
         again, _ = run(True)
         floor = [max(f, np.abs(a - b).max()) for f, a, b in zip(floor, half, again, strict=True)]
     print(f"RELIABILITY half/full lists: one-ulp floor x {floor[0]:.2e} m, v {floor[1]:.2e} m/s")
-    moved = half[0] - dense_bed(800, DEVICE).x[0].numpy()
+    moved = half[0] - dense_bed(800, DEVICE).state.x[0].numpy()
     assert np.abs(moved).max() > 100 * max(1e-6, 10 * floor[0])  # the bed settles far more
     for a, b, noise in zip(half, full, floor, strict=True):
         np.testing.assert_allclose(a, b, rtol=0, atol=10 * noise)

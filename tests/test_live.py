@@ -60,8 +60,8 @@ def test_bad_inputs_are_rejected_counted_and_the_last_good_value_stays():
     belt = live.inputs["belt_speed"]
     assert (belt.accepted, belt.rejected, belt.value) == (1, 5, 3.5)
     assert live.inputs["moisture"].rejected == 1
-    assert twin.scene.wall("feed_belt").belt_speed == 3.5
-    assert twin.scene.wall("receiving_belt").belt_speed == 2.5  # another conveyor: untouched
+    assert twin.belt_speed("feed_belt") == 3.5
+    assert twin.belt_speed("receiving_belt") == 2.5  # another conveyor: untouched
     assert live.offer("moisture", 7.0) == "" and live.moisture() == 7.0
     assert live.offer("feed_rate", 350.0) == ""
     assert live.feed_rate() == pytest.approx(350.0)

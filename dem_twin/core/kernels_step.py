@@ -35,9 +35,7 @@ from .types import (
     PARTICLE_ACTIVE,
     Contacts,
     EntryScratch,
-    Motion,
     PairParams,
-    PairSums,
     Particles,
     StepParams,
     Walls,
@@ -115,23 +113,29 @@ def _make_step(
         pairs: PairParams,
         particles: Particles,
         walls: Walls,
-        # State in, contacts (this particle's rows, updated in place), state out:
-        motion_in: Motion,
+        # State in:
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
+        # Contacts (this particle's rows, updated in place):
         contacts: Contacts,
-        motion_out: Motion,
+        # State out:
+        x_out: wp.array(dtype=wp.vec3),
+        v_out: wp.array(dtype=wp.vec3),
+        w_out: wp.array(dtype=wp.vec3),
+        bridges_out: wp.array(dtype=int),
         # Sensors and anomalies (accumulated):
         sensors: Sensors,
         anomalies: Anomalies,
         # Half lists: pair sums from ``pairs_once``, read and cleared here (else unused):
-        sums: PairSums,
+        pair_force: wp.array(dtype=wp.vec3),
+        pair_torque: wp.array(dtype=wp.vec3),
+        pair_bridges: wp.array(dtype=int),
         # Split step: entries from ``pair_entries`` and ``wall_entries`` (else unused):
         scratch: EntryScratch,
     ):
         i = wp.tid()
-        x_in, v_in, w_in, bridges_in = motion_in.x, motion_in.v, motion_in.w, motion_in.bridges
-        x_out, v_out, w_out = motion_out.x, motion_out.v, motion_out.w
-        bridges_out = motion_out.bridges
-        pair_force, pair_torque, pair_bridges = sums.force, sums.torque, sums.bridges
         if contacts.flags[FLAG_HOLD] != 0:  # the state carries over until the host acts
             x_out[i] = x_in[i]
             v_out[i] = v_in[i]

@@ -35,7 +35,6 @@ from .types import (
     HOLD_OVERFLOW,
     TOUCH_CONTACT,
     EntryScratch,
-    PairSums,
     StepParams,
 )
 
@@ -143,13 +142,9 @@ class Solver:
         )
         """Neighbour and wall-candidate list builds (``lists.py``)."""
         n = capacity if self.half_lists else 1
-        self._pair_sums = PairSums()
+        self._pair_sums = tuple(self._zeros(n, t) for t in (wp.vec3, wp.vec3, int))
         """Half lists: force, torque and bridges of each particle's pairs, summed by the pair
         kernel and cleared by the step kernel."""
-        sums = self._pair_sums
-        sums.force, sums.torque, sums.bridges = (
-            self._zeros(n, t) for t in (wp.vec3, wp.vec3, int)
-        )
         self._scratch: EntryScratch | None = None
         self._density = wp.array(model.material_density, dtype=float, device=self.device)
         self._outlet_lower, self._outlet_upper = self._outlet_boxes()
@@ -361,17 +356,16 @@ class Solver:
         """Bytes of device memory ``state`` and this solver's scratch for it hold."""
         scratch = self._entry_scratch(state)
         fields = ("force", "torque", "ratio", "point", "normal", "distance", "body")
-        sums = [self._pair_sums.force, self._pair_sums.torque, self._pair_sums.bridges]
-        own = [*sums, self._density, *(getattr(scratch, f) for f in fields)]
+        own = [*self._pair_sums, self._density, *(getattr(scratch, f) for f in fields)]
         return state.device_bytes() + self.lists.device_bytes() + array_bytes(own)
 
     def _launch_step(self, b: _Binding) -> None:
         k, s, d = self._kernels, b.state, self.device
         c, n = s.contacts, self.capacity
-        motion_in, motion_out = s.motion(0), s.motion(1)
-        common = [self.params, self.model.pairs, s.particles, motion_in, c, s.sensors, b.anomalies]
+        motion = [s.x[0], s.v[0], s.w[0], s.bridges[0]]
+        common = [self.params, self.model.pairs, s.particles, *motion, c, s.sensors, b.anomalies]
         if k.pairs_once is not None:
-            wp.launch(k.pairs_once, dim=n, inputs=[*common, self._pair_sums], device=d)
+            wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
         scratch = self._entry_scratch(s)
         if k.pair_entries is not None:
             dim = (c.neighbour.shape[0], n)
@@ -383,9 +377,27 @@ class Solver:
                 inputs=[s.particles, b.walls, s.x[0], c, scratch],
                 device=d,
             )
-        model = [self.params, self.model.pairs, s.particles, b.walls]
-        outputs = [s.sensors, b.anomalies, self._pair_sums, scratch]
-        wp.launch(k.step, dim=n, inputs=[*model, motion_in, c, motion_out, *outputs], device=d)
+        wp.launch(
+            k.step,
+            dim=n,
+            inputs=[
+                self.params,
+                self.model.pairs,
+                s.particles,
+                b.walls,
+                *motion,
+                c,
+                s.x[1],
+                s.v[1],
+                s.w[1],
+                s.bridges[1],
+                s.sensors,
+                b.anomalies,
+                *self._pair_sums,
+                scratch,
+            ],
+            device=d,
+        )
         for buffers in (s.x, s.v, s.w, s.bridges):
             buffers[0], buffers[1] = buffers[1], buffers[0]
 

@@ -32,7 +32,6 @@ from .types import (
     FLAG_WALL_REBUILDS,
     MAX_WALL_CONTACTS,
     Contacts,
-    Motion,
     Particles,
 )
 
@@ -168,18 +167,6 @@ class State:
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
         c.max_overlap_ratio = self._zeros(1, float)
         return c
-
-    def motion(self, buffer: int) -> Motion:
-        """Buffer 0 (the current state) or 1 (where a step writes) of the double-buffered
-        arrays, as the step kernels take them."""
-        m = Motion()
-        m.x, m.v, m.w, m.bridges = (
-            self.x[buffer],
-            self.v[buffer],
-            self.w[buffer],
-            self.bridges[buffer],
-        )
-        return m
 
     @property
     def neighbour_capacity(self) -> int:

@@ -37,9 +37,7 @@ from .types import (
     TOUCH_DEEP,
     Contacts,
     EntryScratch,
-    Motion,
     PairParams,
-    PairSums,
     Particles,
     StepParams,
 )
@@ -429,16 +427,19 @@ def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int,
         params: StepParams,
         pairs: PairParams,
         particles: Particles,
-        motion_in: Motion,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
         anomalies: Anomalies,
-        sums: PairSums,
+        pair_force: wp.array(dtype=wp.vec3),
+        pair_torque: wp.array(dtype=wp.vec3),
+        pair_bridges: wp.array(dtype=int),
     ):
         """Half lists: each pair once, its force and torque added to both particles."""
         i = wp.tid()
-        x_in, v_in, w_in, bridges_in = motion_in.x, motion_in.v, motion_in.w, motion_in.bridges
-        pair_force, pair_torque, pair_bridges = sums.force, sums.torque, sums.bridges
         if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
         x, v, w, r, m, inertia, mat, share_i = own_state(
@@ -470,7 +471,10 @@ def make_pair_entries(normal_model: int, rolling_model: int, capillary_model: in
         params: StepParams,
         pairs: PairParams,
         particles: Particles,
-        motion_in: Motion,
+        x_in: wp.array(dtype=wp.vec3),
+        v_in: wp.array(dtype=wp.vec3),
+        w_in: wp.array(dtype=wp.vec3),
+        bridges_in: wp.array(dtype=int),
         contacts: Contacts,
         sensors: Sensors,
         anomalies: Anomalies,
@@ -479,7 +483,6 @@ def make_pair_entries(normal_model: int, rolling_model: int, capillary_model: in
         """Split step: entry s of particle i's list, its force and torque on i kept for the
         step kernel to sum (the entry's history is updated here)."""
         s, i = wp.tid()
-        x_in, v_in, w_in, bridges_in = motion_in.x, motion_in.v, motion_in.w, motion_in.bridges
         if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
         if s >= wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0]):

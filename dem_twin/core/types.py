@@ -97,31 +97,6 @@ class Particles:
 
 
 @wp.struct
-class Motion:
-    """One buffer of the double-buffered particle arrays: a step reads one and writes the
-    other (``State.motion``)."""
-
-    x: wp.array(dtype=wp.vec3)
-    """Position [m], shape [N]."""
-    v: wp.array(dtype=wp.vec3)
-    """Velocity [m/s], shape [N]."""
-    w: wp.array(dtype=wp.vec3)
-    """Angular velocity [rad/s], shape [N]."""
-    bridges: wp.array(dtype=int)
-    """Liquid bridges the particle takes part in, shape [N]."""
-
-
-@wp.struct
-class PairSums:
-    """Half lists: each particle's pair force [N], torque [N m] and bridges, summed by the
-    pair kernel and read and cleared by the step kernel (shape [N]; [1] with full lists)."""
-
-    force: wp.array(dtype=wp.vec3)
-    torque: wp.array(dtype=wp.vec3)
-    bridges: wp.array(dtype=int)
-
-
-@wp.struct
 class Walls:
     """Wall bodies and their elements (triangles, planes, cylinders)."""
 

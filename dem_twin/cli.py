@@ -49,6 +49,11 @@ COMMANDS = {
         "report_main",
         "the seed's repose validation against Zhou et al., measured automatically",
     ),
+    "repose-counts": (
+        "dem_twin.calibration.counts",
+        "counts_main",
+        "Zhou's slot case at several particle counts (is the shelf buried?)",
+    ),
     "bench": (
         "dem_twin.bench",
         "main",

@@ -218,7 +218,7 @@ def calibrate_main(argv) -> int:
     parser.add_argument("--particles", type=int, default=2000, help="per heap")
     parser.add_argument("--heaps", type=int, default=8, help="heaps per trial")
     parser.add_argument("--max-heaps", type=int, default=120)
-    parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU)")
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU or GPU)")
     parser.add_argument(
         "--levels",
         type=float,

@@ -322,7 +322,7 @@ def report_main(argv) -> int:
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--quick", action="store_true", help="a 2 x 3 grid and short series")
     parser.add_argument("--heaps", type=int, default=4, help="heaps per case")
-    parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU)")
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU or GPU)")
     parser.add_argument(
         "--from-csv",
         action="store_true",

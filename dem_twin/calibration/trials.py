@@ -4,7 +4,7 @@ One heap's angle scatters by 2-3 deg from one packing to the next, so a trial is
 of one material that differ only in their feed's seed (sizes, insertion sites, jitter). A trial
 reports the mean angle, its standard error (the heap-to-heap standard deviation over the
 square root of the count) and that standard deviation. Heaps run side by side in one scene
-(``build_heaps``); on the CPU, ``jobs`` worker processes each build a share of them.
+(``build_heaps``); ``jobs`` worker processes may each build a share of them.
 """
 
 import math
@@ -80,30 +80,37 @@ class Trial:
         }
 
 
-def _heaps(specs: list[HeapSpec], workdir: Path, device: str) -> list[float]:
-    angles = []
-    for r in build_heaps(specs, workdir, device):
-        angles.append(0.0 if isinstance(r, ValueError) else r.fit.angle)
-    return angles
+def heap_angle(result) -> float:
+    """A heap's fitted angle [deg] (0 where the material spread flat: no flank to fit)."""
+    return 0.0 if isinstance(result, ValueError) else result.fit.angle
 
 
-def run_heaps(specs: list[HeapSpec], workdir: Path, device: str = "cpu", jobs: int = 1):
-    """Angles [deg] of the heaps of ``specs`` (in order) and the wall time [s]: one run of all
-    side by side, or on the CPU ``jobs`` worker processes each running a share."""
+def _heaps(specs: list[HeapSpec], workdir: Path, device: str, measure) -> list:
+    return [measure(r) for r in build_heaps(specs, workdir, device)]
+
+
+def run_heaps(
+    specs: list[HeapSpec], workdir: Path, device: str = "cpu", jobs: int = 1, measure=heap_angle
+):
+    """``measure`` (by default the angle [deg]) of each heap of ``specs`` (in order) and the
+    wall time [s]: one run of all side by side, or ``jobs`` worker processes each running a
+    share (on the CPU, or on a GPU that small heaps leave mostly idle). ``measure`` takes a
+    HeapResult or the ValueError of a flat heap (a module-level function: it crosses into
+    the workers)."""
     start = time.perf_counter()
-    if device != "cpu" or jobs <= 1 or len(specs) == 1:
-        angles = _heaps(specs, workdir, device)
+    if jobs <= 1 or len(specs) == 1:
+        angles = _heaps(specs, workdir, device, measure)
     else:
         from ..workers import worker_pool
 
         shares = [specs[k::jobs] for k in range(jobs) if specs[k::jobs]]
         with worker_pool(len(shares)) as pool:
             futures = [
-                pool.submit(_heaps, share, workdir / f"job{k}", device)
+                pool.submit(_heaps, share, workdir / f"job{k}", device, measure)
                 for k, share in enumerate(shares)
             ]
             results = [f.result() for f in futures]
-        angles = [0.0] * len(specs)
+        angles = [None] * len(specs)
         for k, share_angles in enumerate(results):
             angles[k::jobs] = share_angles
     return angles, time.perf_counter() - start

@@ -1,9 +1,12 @@
 """Angle of repose: the fitter against synthetic heaps of known slope; wet heaps are steeper
 than dry ones (capillary cohesion, seed section 4.6)."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
+from dem_twin.calibration.counts import edge_height
 from dem_twin.calibration.fit import fit_heap
 from dem_twin.calibration.heap import PLATE_RADIUS, HeapSpec, build_heaps, fold_azimuths
 from dem_twin.calibration.report import ZHOU
@@ -132,3 +135,24 @@ def test_plate_measurement_recovers_a_synthetic_cone(angle):
     assert np.allclose(np.abs(folded[:, 0]), rho) and np.all(folded[:, 1] == 0)
     fit = fit_heap(folded, np.full(rho.size, 0.5 * d), d, (-plate, plate))
     assert abs(fit.angle - angle) < 0.5
+
+
+@pytest.mark.parametrize("buried", [0.0, 15.0])
+def test_edge_height_tells_a_buried_shelf(buried):
+    """A 22 deg heap whose toe lies ``buried`` diameters beyond the shelf's edges: the surface
+    at the edges stands buried * tan(22 deg) diameters above the shelf, or one diameter (the
+    first layer's tops) where that is less: within half a diameter (a bin's fall and the
+    packing's roughness)."""
+    rng = np.random.default_rng(3)
+    r, base, half, slope = 0.005, 0.1, 0.1, np.tan(np.radians(22.0))
+    d = 2 * r
+    height = (half + buried * d) * slope
+    x = rng.uniform(-half, half, 20000)
+    surface = base + height - np.abs(x) * slope
+    z = surface - r - rng.uniform(0, 1, x.size) ** 4 * (surface - base)
+    pos = np.stack([x, np.zeros(x.size), z], axis=1)
+    keep = z > base + r
+    radius = np.full(keep.sum(), r)
+    fit = fit_heap(pos[keep], radius, base, (-half, half))
+    result = SimpleNamespace(fit=fit, radius=radius)
+    assert edge_height(result) == pytest.approx(max(buried * slope, 1.0), abs=0.5)

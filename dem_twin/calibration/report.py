@@ -153,10 +153,19 @@ def case_means(rows) -> list[dict]:
 
 
 def run_report(
-    base: Path, out: Path, particles: int, device: str, quick: bool, heaps: int = 4, jobs: int = 1
+    base: Path,
+    out: Path,
+    particles: int,
+    device: str,
+    quick: bool,
+    heaps: int = 4,
+    jobs: int = 1,
+    diameters: list[float] | None = None,
 ) -> dict:
+    """Every case's heaps (only those of ``diameters`` [mm] where given: a grid can be run in
+    parts, then the parts' CSVs joined and reported with ``--from-csv``)."""
     out.mkdir(parents=True, exist_ok=True)
-    todo = cases(base, quick)
+    todo = [c for c in cases(base, quick) if not diameters or c["d_mm"] in diameters]
     rows = []
     start = time.perf_counter()
     for d in sorted({c["d_mm"] for c in todo}, reverse=True):  # one run per diameter
@@ -321,6 +330,9 @@ def report_main(argv) -> int:
     parser.add_argument("--particles", type=int, default=2000)
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--quick", action="store_true", help="a 2 x 3 grid and short series")
+    parser.add_argument(
+        "--diameters", type=float, nargs="+", help="run only the cases of these diameters [mm]"
+    )
     parser.add_argument("--heaps", type=int, default=4, help="heaps per case")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU or GPU)")
     parser.add_argument(
@@ -346,6 +358,7 @@ def report_main(argv) -> int:
         args.quick,
         args.heaps,
         args.jobs,
+        args.diameters,
     )
     print(json.dumps(summary, indent=2))
     return 0

@@ -21,40 +21,122 @@ materials:
       poisson_ratio: 0.3
       restitution: 0.3
       friction: 0.4
-    friction: 0.527
-    rolling_friction: 0.1695
-    wall_friction: 0.6588
+    friction: 0.46
+    rolling_friction: 0.146
+    wall_friction: 0.575
     surface_tension_scale: 1.0
     calibration:
       target_angle_deg: 27.0
-      measured_angle_deg: 27.81
-      uncertainty_deg: 1.4
-      within_tolerance: true
-      method: plate heap, both flanks fitted over all azimuths
+      measured_angle_deg: 27.2
+      standard_error_deg: 0.49
+      heap_spread_deg: 1.95
+      interval95_deg: 1.07
+      tolerance_deg: 1.5
+      resolved: true
+      heaps: 16
+      heaps_built: 32
       calibrated_for:
-        rolling_model: epsd
+        rolling_model: constant_torque
         contact_model: hertz
         time_step_factor: 0.05
+        tangential_damping: true
         youngs_modulus: 50000000.0
-      particles: 1500
+      method: plate heaps (independent feeds), both flanks fitted over all azimuths
+      particles: 2000
+      device: cuda
       trials:
-      - level: 0.25
+      - level: 0.45
         tension_scale: 1.0
-        angle_deg: 0.0
-        uncertainty_deg: 5.0
-      - level: 0.5
+        heaps: 16
+        mean_deg: 27.2
+        standard_error_deg: 0.49
+        spread_deg: 1.95
+        angles_deg:
+        - 27.55
+        - 27.41
+        - 24.36
+        - 26.66
+        - 25.71
+        - 27.23
+        - 27.21
+        - 25.05
+        - 30.6
+        - 27.87
+        - 28.36
+        - 30.93
+        - 28.33
+        - 27.04
+        - 27.31
+        - 23.54
+        seeds:
+        - 1
+        - 2
+        - 3
+        - 4
+        - 5
+        - 6
+        - 7
+        - 8
+        - 25
+        - 26
+        - 27
+        - 28
+        - 29
+        - 30
+        - 31
+        - 32
+        wall_s: 104.7
+      - level: 0.55
         tension_scale: 1.0
-        angle_deg: 29.460980281324193
-        uncertainty_deg: 1.692745397129276
-      - level: 0.75
+        heaps: 8
+        mean_deg: 29.3
+        standard_error_deg: 0.92
+        spread_deg: 2.6
+        angles_deg:
+        - 30.4
+        - 24.34
+        - 30.32
+        - 30.39
+        - 31.4
+        - 31.91
+        - 26.45
+        - 29.21
+        seeds:
+        - 9
+        - 10
+        - 11
+        - 12
+        - 13
+        - 14
+        - 15
+        - 16
+        wall_s: 52.4
+      - level: 0.65
         tension_scale: 1.0
-        angle_deg: 33.79607858621523
-        uncertainty_deg: 1.4465355404676785
-      - level: 0.533757162556552
-        tension_scale: 1.0
-        angle_deg: 27.809776579770407
-        uncertainty_deg: 1.3990240263398508
-      date: '2026-12-14'
+        heaps: 8
+        mean_deg: 31.09
+        standard_error_deg: 1.02
+        spread_deg: 2.89
+        angles_deg:
+        - 29.96
+        - 31.99
+        - 26.01
+        - 29.15
+        - 30.76
+        - 35.63
+        - 31.75
+        - 33.51
+        seeds:
+        - 17
+        - 18
+        - 19
+        - 20
+        - 21
+        - 22
+        - 23
+        - 24
+        wall_s: 52.4
+      date: '2026-12-23'
     sources:
       target_angle_deg: seed Fig. 135 (measured heap)
       density: 'guess: fired pellet particle density'

@@ -1,7 +1,7 @@
 # Zhou et al. 1999 / seed Table 2: 10 mm glass beads in the 40 mm slot with a central shelf.
 # The seed measured 22.0 deg (by eye), Zhou's simulation 21.6 deg.
 method: box
-particles: 2000
+particles: 1154               # Zhou's experiment (seed 5.1.2); 2,000 buries the shelf
 material:
   density: 2500.0
   youngs_modulus: 1.0e+6       # Pa (Zhou's soft spheres)

@@ -40,13 +40,23 @@ def measure(result) -> tuple[float, float]:
 
 
 def run_counts(
-    base: Path, counts: list[int], heaps: int, out: Path, device: str, jobs: int
+    base: Path,
+    counts: list[int],
+    heaps: int,
+    out: Path,
+    device: str,
+    jobs: int,
+    friction: dict | None = None,
 ) -> list[dict]:
-    """Every count's heaps in one run; one row per heap."""
+    """Every count's heaps in one run; one row per heap. ``friction``: sliding frictions in
+    place of the base spec's (``mu_pp``, ``mu_pw``)."""
     specs, owners = [], []
     for count in counts:
         for seed in range(1, heaps + 1):
             spec = load_heap_spec(base)
+            if friction:
+                spec.material = {**spec.material, "friction": friction["mu_pp"]}
+                spec.particle_wall = {**spec.particle_wall, "friction": friction["mu_pw"]}
             spec.particles, spec.seed = count, seed
             specs.append(spec)
             owners.append((count, seed))
@@ -77,11 +87,13 @@ def summarise(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _markdown(summary: list[dict], base: Path, device: str, wall_s: float) -> str:
+def _markdown(summary: list[dict], base: Path, device: str, wall_s: float, friction) -> str:
+    where = f"sliding frictions {friction['mu_pp']} / {friction['mu_pw']}" if friction else ""
     lines = [
         "# Zhou's slot: the angle against the particle count",
         "",
-        f"Base spec `{base}` (its own frictions and size), {device}, {wall_s:.0f} s wall time. "
+        f"Base spec `{base}` ({where or 'its own frictions'}; its size), {device}, "
+        f"{wall_s:.0f} s wall time. "
         f"Shelf {2 * SLOT['shelf']:.0f} d wide and {SLOT['shelf']:.0f} d high in a slot "
         f"{2 * SLOT['half_length']:.0f} d long and {2 * SLOT['half_thickness']:.0f} d thick.",
         "",
@@ -105,17 +117,27 @@ def counts_main(argv) -> int:
     parser.add_argument("--out", default="docs/validation/zhou_counts")
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes (CPU or GPU)")
+    parser.add_argument(
+        "--friction",
+        type=float,
+        nargs=2,
+        metavar=("MU_PP", "MU_PW"),
+        help="sliding frictions in place of the base spec's",
+    )
     args = parser.parse_args(argv)
+    friction = dict(zip(("mu_pp", "mu_pw"), args.friction, strict=True)) if args.friction else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = run_counts(Path(args.base), args.counts, args.heaps, out, args.device, args.jobs)
+    rows = run_counts(
+        Path(args.base), args.counts, args.heaps, out, args.device, args.jobs, friction
+    )
     with open(out / "counts.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
     summary = summarise(rows)
     (out / "counts.md").write_text(
-        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"])
+        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"], friction)
     )
     print(json.dumps(summary, indent=2))
     return 0

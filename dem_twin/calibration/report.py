@@ -200,6 +200,7 @@ def summarise(rows, base: Path, out: Path, particles: int, device: str, wall_s: 
         "exponents_firm_base": {k: firm.get(k) for k in KEYS},
         "zhou": ZHOU,
         "within_target": {k: verdict(whole.get(k), ZHOU[k]) for k in KEYS},
+        "within_target_firm_base": {k: verdict(firm.get(k), ZHOU[k]) for k in KEYS},
         "C": whole["C"],
         "heaps": len(rows),
         "particles": particles,
@@ -293,21 +294,23 @@ def _markdown(means, s, path, base):
         "target: yes when the whole interval is, no when Zhou's value lies outside it, "
         "unresolved when inside it but the interval is wider than the target.",
         "",
-        "| exponent | ours, all heaps | ours, mu_pw >= 0.3 | Zhou et al. | within target |",
-        "|---|---|---|---|---|",
+        "| exponent | ours, all heaps | within target | ours, mu_pw >= 0.3 | within target | "
+        "Zhou et al. |",
+        "|---|---|---|---|---|---|",
     ]
     for k, name in names.items():
         ours, firm = s["exponents"][k], s["exponents_firm_base"][k]
         lines.append(
-            f"| {name} | {_exponent(ours)} | {_exponent(firm)} | {ZHOU[k]} | "
-            f"{s['within_target'][k]} |"
+            f"| {name} | {_exponent(ours)} | {s['within_target'][k]} | {_exponent(firm)} | "
+            f"{s['within_target_firm_base'][k]} | {ZHOU[k]} |"
         )
     lines += [
         "",
         "Below mu_pw = 0.3 the heap's first layer slides off the shelf, whose top is wall "
-        "material too, and the heap collapses instead of following the power law; the middle "
-        "column fits without those rows. Angles are fitted on both flanks of the free surface "
-        "(`dem_twin/calibration/fit.py`); a case's +- is the standard error of its heaps.",
+        "material too, and the heap collapses instead of following the power law; the "
+        "mu_pw >= 0.3 columns fit without those rows. Angles are fitted on both flanks of the "
+        "free surface (`dem_twin/calibration/fit.py`); a case's +- is the standard error of its "
+        "heaps.",
         "",
         "![grid and series](repose_validation.png)",
         "",
@@ -327,7 +330,9 @@ def report_main(argv) -> int:
     parser = argparse.ArgumentParser(prog="dem-twin repose-report", description=__doc__)
     parser.add_argument("--base", default="config/repose/zhou_glass_10mm.yaml")
     parser.add_argument("--out", default="docs/validation")
-    parser.add_argument("--particles", type=int, default=2000)
+    parser.add_argument(
+        "--particles", type=int, default=1154, help="beads per heap (Zhou's experiment: 1,154)"
+    )
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--quick", action="store_true", help="a 2 x 3 grid and short series")
     parser.add_argument(

@@ -208,8 +208,15 @@ DEFAULT_SETTINGS = {
 
 
 def calibrate_main(argv) -> int:
+    """``dem-twin calibrate --material ...``, or ``dem-twin calibrate belt-speed ...``."""
+    if argv and argv[0] == "belt-speed":
+        from .belt_speed import belt_speed_main
+
+        return belt_speed_main(argv[1:])
     parser = argparse.ArgumentParser(
-        prog="dem-twin calibrate", description=first_paragraph(__doc__)
+        prog="dem-twin calibrate",
+        description=first_paragraph(__doc__)
+        + " (`dem-twin calibrate belt-speed -h`: a belt speed from a wear strip.)",
     )
     parser.add_argument("--material", required=True)
     parser.add_argument("--angle", type=float, required=True, help="target angle [deg]")

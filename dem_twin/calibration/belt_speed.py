@@ -121,8 +121,9 @@ class Setup:
     feed_rate: float | None = None
 
 
-def run_at(setup: Setup, speed: float) -> dict:
-    """One run at belt speed ``speed``: the impact zone per window and the miss."""
+def _run(setup: Setup, speed: float):
+    """A twin run at belt speed ``speed``: warm-up, then the patch impact energies [J] of
+    each measuring window. Returns (twin, patch meta, energies)."""
     from ..twin import Twin
 
     twin = Twin(setup.scene, device=setup.device)
@@ -133,13 +134,21 @@ def run_at(setup: Setup, speed: float) -> dict:
     if setup.feed_rate is not None:
         twin.set_feed_rate(setup.feed_rate)
     meta = twin.patch_meta()
-    strip, wall = _strip_and_wall(setup, twin, meta)
     twin.run(setup.warmup)
     twin.sensor_window()  # the warm-up's impacts are not measured
-    across, along = [], []
+    energies = []
     for _ in range(setup.windows):
         twin.run(setup.span / setup.windows)
-        energy = twin.sensor_window()["window"]["patch_impact_energy"][: len(meta["area"])]
+        energies.append(twin.sensor_window()["window"]["patch_impact_energy"][: len(meta["area"])])
+    return twin, meta, energies
+
+
+def run_at(setup: Setup, speed: float) -> dict:
+    """One run at belt speed ``speed``: the impact zone per window and the miss."""
+    twin, meta, energies = _run(setup, speed)
+    strip, wall = _strip_and_wall(setup, twin, meta)
+    across, along = [], []
+    for energy in energies:
         centre = impact_zone(meta, energy, wall, setup.zone)
         if centre is not None:
             across.append(float((centre - strip.centre) @ strip.across))
@@ -157,6 +166,34 @@ def run_at(setup: Setup, speed: float) -> dict:
         "windows_struck": len(across),
         "wall": twin.scene.walls[wall].name,
         "strip": strip,
+    }
+
+
+def write_zone(setup: Setup, speed: float, wall_name: str, path: Path) -> dict:
+    """The impact zone on ``wall_name`` at ``speed`` over the whole span, written as a mesh
+    (the wall's surface cut to patches, the zone's patches kept; in metres): the band a
+    plant's wear would show if its belt ran at that speed."""
+    twin, meta, energies = _run(setup, speed)
+    names = [w.name for w in twin.scene.walls]
+    if wall_name not in names:
+        raise ValueError(f"--wall: scene {twin.scene.name} has no wall {wall_name!r} ({names})")
+    wall, energy = names.index(wall_name), np.sum(energies, axis=0)
+    centre = impact_zone(meta, energy, wall, setup.zone)
+    if centre is None:
+        raise RuntimeError(f"at {speed:.3f} m/s the stream never struck wall {wall_name}")
+    density = np.where(meta["wall"] == wall, energy / np.maximum(meta["area"], 1e-12), 0.0)
+    hot = np.flatnonzero(density >= setup.zone * density.max())
+    faces = meta["display_faces"][np.isin(meta["display_patch"], hot)]
+    trimesh.Trimesh(meta["display_vertices"], faces, process=True).export(path)
+    return {
+        "speed_m_s": speed,
+        "wall": wall_name,
+        "zone_centroid_m": [round(float(v), 4) for v in centre],
+        "zone_patches": len(hot),
+        "zone_share_of_wall_energy": round(
+            float(energy[hot].sum() / energy[meta["wall"] == wall].sum()), 3
+        ),
+        "strip": str(path),
     }
 
 
@@ -272,6 +309,14 @@ def belt_speed_main(argv) -> int:
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--strip", help="mesh of the worn band (STL, OBJ, PLY)")
     where.add_argument("--region", nargs=7, metavar=("WALL", "X0", "Y0", "Z0", "X1", "Y1", "Z1"))
+    where.add_argument(
+        "--measure",
+        type=float,
+        metavar="SPEED",
+        help="no search: run at SPEED [m/s] and write the impact zone on --wall to --write-strip",
+    )
+    parser.add_argument("--wall", help="with --measure: the wall whose impact zone is written")
+    parser.add_argument("--write-strip", help="with --measure: the zone's mesh (STL) [m]")
     parser.add_argument("--units", default="m", choices=("m", "mm"), help="the strip mesh's")
     parser.add_argument("--bag", help="a recording: its scene and mean inputs")
     parser.add_argument(
@@ -295,6 +340,8 @@ def belt_speed_main(argv) -> int:
     args = parser.parse_args(argv)
     if args.scene is None and args.bag is None:
         parser.error("give a SCENE or a --bag")
+    if args.measure is not None and not (args.wall and args.write_strip):
+        parser.error("--measure needs --wall and --write-strip")
     with tempfile.TemporaryDirectory() as tmp:
         scene, inputs = Path(args.scene) if args.scene else None, {}
         if args.bag:
@@ -325,8 +372,14 @@ def belt_speed_main(argv) -> int:
             held.get("moisture"),
             held.get("feed_rate"),
         )
-        print(f"belt speed from the wear strip on {scene}")
         try:
+            if args.measure is not None:
+                result = write_zone(setup, args.measure, args.wall, Path(args.write_strip))
+                if args.out:
+                    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+                print(json.dumps(result, indent=2))
+                return 0
+            print(f"belt speed from the wear strip on {scene}")
             start = args.start if args.start is not None else _scene_speed(scene, args.belt)
             result = search(setup, start, args.step, args.tolerance, args.max_runs)
         except (ValueError, RuntimeError) as exc:

@@ -150,6 +150,23 @@ def test_belt_speed_from_strip_matches_the_ballistic_path(tmp_path, capsys):
     assert result["sensor_over_wear"] == pytest.approx(1.1, abs=0.025)
 
 
+def test_measured_zone_lies_on_the_ballistic_impact(tmp_path):
+    """At 2.8 m/s the written impact zone is centred where the ballistic path strikes the
+    plate (within a patch, 10 mm), across the stream's width (the feed spans y +- 0.1 m)."""
+    strip, out = tmp_path / "zone.stl", tmp_path / "zone.json"
+    args = ["calibrate", "belt-speed", str(_scene(tmp_path)), "--measure", "2.8"]
+    args += ["--wall", "plate", "--write-strip", str(strip), "--out", str(out)]
+    assert main(args + ["--warmup", "1.2", "--span", "0.6"]) == 0
+    zone = json.loads(out.read_text())
+    assert zone["zone_centroid_m"][2] == pytest.approx(impact_height(2.8), abs=0.01)
+    mesh = trimesh.load(strip, force="mesh")
+    assert mesh.bounds[0][0] == pytest.approx(PLATE_X) and mesh.bounds[1][0] == pytest.approx(
+        PLATE_X
+    )
+    assert abs(mesh.centroid[2] - impact_height(2.8)) < 0.01
+    assert mesh.bounds[1][1] - mesh.bounds[0][1] > 0.1
+
+
 def test_bad_strip_or_bag_is_a_clear_error(tmp_path, capsys):
     """An empty strip mesh, a truncated bag and a bag without a scene each end the command
     with a message naming the file, not a traceback."""

@@ -257,29 +257,11 @@ INPUT_NAMES = ("belt_speed", "moisture", "feed_rate")
 
 def bag_inputs(bag: Path, tmp: Path) -> tuple[Path | None, dict]:
     """A recording's bundled scene (written under ``tmp``; None if it has none) and the mean
-    of each plant input in it: std_msgs/Float32 on a topic named after the input (``/belt_speed``
-    as a plant sends it, or the twin's ``/dem_twin/applied/belt_speed`` where recorded, which
-    is preferred), non-finite values left out."""
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
+    of each plant input in it (``sinks.bag_inputs.read_inputs``)."""
+    from ..sinks.bag_inputs import read_inputs
 
-    try:
-        with open(bag, "rb") as f:
-            reader = make_reader(f, decoder_factories=[DecoderFactory()])
-            attachments = {a.name: a.data for a in reader.iter_attachments()}
-            values: dict = {}
-            for _, channel, _, decoded in reader.iter_decoded_messages():
-                name = channel.topic.rsplit("/", 1)[-1]
-                if name in INPUT_NAMES and math.isfinite(getattr(decoded, "data", math.nan)):
-                    applied = channel.topic.startswith("/dem_twin/applied/")
-                    values.setdefault((name, applied), []).append(float(decoded.data))
-    except Exception as exc:  # mcap raises many kinds on a truncated or foreign file
-        raise ValueError(f"{bag}: not a readable MCAP recording ({exc})") from exc
-    means = {}
-    for name in INPUT_NAMES:
-        series = values.get((name, True)) or values.get((name, False))
-        if series:
-            means[name] = float(np.mean(series))
+    attachments, values = read_inputs(bag, INPUT_NAMES)
+    means = {name: float(np.mean(series)) for name, series in values.items()}
     scene = None
     if "scene.yaml" in attachments:
         for name, content in attachments.items():

@@ -216,7 +216,7 @@ def calibrate_main(argv) -> int:
     parser = argparse.ArgumentParser(
         prog="dem-twin calibrate",
         description=first_paragraph(__doc__)
-        + " (`dem-twin calibrate belt-speed -h`: a belt speed from a wear strip.)",
+        + " A belt speed from a wear strip: `dem-twin calibrate belt-speed -h`.",
     )
     parser.add_argument("--material", required=True)
     parser.add_argument("--angle", type=float, required=True, help="target angle [deg]")

@@ -10,8 +10,12 @@ import trimesh
 import yaml
 from mcap_ros2.writer import Writer
 
-from dem_twin.calibration.belt_speed import strip_from_points
+from dem_twin.calibration.belt_speed import bag_inputs, strip_from_points
 from dem_twin.cli import main
+from dem_twin.sinks.cdr import CdrEncoder
+from dem_twin.sinks.mcap_run import start_recording
+
+FLOAT32 = "std_msgs/msg/Float32"
 
 G, R_BEAD, PLATE_X, PULLEY_R = 9.81, 0.01, 0.8, 0.1
 
@@ -185,3 +189,27 @@ def test_bad_strip_or_bag_is_a_clear_error(tmp_path, capsys):
     plain = _inputs_bag(tmp_path / "plain.mcap", [2.8] * 5, 8.0)
     assert main(["calibrate", "belt-speed", "--strip", good, "--bag", plain]) == 2
     assert "plain.mcap bundles no scene" in capsys.readouterr().out
+
+
+def test_a_twin_recording_gives_its_scene_and_applied_inputs(tmp_path):
+    """A twin's recording (the scene bundled with its meshes, each input on the plant's topic
+    and, as the twin applied it, on /dem_twin/applied/): the scene comes back with its mesh,
+    and the applied series is preferred to the raw one (the twin's range check rejected the
+    raw 99.0 reading, which it never applied)."""
+    scene = _scene(tmp_path)
+    recorder = start_recording(str(tmp_path / "twin.mcap"), scene, {"window": 1.0}, {})
+    encode = CdrEncoder().encode
+    for k, (raw, applied) in enumerate([(2.7, 2.7), (99.0, None), (2.9, 2.9)]):
+        stamp = 1_796_104_800_000_000_000 + k * 10**8
+        recorder.write("/belt_speed", FLOAT32, encode(FLOAT32, {"data": raw}), stamp, stamp)
+        if applied is not None:
+            data = encode(FLOAT32, {"data": applied})
+            recorder.write("/dem_twin/applied/belt_speed", FLOAT32, data, stamp, stamp)
+    recorder.close()
+    out = tmp_path / "unpacked"
+    out.mkdir()
+    bundled, means = bag_inputs(tmp_path / "twin.mcap", out)
+    assert means == {"belt_speed": pytest.approx(2.8, abs=1e-6)}
+    loaded = yaml.safe_load(bundled.read_text())
+    assert loaded["name"] == "throw"
+    assert any(p.suffix == ".stl" for p in out.rglob("*"))

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The belt-speed calibration on the 633 chute, as a round trip (the seed's measured strip has
+# no coordinates in the thesis): the impact zone that 2.6 m/s wears on the deflector plate is
+# written as a strip mesh, then the search starts from 3.0 m/s and must come back to 2.6.
+# Usage (from the repository root): [DEVICE=cpu] [OUT=DIR] tools/belt_speed_633.sh
+set -e
+OUT=${OUT:-docs/reports/belt_speed_633}
+DEVICE=${DEVICE:-cpu}
+RUN="python3 -m dem_twin.cli calibrate belt-speed config/scenes/chute_633.yaml --device $DEVICE"
+RUN="$RUN --warmup ${WARMUP:-1.5} --span ${SPAN:-1.0} --windows 4"
+mkdir -p "$OUT"
+(time $RUN --measure 2.6 --wall deflector_plate --write-strip "$OUT/strip_2.6.stl" \
+    --out "$OUT/zone_2.6.json") 2>&1 | tee "$OUT/measure.log"
+(time $RUN --strip "$OUT/strip_2.6.stl" --start 3.0 --step -0.3 --out "$OUT/search.json") 2>&1 \
+    | tee "$OUT/search.log"

@@ -121,9 +121,8 @@ class Setup:
     feed_rate: float | None = None
 
 
-def _run(setup: Setup, speed: float):
-    """A twin run at belt speed ``speed``: warm-up, then the patch impact energies [J] of
-    each measuring window. Returns (twin, patch meta, energies)."""
+def _twin(setup: Setup, speed: float):
+    """A twin of the scene with the belt at ``speed`` and the held inputs, and its patches."""
     from ..twin import Twin
 
     twin = Twin(setup.scene, device=setup.device)
@@ -133,22 +132,26 @@ def _run(setup: Setup, speed: float):
         twin.set_moisture(setup.moisture)
     if setup.feed_rate is not None:
         twin.set_feed_rate(setup.feed_rate)
-    meta = twin.patch_meta()
+    return twin, twin.patch_meta()
+
+
+def _windows(setup: Setup, twin, meta: dict) -> list[np.ndarray]:
+    """Warm up, then the patch impact energies [J] of each measuring window."""
     twin.run(setup.warmup)
     twin.sensor_window()  # the warm-up's impacts are not measured
     energies = []
     for _ in range(setup.windows):
         twin.run(setup.span / setup.windows)
         energies.append(twin.sensor_window()["window"]["patch_impact_energy"][: len(meta["area"])])
-    return twin, meta, energies
+    return energies
 
 
 def run_at(setup: Setup, speed: float) -> dict:
     """One run at belt speed ``speed``: the impact zone per window and the miss."""
-    twin, meta, energies = _run(setup, speed)
+    twin, meta = _twin(setup, speed)
     strip, wall = _strip_and_wall(setup, twin, meta)
     across, along = [], []
-    for energy in energies:
+    for energy in _windows(setup, twin, meta):
         centre = impact_zone(meta, energy, wall, setup.zone)
         if centre is not None:
             across.append(float((centre - strip.centre) @ strip.across))
@@ -173,11 +176,11 @@ def write_zone(setup: Setup, speed: float, wall_name: str, path: Path) -> dict:
     """The impact zone on ``wall_name`` at ``speed`` over the whole span, written as a mesh
     (the wall's surface cut to patches, the zone's patches kept; in metres): the band a
     plant's wear would show if its belt ran at that speed."""
-    twin, meta, energies = _run(setup, speed)
+    twin, meta = _twin(setup, speed)
     names = [w.name for w in twin.scene.walls]
     if wall_name not in names:
         raise ValueError(f"--wall: scene {twin.scene.name} has no wall {wall_name!r} ({names})")
-    wall, energy = names.index(wall_name), np.sum(energies, axis=0)
+    wall, energy = names.index(wall_name), np.sum(_windows(setup, twin, meta), axis=0)
     centre = impact_zone(meta, energy, wall, setup.zone)
     if centre is None:
         raise RuntimeError(f"at {speed:.3f} m/s the stream never struck wall {wall_name}")

@@ -5,7 +5,9 @@ lattice inside the box (spacing 1.05 x the largest diameter, so new particles ca
 each other), skipping lattice sites that an existing particle reaches. Mass that could not be
 placed because the region was still occupied is carried to the next event and reported as
 ``mass_owed`` (a blocked chute shows up there, it is never silently dropped).
-The event period is chosen so that one event fills at most half the lattice.
+The event period is chosen, at each event for the feed rate then in force, so that one event
+fills at most half the lattice; while the rate is zero the feeder looks again every
+``POLL_PERIOD`` (a rate set later is picked up, as a live twin started on an empty belt needs).
 
 The diameters come from one stream of independent draws, delivered in order: an event takes
 from the front of the queue of pending diameters as many as the mass owed pays for and the free
@@ -21,6 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .distributions import SizeDistribution
+
+POLL_PERIOD = 0.1
+"""Event period [s] while the feed rate in force is zero."""
 
 
 @dataclass
@@ -69,8 +74,10 @@ class Feeder:
         grid = np.meshgrid(*axes, indexing="ij")
         self.sites = np.stack([g.ravel() for g in grid], axis=1)
         self.mean_mass = spec.density * spec.sizes.mean_volume(spec.seed)
-        max_mass = 0.5 * len(self.sites) * self.mean_mass
-        self.period = max_mass / spec.mass_flow if spec.mass_flow > 0 else np.inf
+        self.event_mass = 0.5 * len(self.sites) * self.mean_mass
+        """The most mass [kg] one event is planned to owe (half the lattice)."""
+        self.period = self.period_at(spec.mass_flow)
+        """The event period [s] at the scene's mass flow."""
         self.next_time = spec.start
         self.paid_until = spec.start
         """Simulated time [s] up to which the feed's mass has been owed."""
@@ -79,6 +86,10 @@ class Feeder:
         """Diameters [m] drawn and not yet inserted, in delivery order, shape [n]."""
         self.mass_inserted = 0.0
         self.count_inserted = 0
+
+    def period_at(self, mass_flow: float) -> float:
+        """The event period [s] at a feed rate [kg/s]."""
+        return self.event_mass / mass_flow if mass_flow > 0 else POLL_PERIOD
 
     def due(self, time: float) -> bool:
         return time >= self.next_time and time < self.spec.stop
@@ -98,9 +109,8 @@ class Feeder:
             ``velocity`` [m/s] overrides the spec's (a feeder on a moving belt).
         """
         # Owe the mass up to the next event, including any gap left by a late event.
-        self.next_time = time + self.period
-        if mass_flow > 0:  # (0 x an infinite period is no mass, not NaN)
-            self.mass_owed += mass_flow * max(self.next_time - self.paid_until, 0.0)
+        self.next_time = time + self.period_at(mass_flow)
+        self.mass_owed += mass_flow * max(self.next_time - self.paid_until, 0.0)
         self.paid_until = self.next_time
         free = np.ones(len(self.sites), dtype=bool)
         if len(occupied_centres):

@@ -231,10 +231,19 @@ def test_snapshot_restore_continues_bit_for_bit(kind):
     assert json.dumps(original.snapshot()) == json.dumps(copy.snapshot())
 
 
-def test_zero_mass_flow_inserts_nothing():
-    """A feeder whose scene asks for 0 kg/s (an infinite event period) owes nothing: 0 x inf is
-    no mass, not NaN (which once filled the whole lattice)."""
+def test_zero_mass_flow_inserts_nothing_and_a_later_rate_feeds():
+    """A feeder whose scene asks for 0 kg/s owes nothing (no mass, not NaN: a NaN once filled
+    the whole lattice), but keeps looking: a rate set later is fed from the next look on, and
+    the mass owed over the events that follow is the rate times their span."""
     sizes = SizeDistribution("fixed", mean=4 * MM)
     feeder = Feeder(FeederSpec("feed", 0, 0.0, (0,) * 3, (0.05,) * 3, (0,) * 3, sizes, DENSITY))
     _, radii, _ = feeder.plan(0.0, 0.0, np.zeros((0, 3)), np.zeros(0))
-    assert len(radii) == 0 and feeder.mass_owed == 0.0 and not feeder.due(1.0)
+    assert len(radii) == 0 and feeder.mass_owed == 0.0
+    assert feeder.due(1.0)
+    start = feeder.next_time
+    t = start
+    for _ in range(10):  # the rate now in force: the events come at its period
+        feeder.plan(t, MASS_FLOW, np.zeros((0, 3)), np.zeros(0))
+        t = feeder.next_time
+    delivered = feeder.mass_inserted + feeder.mass_owed
+    np.testing.assert_allclose(delivered, MASS_FLOW * (t - start), rtol=1e-12)

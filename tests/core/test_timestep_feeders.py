@@ -108,3 +108,17 @@ def test_size_distributions():
     d = normal.sample(rng, 100000)
     assert d.min() >= 0.006 and d.max() <= 0.014
     np.testing.assert_allclose(d.mean(), 0.01, rtol=0.01)
+
+
+def test_feeder_started_at_zero_feeds_a_rate_set_later():
+    """A twin started on an empty belt (a feeder at 0 t/h) feeds once the rate is set: over
+    the 0.3 s after 10 t/h is set, 10 t/h x 0.3 s = 0.83 kg go in, to within one event's mass
+    and the 0.1 s poll's worth (the first look after the change comes within the poll)."""
+    twin = make(_feed_scene(0.0, outlet=False))
+    twin.run(0.3)
+    assert twin.feeders[0].mass_inserted == 0.0
+    twin.set_feed_rate(10.0)
+    twin.run(0.3)
+    f = twin.feeders[0]
+    expected = 10.0 * 1000 / 3600 * 0.3
+    assert abs(f.mass_inserted - expected) <= f.event_mass + 10.0 / 3.6 * 0.1

@@ -240,10 +240,11 @@ class Twin(Outputs):
             if len(pos) > free:
                 self.insertion_shortfall += len(pos) - free
                 log.warning(
-                    "feeder %s: capacity full, %d particle(s) not inserted",
+                    "feeder %s: capacity full, %d particle(s) not inserted yet (owed)",
                     f.spec.name,
                     len(pos) - free,
                 )
+                f.give_back(2.0 * rad[free:])
                 pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
                 mats = np.full(len(pos), f.spec.material)

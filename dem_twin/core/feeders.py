@@ -154,6 +154,16 @@ class Feeder:
         self.pending_diameters = self.pending_diameters[take:]
         return taken, float(paid[take - 1]) if take else 0.0
 
+    def give_back(self, diameters: np.ndarray) -> None:
+        """Particles planned but not inserted (the twin's capacity was full): first in the
+        queue again, their mass owed again, so the feed is delayed, never lost."""
+        diameters = np.asarray(diameters, float)
+        mass = float(np.sum(self.spec.density * np.pi / 6.0 * diameters**3))
+        self.pending_diameters = np.concatenate([diameters, self.pending_diameters])
+        self.mass_owed += mass
+        self.mass_inserted -= mass
+        self.count_inserted -= len(diameters)
+
     def snapshot(self) -> dict:
         """What planning has changed so far (for a checkpoint)."""
         return {

@@ -122,3 +122,18 @@ def test_feeder_started_at_zero_feeds_a_rate_set_later():
     f = twin.feeders[0]
     expected = 10.0 * 1000 / 3600 * 0.3
     assert abs(f.mass_inserted - expected) <= f.event_mass + 10.0 / 3.6 * 0.1
+
+
+def test_feed_beyond_capacity_is_owed_not_lost():
+    """With room for 40 particles, the feeder's planned particles beyond it stay owed: the
+    mass the feeder counts as inserted is the mass in the twin, and the rest (10 t/h over the
+    run, less what went in) is owed, to within one event's mass."""
+    s = _feed_scene(10.0, outlet=False)
+    s["solver"]["particle_capacity"] = 40
+    twin = make(s)
+    twin.run(0.3)
+    f, p = twin.feeders[0], twin.particles()
+    assert twin.insertion_shortfall > 0 and len(p["mass"]) == 40
+    np.testing.assert_allclose(f.mass_inserted, p["mass"].sum(), rtol=1e-5)
+    fed = 10.0 / 3.6 * twin.time
+    assert abs(f.mass_inserted + f.mass_owed - fed) <= f.event_mass

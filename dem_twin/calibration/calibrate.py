@@ -207,6 +207,34 @@ DEFAULT_SETTINGS = {
 """What the shipped scenes run, and so what a calibration runs unless told otherwise."""
 
 
+def replace_entry(text: str, name: str, entry: dict) -> str:
+    """The library's text with the entry ``materials.NAME`` replaced by ``entry``, every other
+    line (the file's comments, the other entries) as it was. The entry's block runs from its
+    key to the next key at its indentation or above (comments just before that key stay with
+    it)."""
+    lines = text.splitlines(keepends=True)
+    start = next(
+        (k for k, line in enumerate(lines) if line.split("#")[0].rstrip() == f"  {name}:"), None
+    )
+    if start is None:
+        raise ValueError(f"no entry {name!r} at the top of the library's materials")
+    end = start + 1
+    while end < len(lines):
+        line = lines[end]
+        indent = len(line) - len(line.lstrip(" "))
+        if line.strip() and not line.lstrip().startswith("#") and indent <= 2:
+            break
+        end += 1
+    while end > start + 1 and (not lines[end - 1].strip() or lines[end - 1].startswith("  #")):
+        end -= 1  # blank lines and the next entry's own comments stay outside the block
+    dumped = yaml.safe_dump({name: entry}, sort_keys=False)
+    block = "".join(f"  {line}\n" for line in dumped.splitlines())
+    out = "".join(lines[:start]) + block + "".join(lines[end:])
+    if yaml.safe_load(out)["materials"][name] != entry:
+        raise ValueError(f"library entry {name!r} could not be rewritten in place")
+    return out
+
+
 def calibrate_main(argv) -> int:
     """``dem-twin calibrate --material ...``, or ``dem-twin calibrate belt-speed ...``."""
     if argv and argv[0] == "belt-speed":
@@ -274,6 +302,6 @@ def calibrate_main(argv) -> int:
         levels=tuple(args.levels),
     )
     entry.update(record)
-    path.write_text(yaml.safe_dump(library, sort_keys=False))
+    path.write_text(replace_entry(path.read_text(), args.material, entry))
     print(json.dumps(record["calibration"] | {k: record[k] for k in friction_at(0)}, indent=2))
     return 0 if record["calibration"]["resolved"] else 1

@@ -48,9 +48,13 @@ def test_search_resolves_the_target_despite_heap_scatter(monkeypatch, tmp_path, 
 
     monkeypatch.setattr(cal, "run_heaps", fake_heaps)
     library = tmp_path / "materials.yaml"
-    library.write_text(yaml.safe_dump({"materials": {"lime": dict(ENTRY)}}))
+    other = "  # coal: its own comment\n  coal:\n    density: 1300.0  # kg/m3\n"
+    text = "# the library's header\n" + yaml.safe_dump({"materials": {"lime": dict(ENTRY)}})
+    library.write_text(text + other)
     args = ["--material", "lime", "--angle", "32", "--library", str(library)]
     code = cal.calibrate_main(args + ["--work", str(tmp_path / "w"), "--heaps", "6"])
+    assert library.read_text().startswith("# the library's header\n")
+    assert library.read_text().endswith(other)  # the other entry and its comments untouched
     written = yaml.safe_load(library.read_text())["materials"]["lime"]
     record = written["calibration"]
     assert code == 0 and record["resolved"]

@@ -261,18 +261,11 @@ INPUT_NAMES = ("belt_speed", "moisture", "feed_rate")
 def bag_inputs(bag: Path, tmp: Path) -> tuple[Path | None, dict]:
     """A recording's bundled scene (written under ``tmp``; None if it has none) and the mean
     of each plant input in it (``sinks.bag_inputs.read_inputs``)."""
-    from ..sinks.bag_inputs import read_inputs
+    from ..sinks.bag_inputs import read_inputs, unpack_scene
 
     attachments, values = read_inputs(bag, INPUT_NAMES)
     means = {name: float(np.mean(series)) for name, series in values.items()}
-    scene = None
-    if "scene.yaml" in attachments:
-        for name, content in attachments.items():
-            if name == "scene.yaml" or name.startswith("meshes/"):
-                (tmp / name).parent.mkdir(parents=True, exist_ok=True)
-                (tmp / name).write_bytes(content)
-        scene = tmp / "scene.yaml"
-    return scene, means
+    return unpack_scene(attachments, tmp), means
 
 
 def _scene_speed(scene: Path, belt: str | None) -> float:

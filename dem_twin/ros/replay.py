@@ -26,6 +26,7 @@ from dem_msgs.msg import TwinStatus
 
 from ..helptext import first_paragraph
 from ..live import INPUTS, LiveTwin
+from ..sinks.bag_inputs import unpack_scene
 from ..twin import Twin
 from .bag import APPLIED, WindowWriter
 from .messages import TOPICS, seconds_of
@@ -89,11 +90,7 @@ def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu")
     params = data["parameters"]
     with tempfile.TemporaryDirectory() as tmp:
         if scene is None:
-            for name, content in data["attachments"].items():
-                if name == "scene.yaml" or name.startswith("meshes/"):
-                    (Path(tmp) / name).parent.mkdir(parents=True, exist_ok=True)
-                    (Path(tmp) / name).write_bytes(content)
-            scene = Path(tmp) / "scene.yaml"
+            scene = unpack_scene(data["attachments"], Path(tmp))
         twin = Twin(scene, device=device)
         if not data["offline"]:
             twin.step(1)  # as the node's configure does

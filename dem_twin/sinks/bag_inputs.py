@@ -39,3 +39,15 @@ def read_inputs(path: Path, names: tuple[str, ...]) -> tuple[dict, dict]:
         if series:
             values[name] = series
     return attachments, values
+
+
+def unpack_scene(attachments: dict, folder: Path) -> Path | None:
+    """Write a recording's bundled scene and meshes into ``folder``; the scene's path, or None
+    where the recording bundles no scene."""
+    if "scene.yaml" not in attachments:
+        return None
+    for name, content in attachments.items():
+        if name == "scene.yaml" or name.startswith("meshes/"):
+            (folder / name).parent.mkdir(parents=True, exist_ok=True)
+            (folder / name).write_bytes(content)
+    return folder / "scene.yaml"

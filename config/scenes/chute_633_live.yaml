@@ -14,7 +14,8 @@ materials:
     youngs_modulus: 5.0e6        # Pa: the library lime's 5.0e7 / 10
     accept_uncalibrated: >-
       the live preset trades repose for speed: at E / 10 and a time-step factor of 0.1 lime's
-      plate heaps stand lower (friction level 0.8: 27.5 +- 0.9 deg against 30.0 +- 0.8 at the
-      library's settings, 8 heaps each, H100 2026-12-23), and no friction level reaches 32 deg
+      plate heaps at the library's friction stand 2.8 +- 0.7 deg lower (28.77 +- 0.55 against
+      31.57 +- 0.39 deg, 8 heaps each; each knob alone costs about 1 deg, within its error
+      bar: BENCHMARKS.md, 2026-12-23), and no friction level reaches 32 deg at these settings
       (30.3 +- 0.5 at the highest level with twice the surface tension;
       docs/benchmarks/2026-12-23_h100_calibration/lime_live.log)

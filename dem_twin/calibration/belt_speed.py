@@ -305,7 +305,9 @@ def belt_speed_main(argv) -> int:
         help="the bag's inputs held at their means in the runs",
     )
     parser.add_argument("--belt", help="the belt whose speed is sought (default: the fed one)")
-    parser.add_argument("--start", type=float, help="first speed [m/s] (default: the scene's)")
+    parser.add_argument(
+        "--start", type=float, help="first speed [m/s] (default: the bag's sensor, or the scene's)"
+    )
     parser.add_argument("--step", type=float, default=0.3, help="second speed - first [m/s]")
     parser.add_argument("--tolerance", type=float, default=0.025, help="miss [m] accepted")
     parser.add_argument("--max-runs", type=int, default=6)
@@ -358,7 +360,9 @@ def belt_speed_main(argv) -> int:
                 print(json.dumps(result, indent=2))
                 return 0
             print(f"belt speed from the wear strip on {scene}")
-            start = args.start if args.start is not None else _scene_speed(scene, args.belt)
+            start = args.start
+            if start is None:  # what the plant believes, else what the scene says
+                start = inputs.get("belt_speed") or _scene_speed(scene, args.belt)
             result = search(setup, start, args.step, args.tolerance, args.max_runs)
         except (ValueError, RuntimeError) as exc:
             print(f"dem-twin calibrate belt-speed: {exc}")

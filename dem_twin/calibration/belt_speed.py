@@ -13,7 +13,8 @@ the strip in the wall's plane (signed; its standard error from the windows' scat
 offset along the strip is reported too. The search is a secant on the signed miss, starting
 from the scene's speed and ``--step`` faster, until the miss is within ``--tolerance`` or
 ``--max-runs`` runs are spent. It reports the speed, the miss and the sensitivity (mm of miss
-per 0.1 m/s, from the two runs nearest the answer).
+per 0.1 m/s, with its standard error: a line through the runs within 0.5 m/s of the answer,
+weighted by their misses' errors).
 
 ``--bag BAG``: a recording of the plant's inputs (as the plant sends them, or the twin's own
 recording beside the plant). Its bundled scene is used (unless SCENE is given), moisture and
@@ -235,10 +236,7 @@ def search(setup: Setup, start: float, step: float, tolerance: float, max_runs: 
         guess = min(max(guess, b["speed"] - 4 * abs(step)), b["speed"] + 4 * abs(step))
         a, b = b, run(max(guess, 0.05))
     best = min(runs, key=lambda r: abs(r["miss_across_m"]))
-    near = sorted(runs, key=lambda r: abs(r["speed"] - best["speed"]))[:2]
-    slope = (near[1]["miss_across_m"] - near[0]["miss_across_m"]) / (
-        near[1]["speed"] - near[0]["speed"]
-    )
+    slope, slope_error = sensitivity(runs, best["speed"])
     return {
         "belt_speed_m_s": round(best["speed"], 3),
         "miss_mm": round(1000 * best["miss_across_m"], 1),
@@ -246,6 +244,7 @@ def search(setup: Setup, start: float, step: float, tolerance: float, max_runs: 
         "offset_along_mm": round(1000 * best["offset_along_m"], 1),
         "within_tolerance": abs(best["miss_across_m"]) <= tolerance,
         "sensitivity_mm_per_0.1_m_s": round(100 * abs(slope), 1),
+        "sensitivity_error_mm_per_0.1_m_s": round(100 * slope_error, 1),
         "wall": best["wall"],
         "strip_centre_m": [round(float(v), 4) for v in best["strip"].centre],
         "runs": [
@@ -266,6 +265,20 @@ def bag_inputs(bag: Path, tmp: Path) -> tuple[Path | None, dict]:
     attachments, values = read_inputs(bag, INPUT_NAMES)
     means = {name: float(np.mean(series)) for name, series in values.items()}
     return unpack_scene(attachments, tmp), means
+
+
+def sensitivity(runs: list[dict], speed: float, reach: float = 0.5) -> tuple[float, float]:
+    """The miss's slope [m per m/s] near ``speed`` and its standard error: a straight line
+    through the runs within ``reach`` [m/s] of it (the two nearest at least), weighted by their
+    misses' standard errors (1 mm at least)."""
+    near = [r for r in runs if abs(r["speed"] - speed) <= reach]
+    if len(near) < 2:
+        near = sorted(runs, key=lambda r: abs(r["speed"] - speed))[:2]
+    x = np.array([r["speed"] for r in near])
+    y = np.array([r["miss_across_m"] for r in near])
+    sigma = np.maximum([r["miss_error_m"] for r in near], 1e-3)
+    coef, cov = np.polyfit(x, y, 1, w=1.0 / sigma, cov="unscaled")
+    return float(coef[0]), float(np.sqrt(cov[0, 0]))
 
 
 def _scene_speed(scene: Path, belt: str | None) -> float:

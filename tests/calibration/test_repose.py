@@ -108,7 +108,7 @@ def test_report_from_recorded_heaps_recovers_zhous_exponents(tmp_path, noise):
     for key, exponent in ZHOU.items():
         line = next(x for x in text.splitlines() if x.startswith(f"| {rows_of[key]}"))
         value, half = (float(v) for v in line.split("|")[2].split("+-"))
-        said = line.split("|")[-2].strip()
+        said = line.split("|")[3].strip()  # the verdict beside the all-heaps fit
         if noise == 0.0:
             assert abs(value - exponent) < 1e-3 and half < 1e-3 and said == "yes", line
         else:  # Zhou's inside the interval: resolved or not, never "no"

@@ -47,9 +47,11 @@ def run_counts(
     device: str,
     jobs: int,
     friction: dict | None = None,
+    rolling_mm: dict | None = None,
 ) -> list[dict]:
     """Every count's heaps in one run; one row per heap. ``friction``: sliding frictions in
-    place of the base spec's (``mu_pp``, ``mu_pw``)."""
+    place of the base spec's (``mu_pp``, ``mu_pw``); ``rolling_mm``: rolling friction lengths
+    [mm] in place of its own (``pp``, ``pw``)."""
     specs, owners = [], []
     for count in counts:
         for seed in range(1, heaps + 1):
@@ -57,6 +59,15 @@ def run_counts(
             if friction:
                 spec.material = {**spec.material, "friction": friction["mu_pp"]}
                 spec.particle_wall = {**spec.particle_wall, "friction": friction["mu_pw"]}
+            if rolling_mm:
+                spec.material = {
+                    **spec.material,
+                    "rolling_friction_length": rolling_mm["pp"] / 1e3,
+                }
+                spec.particle_wall = {
+                    **spec.particle_wall,
+                    "rolling_friction_length": rolling_mm["pw"] / 1e3,
+                }
             spec.particles, spec.seed = count, seed
             specs.append(spec)
             owners.append((count, seed))
@@ -87,8 +98,11 @@ def summarise(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _markdown(summary: list[dict], base: Path, device: str, wall_s: float, friction) -> str:
-    where = f"sliding frictions {friction['mu_pp']} / {friction['mu_pw']}" if friction else ""
+def _markdown(summary, base: Path, device: str, wall_s: float, friction, rolling) -> str:
+    parts = [f"sliding frictions {friction['mu_pp']} / {friction['mu_pw']}"] if friction else []
+    if rolling:
+        parts.append(f"rolling friction lengths {rolling['pp']} / {rolling['pw']} mm")
+    where = ", ".join(parts)
     lines = [
         "# Zhou's slot: the angle against the particle count",
         "",
@@ -124,12 +138,20 @@ def counts_main(argv) -> int:
         metavar=("MU_PP", "MU_PW"),
         help="sliding frictions in place of the base spec's",
     )
+    parser.add_argument(
+        "--rolling",
+        type=float,
+        nargs=2,
+        metavar=("PP_MM", "PW_MM"),
+        help="rolling friction lengths [mm] in place of the base spec's",
+    )
     args = parser.parse_args(argv)
+    rolling = dict(zip(("pp", "pw"), args.rolling, strict=True)) if args.rolling else None
     friction = dict(zip(("mu_pp", "mu_pw"), args.friction, strict=True)) if args.friction else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = run_counts(
-        Path(args.base), args.counts, args.heaps, out, args.device, args.jobs, friction
+        Path(args.base), args.counts, args.heaps, out, args.device, args.jobs, friction, rolling
     )
     with open(out / "counts.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -137,7 +159,7 @@ def counts_main(argv) -> int:
         writer.writerows(rows)
     summary = summarise(rows)
     (out / "counts.md").write_text(
-        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"], friction)
+        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"], friction, rolling)
     )
     print(json.dumps(summary, indent=2))
     return 0

@@ -235,17 +235,15 @@ class Twin(Outputs):
                     f.spec.on_belt
                 ) * np.asarray(belt.belt_direction)
             flow = self.control.feed_rate[f.spec.name]
-            pos, rad, vel = f.plan(self.time, flow, centres, radii, velocity)
             free = len(s.free_slots())
-            if len(pos) > free:
-                self.insertion_shortfall += len(pos) - free
+            pos, rad, vel = f.plan(self.time, flow, centres, radii, velocity, capacity=free)
+            if f.held_back:
+                self.insertion_shortfall += f.held_back
                 log.warning(
                     "feeder %s: capacity full, %d particle(s) not inserted yet (owed)",
                     f.spec.name,
-                    len(pos) - free,
+                    f.held_back,
                 )
-                f.give_back(2.0 * rad[free:])
-                pos, rad, vel = pos[:free], rad[:free], vel[:free]
             if len(pos):
                 mats = np.full(len(pos), f.spec.material)
                 liquid = self.liquid_volume(rad, mats)

@@ -86,6 +86,8 @@ class Feeder:
         """Diameters [m] drawn and not yet inserted, in delivery order, shape [n]."""
         self.mass_inserted = 0.0
         self.count_inserted = 0
+        self.held_back = 0
+        """Particles the last event planned but left queued: the twin had no room for them."""
 
     def period_at(self, mass_flow: float) -> float:
         """The event period [s] at a feed rate [kg/s]."""
@@ -94,7 +96,15 @@ class Feeder:
     def due(self, time: float) -> bool:
         return time >= self.next_time and time < self.spec.stop
 
-    def plan(self, time: float, mass_flow: float, occupied_centres, occupied_radii, velocity=None):
+    def plan(
+        self,
+        time: float,
+        mass_flow: float,
+        occupied_centres,
+        occupied_radii,
+        velocity=None,
+        capacity: int | None = None,
+    ):
         """Particles to insert now.
 
         Args:
@@ -107,6 +117,9 @@ class Feeder:
         Returns:
             (positions [m], radii [m], velocities [m/s]) of the new particles.
             ``velocity`` [m/s] overrides the spec's (a feeder on a moving belt).
+            ``capacity``: the most particles the twin can take now (its free slots); those
+            beyond it stay first in the queue and their mass stays owed (counted in
+            ``held_back``), so a full twin delays the feed and never loses it.
         """
         # Owe the mass up to the next event, including any gap left by a late event.
         self.next_time = time + self.period_at(mass_flow)
@@ -126,6 +139,13 @@ class Feeder:
         sites = self.sites[free]
         self.rng.shuffle(sites)
         diameters, mass = self._take(len(sites))
+        self.held_back = 0
+        if capacity is not None and len(diameters) > capacity:
+            back = diameters[capacity:]
+            self.held_back = len(back)
+            self.pending_diameters = np.concatenate([back, self.pending_diameters])
+            mass -= float(np.sum(self._masses(back)))
+            diameters = diameters[:capacity]
         take = len(diameters)
         sites, radii = sites[:take], 0.5 * diameters
         room = 0.5 * self.spacing - radii
@@ -141,7 +161,7 @@ class Feeder:
         """Diameters [m] from the front of the queue that the mass owed pays for and
         ``site_count`` sites hold (the queue drawn on as far as needed), and their mass [kg]."""
         while True:
-            paid = np.cumsum(self.spec.density * np.pi / 6.0 * self.pending_diameters**3)
+            paid = np.cumsum(self._masses(self.pending_diameters))
             take = min(int(np.searchsorted(paid, self.mass_owed, side="right")), site_count)
             if take < len(paid) or take == site_count:
                 break
@@ -154,15 +174,9 @@ class Feeder:
         self.pending_diameters = self.pending_diameters[take:]
         return taken, float(paid[take - 1]) if take else 0.0
 
-    def give_back(self, diameters: np.ndarray) -> None:
-        """Particles planned but not inserted (the twin's capacity was full): first in the
-        queue again, their mass owed again, so the feed is delayed, never lost."""
-        diameters = np.asarray(diameters, float)
-        mass = float(np.sum(self.spec.density * np.pi / 6.0 * diameters**3))
-        self.pending_diameters = np.concatenate([diameters, self.pending_diameters])
-        self.mass_owed += mass
-        self.mass_inserted -= mass
-        self.count_inserted -= len(diameters)
+    def _masses(self, diameters: np.ndarray) -> np.ndarray:
+        """Masses [kg] of spheres of ``diameters`` [m] of the feed's density."""
+        return self.spec.density * np.pi / 6.0 * np.asarray(diameters, float) ** 3
 
     def snapshot(self) -> dict:
         """What planning has changed so far (for a checkpoint)."""

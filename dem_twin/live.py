@@ -113,7 +113,7 @@ class LiveTwin:
             raise ValueError(f"window must be a positive number of seconds, got {self.window}")
         scene = self.twin.scene
         if self.belt is None:
-            self.belt = next((f.on_belt for f in scene.feeders if f.on_belt), None)
+            self.belt = scene.fed_belt()
         self._window_steps = max(int(round(self.window / self.twin.dt)), 1)
         self._steps_in_window = 0
         self._step_cost = None  # wall seconds per step, measured

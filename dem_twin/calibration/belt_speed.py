@@ -127,7 +127,7 @@ def _twin(setup: Setup, speed: float):
     from ..twin import Twin
 
     twin = Twin(setup.scene, device=setup.device)
-    belt = setup.belt or next((f.on_belt for f in twin.scene.feeders if f.on_belt), None)
+    belt = setup.belt or twin.scene.fed_belt()
     twin.set_belt_speed(speed, belt)
     if setup.moisture is not None:
         twin.set_moisture(setup.moisture)
@@ -283,13 +283,16 @@ def sensitivity(runs: list[dict], speed: float, reach: float = 0.5) -> tuple[flo
 
 def _scene_speed(scene: Path, belt: str | None) -> float:
     """The speed [m/s] the scene gives ``belt`` (or the fed belt)."""
-    from ..twin import Twin
+    from ..scene import load_scene
 
-    probe = Twin(scene, device="cpu")
-    belt = belt or next((f.on_belt for f in probe.scene.feeders if f.on_belt), None)
+    loaded = load_scene(scene)
+    belt = belt or loaded.fed_belt()
     if belt is None:
         raise ValueError(f"{scene}: no feeder loads a belt: name one with --belt")
-    return probe.belt_speed(belt)
+    try:
+        return loaded.wall(belt).belt_speed
+    except KeyError:
+        raise ValueError(f"{scene}: no belt {belt!r}") from None
 
 
 def belt_speed_main(argv) -> int:

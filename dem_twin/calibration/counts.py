@@ -4,11 +4,12 @@ The seed and Zhou et al. give 22 deg for 10 mm glass at Table 2's parameters (mu
 mu_pw 0.7) in the 40 mm slot; Zhou's experiment poured 1,154 beads, the seed about 2,000. The
 heap on the shelf can hold only so much: once the slot's floor has filled to the shelf's top,
 the heap stands on the fill as well as on the shelf, and its flanks are no longer the shelf's
-stagnant zone. This runs the base spec (its own frictions and size) at each ``--counts``
-particle count, ``--heaps`` independent feeds each, side by side in one run, and reports per
-count the angle (mean +- standard error, spread) and how high the surface stands at the
-shelf's edges (in diameters above the shelf top: about 1, the first layer, for a heap on the
-shelf alone; several when the shelf is buried).
+stagnant zone. This runs the base spec's case (its frictions, rolling lengths and bead size;
+``--friction`` and ``--rolling`` replace the first two) at each ``--counts`` particle count,
+``--heaps`` independent feeds each, side by side in one run, and reports per count the angle
+(mean +- standard error, spread) and how high the surface stands at the shelf's edges (in
+diameters above the shelf top: about 1, the first layer, for a heap on the shelf alone;
+several when the shelf is buried).
 """
 
 import argparse
@@ -18,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .heap import SLOT, load_heap_spec
+from .heap import SLOT
+from .report import base_case, case_spec
 from .trials import Trial, heap_angle, run_heaps
 
 
@@ -40,34 +42,14 @@ def measure(result) -> tuple[float, float]:
 
 
 def run_counts(
-    base: Path,
-    counts: list[int],
-    heaps: int,
-    out: Path,
-    device: str,
-    jobs: int,
-    friction: dict | None = None,
-    rolling_mm: dict | None = None,
+    base: Path, counts: list[int], heaps: int, out: Path, device: str, jobs: int, case: dict
 ) -> list[dict]:
-    """Every count's heaps in one run; one row per heap. ``friction``: sliding frictions in
-    place of the base spec's (``mu_pp``, ``mu_pw``); ``rolling_mm``: rolling friction lengths
-    [mm] in place of its own (``pp``, ``pw``)."""
+    """Every count's heaps of ``case`` (``report.base_case`` keys) in one run; one row per
+    heap."""
     specs, owners = [], []
     for count in counts:
         for seed in range(1, heaps + 1):
-            spec = load_heap_spec(base)
-            if friction:
-                spec.material = {**spec.material, "friction": friction["mu_pp"]}
-                spec.particle_wall = {**spec.particle_wall, "friction": friction["mu_pw"]}
-            if rolling_mm:
-                spec.material = {
-                    **spec.material,
-                    "rolling_friction_length": rolling_mm["pp"] / 1e3,
-                }
-                spec.particle_wall = {
-                    **spec.particle_wall,
-                    "rolling_friction_length": rolling_mm["pw"] / 1e3,
-                }
+            spec = case_spec(base, case)
             spec.particles, spec.seed = count, seed
             specs.append(spec)
             owners.append((count, seed))
@@ -98,15 +80,15 @@ def summarise(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _markdown(summary, base: Path, device: str, wall_s: float, friction, rolling) -> str:
-    parts = [f"sliding frictions {friction['mu_pp']} / {friction['mu_pw']}"] if friction else []
-    if rolling:
-        parts.append(f"rolling friction lengths {rolling['pp']} / {rolling['pw']} mm")
-    where = ", ".join(parts)
+def _markdown(summary, base: Path, device: str, wall_s: float, case: dict) -> str:
+    where = (
+        f"sliding frictions {case['mu_pp']} / {case['mu_pw']}, rolling friction lengths "
+        f"{case['mu_r_pp_mm']} / {case['mu_r_pw_mm']} mm, {case['d_mm']} mm beads"
+    )
     lines = [
         "# Zhou's slot: the angle against the particle count",
         "",
-        f"Base spec `{base}` ({where or 'its own frictions'}; its size), {device}, "
+        f"Base spec `{base}` ({where}), {device}, "
         f"{wall_s:.0f} s wall time. "
         f"Shelf {2 * SLOT['shelf']:.0f} d wide and {SLOT['shelf']:.0f} d high in a slot "
         f"{2 * SLOT['half_length']:.0f} d long and {2 * SLOT['half_thickness']:.0f} d thick.",
@@ -146,20 +128,19 @@ def counts_main(argv) -> int:
         help="rolling friction lengths [mm] in place of the base spec's",
     )
     args = parser.parse_args(argv)
-    rolling = dict(zip(("pp", "pw"), args.rolling, strict=True)) if args.rolling else None
-    friction = dict(zip(("mu_pp", "mu_pw"), args.friction, strict=True)) if args.friction else None
+    case = base_case(args.base)
+    case.update(zip(("mu_pp", "mu_pw"), args.friction or (), strict=False))
+    case.update(zip(("mu_r_pp_mm", "mu_r_pw_mm"), args.rolling or (), strict=False))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = run_counts(
-        Path(args.base), args.counts, args.heaps, out, args.device, args.jobs, friction, rolling
-    )
+    rows = run_counts(Path(args.base), args.counts, args.heaps, out, args.device, args.jobs, case)
     with open(out / "counts.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
     summary = summarise(rows)
     (out / "counts.md").write_text(
-        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"], friction, rolling)
+        _markdown(summary, Path(args.base), args.device, rows[0]["wall_s"], case)
     )
     print(json.dumps(summary, indent=2))
     return 0

@@ -3,8 +3,8 @@
 Runs the seed's friction grid (Tables 3 and 5: particle-particle sliding friction 0.2-0.5 x
 particle-wall 0.1-0.6, 10 mm glass in the slot with a shelf), series of both rolling
 frictions (lengths, at 0.4 / 0.6) and a diameter series (Table 6: 1-10 mm at 0.4 / 0.6), each
-case as ``--heaps`` heaps of independent feeds (side by side in one run per diameter; on the
-CPU ``--jobs`` worker processes share them). It fits the exponents of Zhou et al.'s
+case as ``--heaps`` heaps of independent feeds (side by side in one run per diameter;
+``--jobs`` worker processes may share them). It fits the exponents of Zhou et al.'s
 correlation ``angle = C mu_pp^a mu_pw^b mu_r,pp^c mu_r,pw^e d^f`` by least squares in log space
 over every heap, each with a 95 % interval from the heaps' scatter, and compares them with
 a = 0.27, b = 0.22, c = 0.06, e = 0.12, f = -0.2 (within 0.07 is the target). Writes a
@@ -58,8 +58,8 @@ TARGET = 0.07
 KEYS = tuple(ZHOU)
 
 
-def _case(base, case: dict):
-    """The base spec with a case's frictions [-, mm] and diameter [mm]."""
+def case_spec(base, case: dict):
+    """The base spec with a case's frictions [-, mm] and diameter [mm] (+- 10 %)."""
     spec = load_heap_spec(base)
     spec.material = {
         **spec.material,
@@ -83,6 +83,22 @@ def base_rolling_mm(base) -> tuple[float, float]:
         spec.material["rolling_friction_length"] * 1000.0,
         spec.particle_wall["rolling_friction_length"] * 1000.0,
     )
+
+
+def base_case(base) -> dict:
+    """The base spec's own case: its sliding frictions, rolling lengths [mm] and mean
+    diameter [mm]."""
+    spec = load_heap_spec(base)
+    r_pp, r_pw = base_rolling_mm(base)
+    size = spec.size
+    d = size["mean"] if "mean" in size else 0.5 * (size["min"] + size["max"])
+    return {
+        "mu_pp": spec.material["friction"],
+        "mu_pw": spec.particle_wall["friction"],
+        "mu_r_pp_mm": r_pp,
+        "mu_r_pw_mm": r_pw,
+        "d_mm": d * 1000.0,
+    }
 
 
 def cases(base, quick: bool) -> list[dict]:
@@ -173,7 +189,7 @@ def run_report(
         specs, owners = [], []
         for case in group:
             for seed in range(1, heaps + 1):
-                spec = _case(base, case)
+                spec = case_spec(base, case)
                 spec.particles, spec.seed = particles, seed
                 specs.append(spec)
                 owners.append((case, seed))

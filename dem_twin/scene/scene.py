@@ -99,6 +99,11 @@ class Scene:
                 return w
         raise KeyError(name)
 
+    def fed_belt(self) -> str | None:
+        """The belt the first belt-loading feeder loads (the one a belt-speed input drives
+        unless told otherwise), or None."""
+        return next((f.on_belt for f in self.feeders if f.on_belt), None)
+
 
 def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
     """Read and validate a scene from a YAML file path or a dict.

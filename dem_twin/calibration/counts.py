@@ -82,8 +82,8 @@ def summarise(rows: list[dict]) -> list[dict]:
 
 def _markdown(summary, base: Path, device: str, wall_s: float, case: dict) -> str:
     where = (
-        f"sliding frictions {case['mu_pp']} / {case['mu_pw']}, rolling friction lengths "
-        f"{case['mu_r_pp_mm']} / {case['mu_r_pw_mm']} mm, {case['d_mm']} mm beads"
+        f"sliding frictions {case['mu_pp']:g} / {case['mu_pw']:g}, rolling friction lengths "
+        f"{case['mu_r_pp_mm']:g} / {case['mu_r_pw_mm']:g} mm, {case['d_mm']:g} mm beads"
     )
     lines = [
         "# Zhou's slot: the angle against the particle count",

@@ -97,7 +97,7 @@ def base_case(base) -> dict:
         "mu_pw": spec.particle_wall["friction"],
         "mu_r_pp_mm": r_pp,
         "mu_r_pw_mm": r_pw,
-        "d_mm": d * 1000.0,
+        "d_mm": round(d * 1000.0, 9),  # 10.0, not 9.999999999999998
     }
 
 

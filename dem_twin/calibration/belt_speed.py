@@ -147,6 +147,14 @@ def _windows(setup: Setup, twin, meta: dict) -> list[np.ndarray]:
     return energies
 
 
+def _anomalies(twin) -> int:
+    """The run's anomalous events (lost mass, dropped wall contacts, list overflows, deep
+    overlaps, implausible impacts, non-finite states): 0 for a sound run."""
+    from ..health import event_count
+
+    return event_count(twin.diagnostics()["anomalies"])
+
+
 def run_at(setup: Setup, speed: float) -> dict:
     """One run at belt speed ``speed``: the impact zone per window and the miss."""
     twin, meta = _twin(setup, speed)
@@ -164,6 +172,7 @@ def run_at(setup: Setup, speed: float) -> dict:
     error = float(np.std(across, ddof=1) / math.sqrt(len(across))) if len(across) > 1 else 0.0
     return {
         "speed": speed,
+        "anomalies": _anomalies(twin),
         "miss_across_m": float(np.mean(across)),
         "miss_error_m": error,
         "offset_along_m": float(np.mean(along)),
@@ -191,6 +200,7 @@ def write_zone(setup: Setup, speed: float, wall_name: str, path: Path) -> dict:
     trimesh.Trimesh(meta["display_vertices"], faces, process=True).export(path)
     return {
         "speed_m_s": speed,
+        "anomalies": _anomalies(twin),
         "wall": wall_name,
         "zone_centroid_m": [round(float(v), 4) for v in centre],
         "zone_patches": len(hot),
@@ -224,6 +234,11 @@ def search(setup: Setup, start: float, step: float, tolerance: float, max_runs: 
             f"  {speed:.3f} m/s: miss {1000 * r['miss_across_m']:+.1f} +- "
             f"{1000 * r['miss_error_m']:.1f} mm across the strip, "
             f"{1000 * r['offset_along_m']:+.1f} mm along it"
+            + (
+                f" ({r['anomalies']} anomalous events: see the twin's log)"
+                if r["anomalies"]
+                else ""
+            )
         )
         return r
 

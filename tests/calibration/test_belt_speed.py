@@ -87,6 +87,7 @@ def _scene(tmp_path):
             }
         ],
         "domain": {"lower": [-2.2, -0.5, -1.4], "upper": [1.0, 0.5, 0.5]},
+        "outlets": [{"name": "below", "lower": [-2.2, -0.5, -1.4], "upper": [1.0, 0.5, -1.25]}],
         "sensors": {
             "impact_grid": {
                 "lower": [0.6, -0.4, -1.3],
@@ -148,6 +149,7 @@ def test_belt_speed_from_strip_matches_the_ballistic_path(tmp_path, capsys):
     sensitivity = 100 * G * (PLATE_X - R_BEAD) ** 2 / true_speed**3  # mm per 0.1 m/s
     assert result["sensitivity_mm_per_0.1_m_s"] == pytest.approx(sensitivity, rel=0.25)
     assert result["wall"] == "plate"
+    assert all(r["anomalies"] == 0 for r in result["runs"])
     assert math.isclose(result["strip_centre_m"][2], z, abs_tol=1e-4)
     assert result["inputs_held"] == {"feed_rate": pytest.approx(8.0)}
     assert result["belt_speed_sensor_m_s"] == pytest.approx(2.86, abs=1e-3)

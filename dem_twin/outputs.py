@@ -165,7 +165,8 @@ class Outputs:
         """The surface patches (``core/patches.py``): edge ``size`` [m], ``centre`` [m] and
         unit ``normal`` [P, 3], ``area`` [m^2], ``wall`` (index into ``wall_names``), the
         kind of each wall body (mesh, belt, plane, cylinder), and the walls cut to patch size
-        for drawing (``display_vertices`` [m], ``display_faces``, ``display_patch``)."""
+        for drawing (``display_vertices`` [m], ``display_faces``, ``display_patch``), and the
+        ``liner_thickness`` [m] of each patch's wall (0 where none is declared)."""
         lay, spec = self.model.patch_layout, self.model.spec
         vertices, faces, patch = display_mesh(spec.triangles, spec.triangle_wall, lay)
         return {
@@ -179,6 +180,7 @@ class Outputs:
             "wall": lay.wall,
             "wall_kinds": [w.kind for w in self.scene.walls],
             "wear_coefficients": self._wear_coefficients(lay.wall),
+            "liner_thickness": np.array([self.scene.walls[w].liner_thickness for w in lay.wall]),
         }
 
     def patch_map(self, window: dict) -> dict[str, np.ndarray]:
@@ -196,8 +198,11 @@ class Outputs:
 
     def frame(self) -> dict:
         """A host-side snapshot of the outputs for sinks: the sensor window (and cumulative
-        totals), wear rates, microphone levels, outlet masses and diagnostics."""
+        totals), wear rates, microphone levels, outlet masses, diagnostics and the watched
+        regions' masses."""
         out = {"time": self.time, "diagnostics": self.diagnostics()}
+        if self.scene.regions:
+            out["regions"] = self.region_masses()
         if self.scene.grid is not None:
             window = self.sensor_window()
             out.update(
@@ -233,6 +238,15 @@ class Outputs:
             max(window["end"] - window["start"], self.dt),
             self._wear_coefficients(),
         )
+
+    def region_masses(self) -> dict[str, float]:
+        """Mass [kg] of the particles whose centres lie in each watched region now."""
+        p = self.particles()
+        out = {}
+        for name, lower, upper in self.scene.regions:
+            inside = np.all((p["position"] >= lower) & (p["position"] <= upper), axis=1)
+            out[name] = float(p["mass"][inside].sum())
+        return out
 
     def diagnostics(self) -> dict:
         """Solver health: particles (count, capacity, mass [kg]), mass fed so far [kg],

@@ -100,6 +100,11 @@ feeders:
     size: {distribution: normal, mean: 0.04, std: 0.005, min: 0.03, max: 0.05}
     seed: 6
 
+regions:                         # watched by the node's hold-up alarms (config/README.md)
+  - name: rock_box               # as dem_twin/reproduce/chute_886.py's ROCK_BOX
+    lower: [0.85, -0.7, -1.95]
+    upper: [1.4, 0.7, -1.0]
+
 outlets:
   - name: receiving_out
     lower: [-4.5, -1.5, -5.0]

@@ -29,6 +29,9 @@ materials:
     restitution: 0.3
     friction: 0.5
     rolling_friction: 0.1
+    hardness: 1.5e9              # wear keys: guesses, as chute_886.yaml's steel
+    archard_coefficient: 1.0e-5
+    finnie_coefficient: 1.0e-4
   rubber:
     density: 1200.0
     youngs_modulus: 2.0e8
@@ -52,6 +55,7 @@ meshes:
     units: mm
     material: steel
     thickness: 0.008           # the sound model's plate (assumed)
+    liner_thickness: 0.012     # wear liner, for its remaining life (assumed)
 
 belts:
   - name: feed_belt

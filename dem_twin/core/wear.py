@@ -88,7 +88,8 @@ def patch_map(
     """The wear map per surface patch (``patches.py``) from the patch channels of a sensor
     window and of the cumulative totals: impact power [W/m^2] in the window, impact energy
     [J/m^2] and impacts since the start, and the wear depth rates [mm/year] (Archard, Finnie
-    and their sum) over the ``run_s`` seconds the totals cover."""
+    and their sum) over the ``run_s`` seconds the totals cover, and their sum over the window
+    alone (``wear_rate_window``)."""
     count = len(area)
     area = np.asarray(area, float)
     rates = wear_depth_rate(
@@ -100,6 +101,15 @@ def patch_map(
         coeffs["finnie"],
         coeffs["hardness"],
     )
+    now = wear_depth_rate(
+        window["patch_shear_work"][:count],
+        window["patch_erosion"][:count],
+        np.maximum(area, 1e-300),
+        window_s,
+        coeffs["archard"],
+        coeffs["finnie"],
+        coeffs["hardness"],
+    )
     return {
         "impact_power_per_m2": window["patch_impact_energy"][:count] / area / window_s,
         "impact_energy_per_m2": cumulative["patch_impact_energy"][:count] / area,
@@ -107,4 +117,5 @@ def patch_map(
         "wear_archard": rates["archard"],
         "wear_finnie": rates["finnie"],
         "wear_rate": rates["archard"] + rates["finnie"],
+        "wear_rate_window": now["archard"] + now["finnie"],
     }

@@ -95,6 +95,9 @@ class Scene:
     sound_gain_db: float = 0.0
     """The sound model's one free constant [dB], added to every level
     (``sensors.sound_gain_db``; calibrated by ``dem-twin sound-calibrate``)."""
+    regions: list[tuple[str, tuple, tuple]] = field(default_factory=list)
+    """Watched boxes (``regions``: name, lower, upper [m]) whose held mass the twin reports
+    (a rock box filling)."""
 
     def wall(self, name: str) -> WallEntry:
         for w in self.walls:
@@ -163,6 +166,7 @@ def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
             )
     feeders = each(root.sections("feeders"), lambda s: read_feeder(s, materials, belts))
     outlets = each(root.sections("outlets"), lambda s: box(s, with_name=True))
+    regions = each(root.sections("regions"), lambda s: box(s, with_name=True))
     particles = read_particles(root, names)
     grid, microphones, gain = _grid(root.section("sensors", None))
     domain_section = root.section("domain", None)
@@ -198,6 +202,7 @@ def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
     scene.grid = grid
     scene.microphones = microphones
     scene.sound_gain_db = gain
+    scene.regions = regions
     return scene
 
 

@@ -44,6 +44,8 @@ class WallEntry:
     """Units its mesh file was read in (None: not from a file)."""
     thickness: float = 0.0
     """Plate thickness [m] for the sound model (meshes and belts; 0: not a radiating plate)."""
+    liner_thickness: float = 0.0
+    """Wear liner thickness [m] for its remaining life (meshes; 0: none declared)."""
 
 
 def material_index(sec: Section, names: list[str]) -> int:
@@ -97,6 +99,7 @@ def read_walls(root: Section, names: list[str], base: Path, files: list[Path]) -
         e = WallEntry(sec.string("name"), "mesh", material_index(sec, names), key=sec.path)
         e.triangles, e.repairs, e.units = _mesh_triangles(sec, base, files)
         e.thickness = _thickness(sec)
+        e.liner_thickness = sec.number("liner_thickness", 0.0, low=0.0, high=0.5, what=" [m]")
         _motion(sec, e)
         walls.append(e)
         sec.finish()

@@ -44,6 +44,10 @@ feeders:
     region: {lower: [-0.03, -0.1, 0.05], upper: [0.03, 0.1, 0.09]}
     size: {distribution: uniform, min: 0.009, max: 0.011}
     seed: 3
+regions:                           # watched by the node's hold-up alarms
+  - name: plate
+    lower: [-0.2, -0.2, -0.1]
+    upper: [0.2, 0.2, 0.2]
 outlets:
   - name: downhill
     lower: [-1.0, -1.0, -1.0]

@@ -59,3 +59,46 @@ dem_twin:
     belt_speed_range: [0.0, 10.0]        # [m/s]
     moisture_range: [0.0, 15.0]          # [wt %]; the scene's liquid.max_moisture also bounds it
     feed_rate_range: [0.0, 5000.0]       # [t/h]
+    # Beside the plant's own sensors (times in simulated seconds: the plant's in a live run).
+    # Measured levels per microphone (std_msgs/Float32 [dB], {mic}: the scene's microphone
+    # name), in dB(A) or unweighted (Z), and the measured mass flow out of the chute (a belt
+    # scale [t/h]) weighed at outflow_outlets (empty: every outlet). Empty topics: off.
+    measured_sound_topic: ""             # e.g. /plant/sound/{mic}, at configure
+    measured_sound_weighting: A          # A or Z, at configure
+    measured_outflow_topic: ""           # at configure
+    outflow_outlets: [""]                # at configure
+    # Nothing is judged before monitor_warmup; an alarm is raised after monitor_hold seconds
+    # of disagreement and cleared after as long without.
+    monitor_warmup: 3.0                  # 0 - 3600 [s]
+    monitor_hold: 2.0                    # 0 - 600 [s]
+    # |measured - predicted| for WARN and ERROR: levels [dB], outflow [share of the feed rate].
+    sound_warn: 3.0                      # 0.1 - 60 [dB]
+    sound_error: 6.0                     # 0.1 - 60 [dB]
+    outflow_warn: 0.25                   # 0.01 - 10
+    outflow_error: 0.5                   # 0.01 - 10
+    # The acoustic gain tracked online (a Kalman filter): drift [dB per sqrt(hour)], one
+    # window's measurement error [dB], the largest offset from sensors.sound_gain_db [dB], and
+    # the gate [standard deviations] beyond which a level raises an alarm instead.
+    gain_drift: 1.0                      # 0 - 100
+    gain_noise: 1.5                      # 0.01 - 60
+    gain_bound: 6.0                      # 0 - 60
+    gain_gate: 3.0                       # 1 - 100
+    # Hold-up from the twin's own state over holdup_span seconds, at a steady feed and never
+    # over the first holdup_warmup seconds (the chute filling): held mass or a watched region
+    # (scene key regions) growing faster than these shares of the feed: WARN; the outflow
+    # below these shares of the inflow: WARN, ERROR.
+    holdup_warmup: 5.0                   # 0 - 3600 [s]
+    holdup_span: 5.0                     # 0.5 - 3600 [s]
+    holdup_rise: 0.15                    # 0 - 10
+    region_rise: 0.1                     # 0 - 10
+    outflow_balance_warn: 0.7            # 0 - 1
+    outflow_balance_error: 0.3           # 0 - 1
+    # The wear ledger (wear accumulated across runs, crash-safe; a changed geometry starts a
+    # new one): loaded at configure, saved every wear_ledger_period [s, wall clock] and at
+    # shutdown; wear_ledger_add false reads it without adding (replays). Liner life on
+    # ~/liner_life where walls declare liner_thickness, at the rate of the last
+    # liner_rate_window seconds and at the mean rate.
+    wear_ledger: ""                      # at configure
+    wear_ledger_add: true
+    wear_ledger_period: 10.0             # 1 - 86400 [s], at activate
+    liner_rate_window: 60.0              # 0.1 - 86400 [s], at configure

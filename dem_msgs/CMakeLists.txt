@@ -48,6 +48,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SoundLevel.msg"
   "msg/SoundLevels.msg"
   "msg/TwinStatus.msg"
+  "msg/LinerLife.msg"
   DEPENDENCIES builtin_interfaces geometry_msgs std_msgs
 )
 

@@ -69,3 +69,20 @@ string message
 # Zero in a sound run of a sound scene.
 float64 lost_mass
 uint32 anomaly_count
+
+# Beside the plant's own sensors (dem_twin.monitor): the worst of the comparisons with the
+# measured sound levels and outflow and of the hold-up alarms (level as above; OK when none is
+# configured), and its message naming the sensor, the size of the disagreement and since when.
+uint8 monitor_level
+string monitor_message
+
+# The acoustic model's free constant tracked online from the measured levels: the offset [dB]
+# added to the scene's sensors.sound_gain_db, and its standard deviation [dB]. 0 and NaN when
+# no measured level is subscribed.
+float32 acoustic_gain_offset
+float32 acoustic_gain_sigma
+
+# Mass flow out of the chute over the last window [t/h]: measured (a belt scale; NaN when none
+# is subscribed) and predicted (the twin's outlets).
+float32 measured_outflow
+float32 predicted_outflow

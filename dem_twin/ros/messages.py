@@ -27,6 +27,7 @@ TOPICS = {
     "status": "status",
     "particles": "particles",
     "wear": "wear_map",
+    "life": "liner_life",
 }
 """The node's outputs, relative to its namespace (``~/``; ``/dem_twin/`` once resolved)."""
 
@@ -65,6 +66,11 @@ def to_message(cls, values: dict):
             value = array.array(code, np.asarray(value, dtype=np.dtype(code)).tobytes())
         setattr(msg, name, value)
     return msg
+
+
+def float_array(values) -> array.array:
+    """A ``float32[]`` field's value from any numbers numpy takes."""
+    return array.array("f", np.asarray(values, np.float32).tobytes())
 
 
 ARRAY_CODES = {"float": "f", "double": "d", "uint32": "I", "uint8": "B", "int32": "i"}

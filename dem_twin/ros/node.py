@@ -28,7 +28,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float32
 
-from dem_msgs.msg import ImpactEnergyGrid, SoundLevels, TwinStatus
+from dem_msgs.msg import ImpactEnergyGrid, LinerLife, SoundLevels, TwinStatus
 
 from ..health import anomaly_lines, event_count
 from ..live import INPUTS, TICK_PERIOD, LiveTwin
@@ -36,10 +36,11 @@ from ..sinks import window_messages
 from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import PARAMETERS, declare, validate
+from .watch import PlantWatch
 
 ANOMALY_HOLD_S = 60.0
 """Wall seconds an anomaly keeps the twin's level at WARN."""
-LATCHED = {"grid", "cloud", "sound", "status", "wear"}
+LATCHED = {"grid", "cloud", "sound", "status", "wear", "life"}
 """Outputs published with transient-local durability (see ``TwinNode.__init__``)."""
 
 
@@ -49,6 +50,7 @@ class TwinNode(LifecycleNode):
         declare(self)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
+        self.watch: PlantWatch | None = None  # the plant's sensors, hold-up, wear ledger
         self.recorder = None  # files and rerun (record_dir, view_*), if any is on
         # Inputs wait here until applied between steps, in order of arrival (while paused
         # they wait; beyond 10000 the oldest go).
@@ -72,6 +74,7 @@ class TwinNode(LifecycleNode):
             "status": TwinStatus,
             "particles": PointCloud2,
             "wear": PointCloud2,
+            "life": LinerLife,
         }
         self._pub = {
             key: self.create_lifecycle_publisher(
@@ -149,6 +152,12 @@ class TwinNode(LifecycleNode):
             )
         meta = twin.sink_meta()
         self._meta = meta
+        try:
+            self.watch = PlantWatch(self, self.live, meta)
+        except (OSError, ValueError) as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            self.live = None
+            return TransitionCallbackReturn.FAILURE
         self._centres = window_messages.cell_centres(meta)
         self._mics = {m.name: m.position for m in twin.scene.microphones}
         recorder = Recorder(
@@ -200,6 +209,9 @@ class TwinNode(LifecycleNode):
         if self.p("checkpoint_path"):
             period = self.p("checkpoint_period")
             self._run_timers.append(self.create_timer(period, self._write_checkpoint))
+        if self.watch.ledger is not None:
+            period = self.p("wear_ledger_period")
+            self._run_timers.append(self.create_timer(period, self.watch.save))
         return super().on_activate(state)
 
     def _write_checkpoint(self) -> None:
@@ -217,6 +229,11 @@ class TwinNode(LifecycleNode):
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._drop_timers()
         self._close_recordings()
+        if self.watch is not None:
+            self.watch.save()
+            for sub in self.watch.subscriptions:
+                self.destroy_subscription(sub)
+            self.watch = None
         for sub in self._input_subscriptions:
             self.destroy_subscription(sub)
         self._input_subscriptions = []
@@ -228,6 +245,8 @@ class TwinNode(LifecycleNode):
         self._drop_timers()
         if self.live is not None and self.p("checkpoint_path"):
             self._write_checkpoint()
+        if self.watch is not None:
+            self.watch.save()
         self._close_recordings()
         return super().on_shutdown(state)
 
@@ -319,6 +338,16 @@ class TwinNode(LifecycleNode):
             frame, self._meta, self._centres, self._mics, w.end - w.start, seconds, frame_id
         ):
             self._publish(key, msg, seconds)
+        for name, level, text in self.watch.window(w):  # alarms raised or cleared
+            if level == "OK":  # (rclpy ties one call site to one severity)
+                self.get_logger().info(f"plant {name}: cleared: {text}")
+            else:
+                self.get_logger().warning(f"plant {name}: {level}: {text}")
+            if self.recorder is not None:
+                self.recorder.log_text(f"plant {name}: {level}: {text}", level)
+        life = self.watch.life_message(seconds, frame_id)
+        if life is not None:
+            self._publish("life", life, seconds)
 
     def _record(self, w) -> None:
         """A window to the recorder, with what the viewer shows beside it."""
@@ -328,6 +357,7 @@ class TwinNode(LifecycleNode):
         extra = {
             "inputs": {name: c.value for name, c in live.inputs.items()},
             "rates": {"real_time_factor": rtf},
+            "liner_life": self.watch.ledger.life() if self.watch.ledger is not None else None,
         }
         if self.recorder.wants_particles:
             extra["particles"] = live.twin.particles()
@@ -348,11 +378,16 @@ class TwinNode(LifecycleNode):
         seconds = self.stamp_of(live.twin.time)
         fresh = self._fresh_anomalies(d["anomalies"])
         level, message = self._solver_level(rates, d, fresh)
-        status = messages.status(self._status(rates, d, level, message), seconds)
-        self._publish("status", status, seconds)
         entries = [("dem_twin: solver", level, message, self._solver_values(rates, d))]
+        watch = self.watch.status_fields()
+        if watch["monitor_level"] > messages.LEVELS[level]:  # the plant disagrees: say so
+            level = next(k for k, v in messages.LEVELS.items() if v == watch["monitor_level"])
+            message = watch["monitor_message"]
+        status = messages.status({**self._status(rates, d, level, message), **watch}, seconds)
+        self._publish("status", status, seconds)
         entries.append(self._anomaly_entry(d["anomalies"], fresh))
         entries += [self._input_entry(name) for name in INPUTS]
+        entries += self.watch.entries()
         self._publish("diagnostics", messages.diagnostics(entries, seconds), seconds)
 
     def _solver_level(self, rates, d, fresh: list[str]) -> tuple[str, str]:
@@ -511,6 +546,16 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, ParameterException) as exc:
         print(f"dem-twin node: {exc}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:  # rclpy's RCLError: the middleware refused the node
+        print(f"dem-twin node: the node could not be created: {exc}", file=sys.stderr)
+        if "security" in str(exc).lower():
+            print(
+                "dem-twin node: this ROS install's Fast DDS has no DDS-Security; the twin "
+                "does not run unsecured when security is asked for (RELIABILITY.md says how "
+                "to isolate it instead)",
+                file=sys.stderr,
+            )
+        return 3
     finally:
         if node is not None:
             node.destroy_node()

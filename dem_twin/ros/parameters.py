@@ -14,12 +14,13 @@ from rcl_interfaces.msg import (
 
 from ..live import INPUT_RANGES
 
-D, N, B, S, DA = (
+D, N, B, S, DA, SA = (
     ParameterType.PARAMETER_DOUBLE,
     ParameterType.PARAMETER_INTEGER,
     ParameterType.PARAMETER_BOOL,
     ParameterType.PARAMETER_STRING,
     ParameterType.PARAMETER_DOUBLE_ARRAY,
+    ParameterType.PARAMETER_STRING_ARRAY,
 )
 
 
@@ -150,6 +151,132 @@ PARAMETERS = {
         "accepted moisture [wt %]: [low, high] (the scene's liquid.max_moisture also bounds it)",
     ),
     "feed_rate_range": (DA, _range("feed_rate"), None, "accepted feed rates [t/h]: [low, high]"),
+    # Beside the plant's sensors (dem_twin.ros.watch; times in simulated s, the plant's in a
+    # live run)
+    "measured_sound_topic": (
+        S,
+        "",
+        None,
+        "std_msgs/Float32 measured level [dB] per microphone: a topic with {mic} for the "
+        "microphone's name (/plant/sound/{mic}); empty: off (at configure)",
+    ),
+    "measured_sound_weighting": (
+        S,
+        "A",
+        None,
+        "A: the measured levels are dB(A); Z: unweighted dB (at configure)",
+    ),
+    "measured_outflow_topic": (
+        S,
+        "",
+        None,
+        "std_msgs/Float32 measured mass flow out of the chute [t/h] (a belt scale on the "
+        "receiving belt); empty: off (at configure)",
+    ),
+    "outflow_outlets": (
+        SA,
+        [""],
+        None,
+        "the outlets whose flow the belt scale weighs; empty: all (at configure)",
+    ),
+    "monitor_warmup": (
+        D,
+        3.0,
+        (0.0, 3600.0),
+        "simulated seconds from the start before anything is judged (the chute filling)",
+    ),
+    "monitor_hold": (
+        D,
+        2.0,
+        (0.0, 600.0),
+        "seconds a disagreement must last before its alarm is raised, and be gone before it "
+        "clears",
+    ),
+    "sound_warn": (D, 3.0, (0.1, 60.0), "|measured - predicted| level for WARN [dB]"),
+    "sound_error": (D, 6.0, (0.1, 60.0), "|measured - predicted| level for ERROR [dB]"),
+    "outflow_warn": (
+        D,
+        0.25,
+        (0.01, 10.0),
+        "|measured - predicted| outflow for WARN, as a share of the feed rate",
+    ),
+    "outflow_error": (
+        D,
+        0.5,
+        (0.01, 10.0),
+        "|measured - predicted| outflow for ERROR, as a share of the feed rate",
+    ),
+    "gain_drift": (
+        D,
+        1.0,
+        (0.0, 100.0),
+        "online acoustic calibration: random-walk drift of the gain [dB per sqrt(hour)]",
+    ),
+    "gain_noise": (D, 1.5, (0.01, 60.0), "one window's measured-level error [dB]"),
+    "gain_bound": (D, 6.0, (0.0, 60.0), "largest offset from the scene's sound_gain_db [dB]"),
+    "gain_gate": (
+        D,
+        3.0,
+        (1.0, 100.0),
+        "a measured level beyond this many standard deviations is not absorbed: an alarm",
+    ),
+    "holdup_warmup": (
+        D,
+        5.0,
+        (0.0, 3600.0),
+        "simulated seconds from the start whose windows the hold-up alarms never judge (the "
+        "chute filling to its steady hold-up)",
+    ),
+    "holdup_span": (D, 5.0, (0.5, 3600.0), "seconds of windows the hold-up alarms look at"),
+    "holdup_rise": (
+        D,
+        0.15,
+        (0.0, 10.0),
+        "held mass growing faster than this share of a steady feed: WARN",
+    ),
+    "region_rise": (
+        D,
+        0.1,
+        (0.0, 10.0),
+        "a watched region (scene key regions) filling faster than this share of the feed: WARN",
+    ),
+    "outflow_balance_warn": (
+        D,
+        0.7,
+        (0.0, 1.0),
+        "the twin's outflow below this share of its inflow: WARN",
+    ),
+    "outflow_balance_error": (
+        D,
+        0.3,
+        (0.0, 1.0),
+        "the twin's outflow below this share of its inflow: ERROR",
+    ),
+    "wear_ledger": (
+        S,
+        "",
+        None,
+        "wear accumulated across runs: loaded at configure, saved every wear_ledger_period "
+        "and at shutdown (a changed geometry starts anew); empty: off (at configure)",
+    ),
+    "wear_ledger_add": (
+        B,
+        True,
+        None,
+        "add this run's wear to the ledger; false (a replay of a recorded bag): read only",
+    ),
+    "wear_ledger_period": (
+        D,
+        10.0,
+        (1.0, 86400.0),
+        "seconds of wall clock between saves of the wear ledger (at activate)",
+    ),
+    "liner_rate_window": (
+        D,
+        60.0,
+        (0.1, 86400.0),
+        "simulated seconds of windows the current wear rate is taken over (at configure)",
+    ),
 }
 
 _DEVICE = re.compile(r"^(cpu|cuda(:\d+)?)$")
@@ -180,10 +307,21 @@ def validate(values: dict) -> str:
     for name, value in values.items():
         if name == "device" and not _DEVICE.match(value):
             return f"device must be cpu, cuda or cuda:N, got {value!r}"
-        if name.endswith("_topic") and not _TOPIC.match(value):
+        if (
+            name.endswith("_topic")
+            and not name.startswith("measured_")
+            and not _TOPIC.match(value)
+        ):
             return f"{name}: {value!r} is not a valid topic name"
         if name == "view_bind" and not re.match(r"^[0-9.]+$|^[0-9a-fA-F:]+$|^localhost$", value):
             return f"view_bind must be an IP address, got {value!r}"
+        if name == "measured_sound_topic" and value:
+            if not _TOPIC.match(value.replace("{mic}", "mic")):
+                return f"{name}: {value!r} is not a valid topic name (with {{mic}})"
+        if name == "measured_outflow_topic" and value and not _TOPIC.match(value):
+            return f"{name}: {value!r} is not a valid topic name"
+        if name == "measured_sound_weighting" and value not in ("A", "Z"):
+            return f"{name} must be A or Z, got {value!r}"
         if name == "scene" and not value.strip():
             return "scene must name a scene file"
         if name.endswith("_range"):

@@ -116,6 +116,13 @@ class WindowRecorder:
             "message": "offline" if self.offline else "replay",
             "lost_mass": d["anomalies"]["lost_kg"],
             "anomaly_count": event_count(d["anomalies"]),
+            # no plant sensors offline (dem_twin.ros.watch is the node's)
+            "monitor_level": 0,
+            "monitor_message": "no plant sensors",
+            "acoustic_gain_offset": 0.0,
+            "acoustic_gain_sigma": float("nan"),
+            "measured_outflow": float("nan"),
+            "predicted_outflow": float("nan"),
         }
         lines = anomaly_lines(d["anomalies"], self.meta["overlap_limit"])
         if lines:

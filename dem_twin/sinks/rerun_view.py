@@ -36,6 +36,7 @@ def blueprint() -> rrb.Blueprint:
                 rrb.TimeSeriesView(origin="/sound_a", name="sound level [dB(A)]"),
                 rrb.BarChartView(origin="/sound_bands", name="octave bands 63 Hz-8 kHz [dB]"),
                 rrb.TimeSeriesView(origin="/twin", name="real-time factor"),
+                rrb.TimeSeriesView(origin="/liner", name="first liner through [days]"),
                 rrb.TextLogView(origin="/log", name="log"),
             ),
             column_shares=[3, 2],
@@ -166,6 +167,25 @@ class RerunSink:
         anomalies = frame.get("diagnostics", {}).get("anomalies")
         if anomalies is not None:
             self._log_anomalies(anomalies)
+        if frame.get("liner_life") is not None:
+            self._log_liner(frame["liner_life"])
+
+    def _log_liner(self, life: dict) -> None:
+        """The liners' remaining life (``liner.WearLedger.life``, the node adds it): the days
+        until the first patch wears through, at the current and at the mean rate, and a
+        marker on that patch."""
+        first = life["first"]
+        if first < 0:
+            return
+        for key in ("days_current", "days_mean"):
+            self.rec.log(f"/liner/{key}", rr.Scalars(float(life[key][first])))
+        centre = np.asarray(self.meta["patches"]["centre"], np.float32)[first]
+        days = float(life["days_current"][first])
+        self.rec.log(
+            "/chute/liner_first",
+            rr.Points3D([centre], radii=0.05, colors=[255, 60, 60],
+                        labels=[f"liner through in {days:.0f} days"]),
+        )  # fmt: skip
 
     def _log_anomalies(self, anomalies: dict) -> None:
         """The run's anomalies (``health.AnomalyLog.summary``) to the log, as warnings, each

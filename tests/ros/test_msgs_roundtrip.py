@@ -110,11 +110,35 @@ def status_payload() -> dict:
         "message": "real-time factor 0.62 < 0.95 (solver cannot keep up)",
         "lost_mass": 8.6927,
         "anomaly_count": 193,
+        "monitor_level": 2,  # ERROR
+        "monitor_message": "outflow: measured 0.0 t/h against predicted 498.2 since t=1230.0 s",
+        "acoustic_gain_offset": np.float32(-1.25),
+        "acoustic_gain_sigma": np.float32(0.375),
+        "measured_outflow": np.float32(0.0),
+        "predicted_outflow": np.float32(498.25),
+    }
+
+
+def life_payload() -> dict:
+    """Three patches, one unlined (NaN) and one that does not wear (inf)."""
+    return {
+        "header": {"stamp": {"sec": 1718000004, "nanosec": 0}, "frame_id": "chute"},
+        "geometry": "3f2a9c0d11e4b7a8",
+        "watched_time": 2.5e6,
+        "first_patch": 1,
+        "first_surface": "deflector",
+        "first_position": {"x": 0.5, "y": -0.25, "z": 2.0},
+        "first_days_current": 412.5,
+        "first_days_mean": 530.25,
+        "remaining": np.array([11.5, 7.25, np.nan], np.float32),
+        "days_current": np.array([np.inf, 412.5, np.nan], np.float32),
+        "days_mean": np.array([np.inf, 530.25, np.nan], np.float32),
     }
 
 
 PAYLOADS = {
     "ImpactEnergyGrid": grid_payload,
+    "LinerLife": life_payload,
     "SoundLevels": sound_payload,
     "TwinStatus": status_payload,
 }

@@ -15,10 +15,15 @@ MSGS_INPUTS := $(shell find dem_msgs -path dem_msgs/build -prune -o -type f -pri
 TWIN_INPUTS := setup.py package.xml resource/dem_twin \
 	$(shell find config meshes -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: demo test setup lint format lock clean cad
+.PHONY: demo blockage-demo test setup lint format lock clean cad
 
 demo: setup
 	$(BIN)/dem-twin demo
+
+# The demo beside a plant's own sensors (bags/plant_blockage.mcap): the chute is blocked from
+# 5 to 7 s, and the node's plant alarms say so in /diagnostics and ~/status, then clear.
+blockage-demo: setup
+	$(BIN)/dem-twin demo --bag blockage
 
 test: setup lint
 	$(BIN)/python -m pytest

@@ -51,7 +51,10 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
-        (f"share/{PACKAGE}/bags", ["bags/demo_inputs.mcap"]),
+        (
+            f"share/{PACKAGE}/bags",
+            ["bags/demo_inputs.mcap", "bags/plant_normal.mcap", "bags/plant_blockage.mcap"],
+        ),
         *share_files("config", "meshes"),
     ],
     install_requires=runtime_requirements(),

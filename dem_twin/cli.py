@@ -73,7 +73,11 @@ def _demo(args) -> int:
     """The live twin end to end: the node on the demo scene, driven by the demo bag."""
     from .ros.demo import run
 
-    return run(args.duration, args.device, args.out)
+    try:
+        return run(args.duration, args.device, args.out, args.bag)
+    except (ValueError, OSError) as exc:
+        print(exc, file=sys.stderr)
+        return 2
 
 
 def _run(args) -> int:
@@ -127,7 +131,14 @@ def _parser() -> argparse.ArgumentParser:
         "demo", help="the live twin: the node on the demo transfer point, driven by a bag"
     )
     demo.add_argument(
-        "--duration", type=float, default=5.0, help="simulated seconds (default 5: the bag)"
+        "--duration", type=float, default=None, help="simulated seconds (default: the bag's)"
+    )
+    demo.add_argument(
+        "--bag",
+        default="inputs",
+        help="inputs: the demo's inputs (default); plant: a plant's inputs with its sound "
+        "level meters and belt scale; blockage: the same, the chute blocked from 5 to 7 s; "
+        "or an .mcap file made like them (tools/make_blockage_bag.py; give --duration)",
     )
     demo.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     demo.add_argument("--out", default=None, help="folder for the files (bags/demo_<time>/)")

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile
@@ -34,6 +35,21 @@ from .play import Player
 
 WINDOW = 0.5
 """Accumulation window of the demo's grids and sound levels [s]."""
+PLANT_PARAMS = [
+    "measured_sound_topic:=/plant/sound/{mic}",
+    "measured_outflow_topic:=/plant/outflow",
+    "monitor_hold:=1.0",
+    "publish_rate:=5.0",
+]
+"""The node's parameters for the plant's own sensors (tools/make_blockage_bag.py)."""
+SCENARIOS = {
+    "inputs": ("bags/demo_inputs.mcap", [], 5.0),
+    "plant": ("bags/plant_normal.mcap", PLANT_PARAMS, 10.0),
+    "blockage": ("bags/plant_blockage.mcap", PLANT_PARAMS, 10.0),
+}
+"""What the demo plays (bag, the node's extra parameters, the bag's span [s]): the demo's
+inputs; the plant's inputs with its sound level meters and belt scale, normal; and the same
+with the chute blocked from 5 to 7 s (tools/make_blockage_bag.py)."""
 
 
 class Monitor(Node):
@@ -55,11 +71,34 @@ class Monitor(Node):
             SoundLevels, "/dem_twin/sound_levels", self.sounds.append, latched
         )
         self.create_subscription(TwinStatus, "/dem_twin/status", self._on_status, 10)
+        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 50)
+        self.alarms: list[dict] = []
+        """Each change of a plant entry's level in /diagnostics ("dem_twin: plant ..."):
+        simulated time [s], entry, level, message."""
+        self.levels: list[list] = []
+        """[simulated time s, monitor level] at each change of TwinStatus.monitor_level."""
+        self._plant: dict[str, int] = {}
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for entry in msg.status:
+            level = entry.level[0] if isinstance(entry.level, bytes) else int(entry.level)
+            if (
+                entry.name.startswith("dem_twin: plant")
+                and self._plant.get(entry.name, 0) != level
+            ):
+                self._plant[entry.name] = level
+                t = seconds_of(msg.header.stamp)
+                name = {0: "OK", 1: "WARN", 2: "ERROR"}.get(level, str(level))
+                self.alarms.append({"sim_time_s": round(t, 3), "entry": entry.name,
+                                    "level": name, "message": entry.message})  # fmt: skip
+                print(f"t {t:5.2f} s | {entry.name}: {name}: {entry.message}", flush=True)
 
     def _on_status(self, msg: TwinStatus) -> None:
         self.status = msg
         self.statuses.append(msg)
         self.rtf.append(msg.real_time_factor)
+        if not self.levels or self.levels[-1][1] != msg.monitor_level:
+            self.levels.append([round(msg.sim_time, 3), int(msg.monitor_level)])
         print(
             f"t {msg.sim_time:5.2f} s | {msg.particle_count:5d} particles "
             f"({msg.particle_mass:6.1f} kg) | belt {msg.belt_speed:.2f} m/s | "
@@ -173,13 +212,25 @@ def report(s: dict) -> str:
         f"  files in {s['files']['directory']}: the recording demo.mcap (replay it with "
         f"dem-twin replay), the viewer's demo.rrd (rerun demo.rrd), maps, grids, node.log"
     )
+    for a in s.get("plant_alarms", []):
+        lines.append(f"  t {a['sim_time_s']:.2f} s: {a['entry']} {a['level']}: {a['message']}")
+    if s.get("scenario", "inputs") != "inputs" and not s.get("plant_alarms"):
+        lines.append("  plant alarms: none (the twin agrees with the plant's sensors)")
     lines += closing_lines(s.get("anomaly_warnings") or [])
     return "\n".join(lines)
 
 
-def run(duration: float, device: str, out: Path | None = None) -> int:
-    """Run the demo; its files (the node's record, its log, the summary) go to ``out``
-    (default bags/demo_<UTC time>/ under the working directory)."""
+def run(
+    duration: float | None, device: str, out: Path | None = None, scenario: str = "inputs"
+) -> int:
+    """Run the demo on a ``SCENARIOS`` bag, or on a bag file made like the plant's (its
+    sensors too; ``duration`` then required), for ``duration`` simulated seconds (default the
+    bag's); its files (the node's record, its log, the summary) go to ``out`` (default
+    bags/demo_<UTC time>/ under the working directory)."""
+    bag, extra, span = SCENARIOS.get(scenario, (scenario, PLANT_PARAMS, None))
+    duration = span if duration is None else duration
+    if duration is None:
+        raise ValueError(f"dem-twin demo --bag {scenario}: give --duration for a bag file")
     out = Path(out) if out is not None else Path.cwd() / "bags" / f"demo_{utc_stamp()}"
     out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ)
@@ -192,8 +243,10 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
         "-p", "realtime:=false", "-p", f"window:={WINDOW}", "-p", f"device:={device}",
         "-p", "publish_rate:=1.0", "-p", f"record_dir:={out}",
         "-p", "record:=true", "-p", f"record_path:={out / 'demo.mcap'}",
-        "-p", f"view_rrd:={out / 'demo.rrd'}",
+        "-p", f"view_rrd:={out / 'demo.rrd'}", "-p", f"wear_ledger:={out / 'wear_ledger.npz'}",
     ]  # fmt: skip
+    for param in extra:
+        command += ["-p", param]
     print(f"demo: ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, node: {' '.join(command[1:])}", flush=True)
     print(f"demo: files in {out}", flush=True)
     log = open(out / "node.log", "w")  # noqa: SIM115 (closed after the node exits)
@@ -205,7 +258,7 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
         monitor, player = (
             Monitor(),
             Player(
-                str(shipped_file("bags/demo_inputs.mcap")),
+                str(shipped_file(bag) if scenario in SCENARIOS else Path(bag)),
                 follow_clock=True,
                 wait_for_subscribers=120.0,
             ),
@@ -241,6 +294,9 @@ def run(duration: float, device: str, out: Path | None = None) -> int:
         rclpy.try_shutdown()
     summary = summarise(monitor, wall, duration)
     summary["device"] = device
+    summary["scenario"] = scenario
+    summary["plant_alarms"] = monitor.alarms
+    summary["plant_levels"] = monitor.levels
     summary["inputs_played"] = player.published
     summary["node_exit_code"] = node_process.returncode
     record = out / "summary.json"  # the node's, written as it shut down

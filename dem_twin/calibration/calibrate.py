@@ -156,13 +156,11 @@ def calibrate(
         current = [t for t in trials if t.tension_scale == scale]
         level = next_level(current, target)
         top = max(current, key=lambda t: t.level)
-        if (
-            level >= 1.0
-            and top.level >= 1.0
-            and top.mean + top.half_width < target
-            and entry.get("moisture", 0) > 0
-        ):
-            scale *= 2.0  # friction alone cannot reach it: more cohesion
+        short = all(t.mean + t.half_width < target for t in current)
+        if top.level >= 1.0 and short and entry.get("moisture", 0) > 0:
+            # Friction's whole range stands short of the target, the top of it included
+            # (wet fines' angle saturates with friction): more cohesion.
+            scale *= 2.0
             run([0.5, 1.0], scale)
             continue
         holding = [t for t in current if abs(t.mean - target) <= t.half_width]

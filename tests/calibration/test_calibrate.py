@@ -133,3 +133,30 @@ def test_scene_running_a_library_entry_under_other_settings_is_refused(tmp_path)
         )
     )
     assert load_scene(told).solver.time_step_factor == 0.2
+
+
+def test_a_wet_material_short_of_its_angle_at_every_friction_gets_more_cohesion(
+    monkeypatch, tmp_path
+):
+    """As the 886 fines did on an H200 (BENCHMARKS.md): friction alone stands 2 deg short of
+    the target at best, and falls from level 0.8 to 1.0. The search must then double the liquid's
+    surface tension (the synthetic heaps: 5 deg more per doubling) and resolve there, not
+    stop at the flat top."""
+    rng = np.random.default_rng(3)
+
+    def truth(mu: float, scale: float) -> float:  # 36 deg at level 0.8, 34.4 at 1.0
+        return 36.0 - 10.0 * abs(mu - 0.74) + 5.0 * np.log2(scale)
+
+    def angle(spec) -> float:
+        return truth(spec.material["friction"], spec.liquid["surface_tension"] / 0.0728)
+
+    def fake_heaps(specs, workdir, device="cpu", jobs=1):
+        return [angle(s) + rng.normal(0.0, SPREAD) for s in specs], 0.0
+
+    monkeypatch.setattr(cal, "run_heaps", fake_heaps)
+    entry = {**ENTRY, "moisture": 6.0}
+    record = cal.calibrate(entry, 38.0, 1.5, 2000, tmp_path, levels=(0.8, 1.0), max_heaps=200)
+    c = record["calibration"]
+    assert c["resolved"] and record["surface_tension_scale"] == 2.0
+    assert [t["tension_scale"] for t in c["trials"][:2]] == [1.0, 1.0]
+    assert abs(truth(record["friction"], 2.0) - 38.0) <= 1.5  # the noise-free angle

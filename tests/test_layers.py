@@ -24,7 +24,8 @@ LAYERS = {
     "helptext": (("helptext.py",), ()),
     "scene": (("scene/",), ("core", "resources")),
     "twin": (
-        ("__init__.py", "twin.py", "build.py", "outputs.py", "live.py", "health.py"),
+        ("__init__.py", "twin.py", "build.py", "outputs.py", "live.py", "health.py")
+        + ("monitor.py", "liner.py"),
         ("scene", "core", "resources", "helptext"),
     ),
     "sinks": (("sinks/",), ("twin", "scene", "core", "resources", "helptext")),

@@ -501,11 +501,12 @@ def help_text() -> str:
         " ".join(__doc__.split("\n\n")[0].split()),
         "",
         "Subscribes (std_msgs/Float32, remappable): belt_speed [m/s], moisture [wt %], "
-        "feed_rate [t/h].",
+        "feed_rate [t/h]; where set, measured_sound_topic (a level per microphone) and "
+        "measured_outflow_topic (a belt scale [t/h]).",
         "Publishes: ~/impact_energy (dem_msgs/ImpactEnergyGrid), ~/impact_energy/cloud "
         "(PointCloud2), ~/wear_map (PointCloud2, one point per wall patch), ~/sound_levels "
         "(dem_msgs/SoundLevels), ~/status (dem_msgs/TwinStatus), /diagnostics; ~/particles "
-        "when particles_rate > 0.",
+        "when particles_rate > 0; ~/liner_life (dem_msgs/LinerLife) with a wear_ledger.",
         "",
         "parameters (config/dem_twin.params.yaml lists them with their defaults):",
     ]

@@ -3,6 +3,7 @@
 from the twin's own state, and the wear ledger surviving SIGKILL."""
 
 import json
+import math
 import signal
 import subprocess
 import sys
@@ -10,6 +11,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+from rclpy.qos import qos_profile_sensor_data
+from std_msgs.msg import Float32
 
 from .test_msgs_roundtrip import next_domain_id, ros_env
 from .test_node import Probe, start_node
@@ -71,18 +74,26 @@ def test_wet_fines_holding_up_raise_the_hold_up_alarms(tmp_path):
     held mass and the watched region at the plate grow, and the outflow stops."""
     scene = HERE / "wet_plate.yaml"
     params = ["holdup_warmup:=0.6", "holdup_span:=0.8", "monitor_hold:=0.2"]
+    params += ["measured_outflow_topic:=/plant/outflow", "monitor_warmup:=0.6"]
     process, probe = _run(tmp_path, f"scene:={scene}", "window:=0.1", *params)
+    scale = probe.node.create_publisher(Float32, "/plant/outflow", qos_profile_sensor_data)
     try:
         wet = probe.got["status"]
         probe.send_until("moisture", 10.0, lambda: wet and wet[-1].moisture == 10.0)
+        for bad in (math.nan, math.inf, -5.0, 1e9):  # a belt scale gone wrong
+            scale.publish(Float32(data=bad))
+            probe.spin_for(0.1)
         probe.spin_until(lambda: probe.got["status"][-1].sim_time >= 2.0, timeout=120)
         last = probe.got["diagnostics"][-1]
     finally:
         _stop(process, probe)
+    log = process.stdout.read()
     assert _plant_entry(last, "hold-up").level == b"\x01", last
     assert _plant_entry(last, "region plate").level == b"\x01"
     assert _plant_entry(last, "outflow balance").level == b"\x02"
-    assert _plant_entry(last, "outflow") is None  # no belt scale subscribed
+    # The bad readings were refused (logged), never compared: the twin runs on.
+    assert "measured outflow nan rejected" in log and process.returncode == 0
+    assert "no measured value (never)" in _plant_entry(last, "outflow").message
 
 
 def _ledger(path: Path):

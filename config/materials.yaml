@@ -492,8 +492,9 @@ materials:
       restitution: seed Table 7
       wall: alumina tiles of the segregation plate (seed lines 620-715)
       youngs_modulus: reduced to 5e7 Pa (DEM practice)
-  # Awaiting calibration (tools/calibrate_library.sh): no friction keys yet, so a scene that
-  # names one is refused until `dem-twin calibrate` has written them.
+  # Not yet resolved (H200, 2026-12-24: friction alone stands 2.5 deg short of 38 deg, and
+  # the search then stopped without more cohesion, since mended): a scene that names it is
+  # refused unless it says why it runs it anyway (accept_uncalibrated).
   fines_886:
     target_angle_deg: 38.0
     density: 4000.0
@@ -521,6 +522,98 @@ materials:
       restitution: seed Table 7
       wall: steel of the 886 head chute; friction 0.4 from seed Table 7
       youngs_modulus: reduced to 5e7 Pa (DEM practice)
+    friction: 0.74
+    rolling_friction: 0.244
+    wall_friction: 0.925
+    surface_tension_scale: 1.0
+    calibration:
+      target_angle_deg: 38.0
+      measured_angle_deg: 35.53
+      standard_error_deg: 0.7
+      heap_spread_deg: 2.79
+      interval95_deg: 1.52
+      tolerance_deg: 1.5
+      resolved: false
+      heaps: 16
+      heaps_built: 24
+      calibrated_for:
+        rolling_model: constant_torque
+        contact_model: hertz
+        time_step_factor: 0.05
+        tangential_damping: true
+        tangential_model: mindlin
+        youngs_modulus: 50000000.0
+      method: plate heaps (independent feeds), both flanks fitted over all azimuths
+      particles: 2000
+      device: cuda
+      trials:
+      - level: 0.8
+        tension_scale: 1.0
+        heaps: 16
+        mean_deg: 35.53
+        standard_error_deg: 0.7
+        spread_deg: 2.79
+        angles_deg:
+        - 36.39
+        - 35.1
+        - 36.42
+        - 35.43
+        - 41.69
+        - 35.99
+        - 33.01
+        - 37.29
+        - 38.29
+        - 35.77
+        - 38.87
+        - 32.16
+        - 31.61
+        - 31.03
+        - 34.68
+        - 34.69
+        seeds:
+        - 1
+        - 2
+        - 3
+        - 4
+        - 5
+        - 6
+        - 7
+        - 8
+        - 17
+        - 18
+        - 19
+        - 20
+        - 21
+        - 22
+        - 23
+        - 24
+        wall_s: 354.3
+      - level: 1.0
+        tension_scale: 1.0
+        heaps: 8
+        mean_deg: 34.55
+        standard_error_deg: 0.97
+        spread_deg: 2.75
+        angles_deg:
+        - 32.94
+        - 34.14
+        - 37.99
+        - 32.25
+        - 32.0
+        - 39.35
+        - 34.95
+        - 32.75
+        seeds:
+        - 9
+        - 10
+        - 11
+        - 12
+        - 13
+        - 14
+        - 15
+        - 16
+        wall_s: 148.0
+      date: '2026-12-24'
   lime_live:
     target_angle_deg: 32.0
     density: 2400.0

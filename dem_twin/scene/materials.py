@@ -114,6 +114,8 @@ class LibraryUse:
     """The scene says why it runs the entry anyway (``accept_uncalibrated``)."""
     key: str
     source: str
+    unresolved: str = ""
+    """Why the entry's calibration did not resolve its target (empty: it did, or no record)."""
 
 
 def check_calibrations(uses: list[LibraryUse], materials: list[Material], solver) -> None:
@@ -123,6 +125,12 @@ def check_calibrations(uses: list[LibraryUse], materials: list[Material], solver
     refused, naming what differs, unless it says why it runs anyway."""
     by_name = {m.name: m for m in materials}
     for use in uses:
+        if use.unresolved and not use.accepted:
+            raise SceneError(
+                f"{use.source}: {use.key}.library: {use.entry!r} is not calibrated to its angle "
+                f"of repose ({use.unresolved}): calibrate it, or say why the scene runs it "
+                "anyway (accept_uncalibrated: REASON)"
+            )
         if not use.calibrated_for or use.accepted:
             continue
         runs = {k: getattr(solver, k, None) for k in use.calibrated_for}
@@ -152,6 +160,12 @@ def _library_entry(m: Section, material: str) -> tuple[dict, LibraryUse]:
     merged = {k: v for k, v in entries[name].items() if k in LIBRARY_KEYS}
     merged.update({k: v for k, v in m.data.items() if k not in ("library", "accept_uncalibrated")})
     accepted = m.has("accept_uncalibrated") and bool(m.string("accept_uncalibrated"))
-    held = (entries[name].get("calibration") or {}).get("calibrated_for")
+    record = entries[name].get("calibration") or {}
+    held = record.get("calibrated_for")
     use = LibraryUse(material, name, held, accepted, m.path, m.source)
+    if record.get("resolved") is False:
+        use.unresolved = (
+            f"{record['measured_angle_deg']} +- {record['interval95_deg']} deg against "
+            f"{record['target_angle_deg']}, tolerance {record['tolerance_deg']}"
+        )
     return merged, use

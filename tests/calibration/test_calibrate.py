@@ -160,3 +160,25 @@ def test_a_wet_material_short_of_its_angle_at_every_friction_gets_more_cohesion(
     assert c["resolved"] and record["surface_tension_scale"] == 2.0
     assert [t["tension_scale"] for t in c["trials"][:2]] == [1.0, 1.0]
     assert abs(truth(record["friction"], 2.0) - 38.0) <= 1.5  # the noise-free angle
+
+
+def test_an_entry_whose_calibration_did_not_resolve_is_refused_unless_the_scene_says_why(
+    monkeypatch, tmp_path
+):
+    from dem_twin.scene import materials
+
+    library = yaml.safe_load(open("config/materials.yaml"))
+    held = library["materials"]["lime"]["calibration"]
+    held.update(resolved=False, measured_angle_deg=29.1, interval95_deg=1.2)
+    path = tmp_path / "materials.yaml"
+    path.write_text(yaml.safe_dump(library))
+    monkeypatch.setattr(materials, "shipped_config", lambda name: path)
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(SCENE % f"{held['calibrated_for']['rolling_model']}")
+    with pytest.raises(SceneError, match=r"'lime' is not calibrated .*29.1 \+- 1.2 deg against"):
+        load_scene(scene)
+    told = tmp_path / "told.yaml"
+    told.write_text(
+        scene.read_text().replace("{library: lime}", "{library: lime, accept_uncalibrated: why}")
+    )
+    assert load_scene(told).materials[0].name == "lime"

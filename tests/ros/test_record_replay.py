@@ -287,6 +287,9 @@ def test_window_messages_without_ros_decode_with_rclpy_to_the_nodes():
         "particle_count": 125, "particle_capacity": 4000, "particle_mass": 21.75,
         "belt_speed": 0.0, "moisture": 0.0, "feed_rate": 0.0, "input_age": math.inf,
         "level": "WARN", "message": "offline: anomaly", "lost_mass": 0.0, "anomaly_count": 2,
+        "monitor_level": 1, "monitor_message": "hold-up: mass held rising",
+        "acoustic_gain_offset": 0.5, "acoustic_gain_sigma": 0.25,
+        "measured_outflow": 180.0, "predicted_outflow": 200.0,
     }  # fmt: skip
     node.append(("status", messages.status(fields, 1.25)))
     free.append(("status", window_messages.status(fields, 1.25)))

@@ -52,8 +52,9 @@ class Debounce:
         """The level in force at ``time`` [s] when ``level`` is what the data says now."""
         if level != self._asked:
             self._asked, self._asked_since = level, time
-        # (window ends fall on whole steps: a hold of whole windows must not miss by a bit)
-        if level != self.level and time - self._asked_since >= self.hold - 1e-6:
+        # Window ends fall on whole steps, so a window is its span to within half a step: a
+        # hold of whole windows must not miss by that.
+        if level != self.level and time - self._asked_since >= self.hold * (1.0 - 1e-3):
             self.level, self.since = level, self._asked_since
         return self.level
 

@@ -149,3 +149,11 @@ def test_worst_picks_the_highest_level():
 
     v = [Verdict("a", "OK"), Verdict("b", "ERROR"), Verdict("c", "WARN")]
     assert worst(v).name == "b" and worst([]) is None
+
+
+def test_a_hold_of_whole_windows_is_taken_when_the_windows_are_a_step_short():
+    """Windows end on whole steps: 0.5 s windows of 13,557 steps of 3.688e-5 s are 0.49998 s
+    each, and two of them must still count as a hold of 1 s."""
+    d = Debounce(hold=1.0)
+    window = 13557 * 3.688e-5
+    assert [d.ask("ERROR", k * window) for k in (11, 12, 13)] == ["OK", "OK", "ERROR"]

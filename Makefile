@@ -25,8 +25,10 @@ demo: setup
 blockage-demo: setup
 	$(BIN)/dem-twin demo --bag blockage
 
+# Two pytest-xdist workers, one per core of the CI machine; the tests that start processes or
+# use ROS share one of them and run in turn (tests/conftest.py).
 test: setup lint
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadgroup
 
 lint: setup
 	$(BIN)/ruff check .

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import rerun.blueprint as rrb
 
+from dem_twin.liner import WearLedger
 from dem_twin.live import LiveTwin
 from dem_twin.resources import shipped_scene
 from dem_twin.sinks.rerun_view import INPUTS, RerunSink, blueprint, colours
@@ -39,13 +40,18 @@ def test_rrd_verifies_and_holds_the_views_entities(tmp_path):
     twin = Twin(shipped_scene("demo_transfer.yaml"))
     rrd = tmp_path / "run.rrd"
     sink = RerunSink(rrd=rrd)
-    sink.open(twin.sink_meta())
-    for _ in range(3):
-        twin.run(0.1)
+    meta = twin.sink_meta()
+    sink.open(meta)
+    ledger = WearLedger(meta["patches"])  # the demo chute's 12 mm liner
+    for _ in range(4):
+        twin.run(0.15)  # the stream strikes the chute from about 0.4 s
         frame = twin.frame()
+        ledger.add(frame["patches"]["wear_rate_window"], 0.15)
         particles = twin.particles()
-        sink.write({**frame, "particles": particles, "inputs": {"belt_speed": 3.0}})
+        extra = {"particles": particles, "inputs": {"belt_speed": 3.0}}
+        sink.write({**frame, **extra, "liner_life": ledger.life()})
         particles["position"][:] = np.nan  # the sink copied what it logged
+    assert ledger.life()["first"] >= 0
     sink.log_text("input rejected: belt_speed nan is not finite", "WARN")
     sink.close()
     assert rerun_cli("rrd", "verify", str(rrd)).returncode == 0
@@ -59,6 +65,9 @@ def test_rrd_verifies_and_holds_the_views_entities(tmp_path):
         "/sound_bands/mic_hood",
         "/inputs/belt_speed",
         "/log",
+        "/liner/days_current",
+        "/liner/days_mean",
+        "/chute/liner_first",
     ):
         assert entity in printed, entity
     # Every log line is on sim_time (the scene line too), so the log view, on sim_time, shows it.

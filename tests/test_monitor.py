@@ -157,3 +157,28 @@ def test_a_hold_of_whole_windows_is_taken_when_the_windows_are_a_step_short():
     d = Debounce(hold=1.0)
     window = 13557 * 3.688e-5
     assert [d.ask("ERROR", k * window) for k in (11, 12, 13)] == ["OK", "OK", "ERROR"]
+
+
+def test_hold_up_alarms_clear_once_the_chute_runs_steady_again():
+    """The chute holds up from 8 to 14 s (held mass and the rock box growing, half the feed
+    leaving), then runs clear at a steady hold-up: each alarm raised clears after its hold."""
+    box = MassBalance(span=4.0, warmup=2.0, rise=0.15, region_rise=0.1, hold=1.0)
+    feed, held, out, region, fed = 10.0, 50.0, 0.0, 5.0, 0.0
+    seen = {}
+    for k in range(1, 61):
+        t, dt = 0.5 * k, 0.5
+        growing = 8.0 < t <= 14.0
+        fed += feed * dt
+        leaving = 0.5 * feed if growing else feed
+        out += leaving * dt
+        held += (feed - leaving) * dt
+        region += 3.0 * dt if growing else 0.0
+        for v in box.window(t, fed, out, held, feed, {"rock_box": region}):
+            seen.setdefault(v.name, []).append((t, v.level))
+    for name, raised in (("hold-up", "WARN"), ("region rock_box", "WARN"),
+                         ("outflow balance", "WARN")):  # fmt: skip
+        levels = [lv for _, lv in seen[name]]
+        assert raised in levels, name
+        first = next(t for t, lv in seen[name] if lv == raised)
+        assert 9.0 <= first <= 12.0, (name, first)  # the span must see enough of it
+        assert levels[-1] == "OK" and levels.index(raised) < len(levels) - 1

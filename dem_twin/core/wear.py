@@ -92,24 +92,19 @@ def patch_map(
     alone (``wear_rate_window``)."""
     count = len(area)
     area = np.asarray(area, float)
-    rates = wear_depth_rate(
-        cumulative["patch_shear_work"][:count],
-        cumulative["patch_erosion"][:count],
-        np.maximum(area, 1e-300),
-        run_s,
-        coeffs["archard"],
-        coeffs["finnie"],
-        coeffs["hardness"],
-    )
-    now = wear_depth_rate(
-        window["patch_shear_work"][:count],
-        window["patch_erosion"][:count],
-        np.maximum(area, 1e-300),
-        window_s,
-        coeffs["archard"],
-        coeffs["finnie"],
-        coeffs["hardness"],
-    )
+
+    def rates_over(channels: dict, span: float) -> dict[str, np.ndarray]:
+        return wear_depth_rate(
+            channels["patch_shear_work"][:count],
+            channels["patch_erosion"][:count],
+            np.maximum(area, 1e-300),
+            span,
+            coeffs["archard"],
+            coeffs["finnie"],
+            coeffs["hardness"],
+        )
+
+    rates, now = rates_over(cumulative, run_s), rates_over(window, window_s)
     return {
         "impact_power_per_m2": window["patch_impact_energy"][:count] / area / window_s,
         "impact_energy_per_m2": cumulative["patch_impact_energy"][:count] / area,

@@ -357,7 +357,7 @@ class TwinNode(LifecycleNode):
         extra = {
             "inputs": {name: c.value for name, c in live.inputs.items()},
             "rates": {"real_time_factor": rtf},
-            "liner_life": self.watch.ledger.life() if self.watch.ledger is not None else None,
+            "liner_life": self.watch.life,
         }
         if self.recorder.wants_particles:
             extra["particles"] = live.twin.particles()

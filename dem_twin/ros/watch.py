@@ -73,6 +73,8 @@ class PlantWatch:
         )  # fmt: skip
         self._out_mass = None
         self._levels: dict[str, str] = {}  # each verdict's level at the last window
+        self.life = None
+        """The liners' remaining life after the last window (``WearLedger.life``)."""
         self.predicted_outflow = math.nan
         self.measured_outflow = math.nan
         self.ledger, self.ledger_path = None, p("wear_ledger")
@@ -130,8 +132,10 @@ class PlantWatch:
         self.balance.window(
             w.end, fed, out_mass, d["particle_mass"], feed / 3.6, frame.get("regions", {})
         )
-        if self.ledger is not None and self._add_wear and "patches" in frame:
-            self.ledger.add(frame["patches"]["wear_rate_window"], span)
+        if self.ledger is not None:
+            if self._add_wear and "patches" in frame:
+                self.ledger.add(frame["patches"]["wear_rate_window"], span)
+            self.life = self.ledger.life()
         changes = []
         for v in self.verdicts():
             if self._levels.get(v.name, "OK") != v.level:
@@ -165,8 +169,8 @@ class PlantWatch:
         entries = [
             (f"dem_twin: plant {v.name}", v.level, v.message, v.values) for v in self.verdicts()
         ]
-        if self.ledger is not None:
-            life = self.ledger.life()
+        if self.life is not None:
+            life = self.life
             first = life["first"]
             where = self._walls[self._patches["wall"][first]] if first >= 0 else "none"
             values = {
@@ -198,9 +202,9 @@ class PlantWatch:
 
     def life_message(self, seconds: float, frame_id: str) -> LinerLife | None:
         """The liners' remaining life (None without a ledger)."""
-        if self.ledger is None:
+        if self.life is None:
             return None
-        life = self.ledger.life()
+        life = self.life
         first = life["first"]
         msg = LinerLife(
             header=messages.header(seconds, frame_id),

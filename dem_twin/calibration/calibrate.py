@@ -111,6 +111,9 @@ def calibrate(
     settings: dict | None = None,
     jobs: int = 1,
     levels: tuple = (0.2, 0.5, 0.8),
+    prior: list[Trial] | None = None,
+    tension_scale: float = 1.0,
+    checkpoint=None,
 ) -> dict:
     """Search the friction level (then cohesion) for ``target`` [deg]; returns the record.
 
@@ -119,10 +122,16 @@ def calibrate(
     run; then one trial at a time until one resolves the target (``resolved``) or
     ``max_heaps`` heaps have been built (the closest trial is then reported, marked as not
     resolved).
+
+    ``prior`` trials (an earlier search's, under the same settings) go on: a first trial at a
+    level and cohesion they hold adds heaps to it, every new heap taking a seed none of them
+    took; ``max_heaps`` counts this search's heaps. ``tension_scale`` is the surface tension's
+    scale of the first trials (an earlier search having found friction alone short).
+    ``checkpoint`` takes the record after each run (a search cut off keeps its heaps).
     """
     settings = {**DEFAULT_SETTINGS, **(settings or {})}
-    trials: list[Trial] = []
-    seeds = iter(range(1, 10**6))
+    trials: list[Trial] = list(prior or [])
+    seeds = iter(range(max((s for t in trials for s in t.seeds), default=0) + 1, 10**6))
     built = 0
 
     def run(levels: list[float], scale: float, into: list[Trial] | None = None):
@@ -148,10 +157,13 @@ def calibrate(
             )
             if t not in trials:
                 trials.append(t)
+        if checkpoint is not None:
+            checkpoint(_record(trials, target, tolerance, settings, entry, particles, device))
         return into
 
-    scale = 1.0
-    run(list(levels), scale)
+    scale = tension_scale
+    held = {(round(t.level, 4), t.tension_scale): t for t in trials}
+    run([], scale, into=[held.get((round(v, 4), scale)) or Trial(v, scale) for v in levels])
     while built < max_heaps and not any(resolved(t, target, tolerance) for t in trials):
         current = [t for t in trials if t.tension_scale == scale]
         level = next_level(current, target)
@@ -172,6 +184,12 @@ def calibrate(
             if any(abs(t.level - level) < 0.005 for t in current):
                 break  # the relation is flat or not monotone here: no better level to try
         run([level], scale)
+    return _record(trials, target, tolerance, settings, entry, particles, device)
+
+
+def _record(trials, target, tolerance, settings, entry, particles, device) -> dict:
+    """The entry's friction, cohesion and calibration record from the trial closest to
+    ``target``."""
     best = min(trials, key=lambda t: abs(t.mean - target) + t.half_width)
     return {
         **friction_at(best.level),
@@ -185,7 +203,7 @@ def calibrate(
             "tolerance_deg": tolerance,
             "resolved": resolved(best, target, tolerance),
             "heaps": best.count,
-            "heaps_built": built,
+            "heaps_built": sum(t.count for t in trials),
             "calibrated_for": {**settings, "youngs_modulus": entry["youngs_modulus"]},
             "method": "plate heaps (independent feeds), both flanks fitted over all azimuths",
             "particles": particles,
@@ -234,6 +252,20 @@ def replace_entry(text: str, name: str, entry: dict) -> str:
     return out
 
 
+def _prior_trials(entry: dict, settings: dict, particles: int) -> list[Trial] | str:
+    """The trials of the entry's calibration record, or why they cannot be gone on from."""
+    held = entry.get("calibration") or {}
+    wanted = {**settings, "youngs_modulus": entry["youngs_modulus"]}
+    if held.get("calibrated_for") != wanted:
+        return f"calibrated_for {held.get('calibrated_for')} is not this search's {wanted}"
+    if held.get("particles") != particles:
+        return f"particles {held.get('particles')} is not this search's {particles}"
+    trials = held.get("trials") or []
+    if not trials or any("angles_deg" not in t or "seeds" not in t for t in trials):
+        return "trials without their heaps' angles and seeds"
+    return [Trial.from_record(t) for t in trials]
+
+
 def calibrate_main(argv) -> int:
     """``dem-twin calibrate --material ...``, or ``dem-twin calibrate belt-speed ...``."""
     if argv and argv[0] == "belt-speed":
@@ -259,6 +291,17 @@ def calibrate_main(argv) -> int:
         nargs="+",
         default=[0.2, 0.5, 0.8],
         help="friction levels of the first trials (0-1)",
+    )
+    parser.add_argument(
+        "--tension-scale",
+        type=float,
+        default=1.0,
+        help="surface tension scale of the first trials",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="go on from the entry's recorded trials (same settings and particles)",
     )
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--work", default="calibrate_work")
@@ -287,6 +330,16 @@ def calibrate_main(argv) -> int:
         "contact_model": args.contact_model,
         "time_step_factor": args.time_step_factor,
     }
+    prior = None
+    if args.resume:
+        prior = _prior_trials(entry, settings, args.particles)
+        if isinstance(prior, str):
+            print(f"dem-twin calibrate: {path}: materials.{args.material}.calibration: {prior}")
+            return 2
+
+    def checkpoint(record: dict) -> None:  # the library holds every run's heaps as they come
+        path.write_text(replace_entry(path.read_text(), args.material, {**entry, **record}))
+
     record = calibrate(
         entry,
         args.angle,
@@ -299,8 +352,10 @@ def calibrate_main(argv) -> int:
         settings=settings,
         jobs=args.jobs,
         levels=tuple(args.levels),
+        prior=prior,
+        tension_scale=args.tension_scale,
+        checkpoint=checkpoint,
     )
-    entry.update(record)
-    path.write_text(replace_entry(path.read_text(), args.material, entry))
+    checkpoint(record)
     print(json.dumps(record["calibration"] | {k: record[k] for k in friction_at(0)}, indent=2))
     return 0 if record["calibration"]["resolved"] else 1

@@ -107,6 +107,17 @@ class Trial:
         """Half-width of the mean's 95 % interval [deg]."""
         return Spread(self.angles).half_width
 
+    @classmethod
+    def from_record(cls, record: dict) -> "Trial":
+        """The trial a calibration record's ``trials`` entry holds (``record``'s inverse)."""
+        return cls(
+            float(record["level"]),
+            float(record["tension_scale"]),
+            [float(a) for a in record["angles_deg"]],
+            [int(s) for s in record["seeds"]],
+            float(record.get("wall_s", 0.0)),
+        )
+
     def record(self) -> dict:
         return {
             "level": round(self.level, 4),

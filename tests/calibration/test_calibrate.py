@@ -182,3 +182,56 @@ def test_an_entry_whose_calibration_did_not_resolve_is_refused_unless_the_scene_
         scene.read_text().replace("{library: lime}", "{library: lime, accept_uncalibrated: why}")
     )
     assert load_scene(told).materials[0].name == "lime"
+
+
+def test_a_search_cut_off_keeps_its_heaps_and_a_resumed_search_pools_them(monkeypatch, tmp_path):
+    """A device call's time limit kills a search mid-way: the library holds every finished
+    run's heaps. ``--resume`` then adds heaps to the recorded trial at the same level (new seeds
+    only), so the pooled trial resolves the target as one long search would have."""
+    rng = np.random.default_rng(5)
+    runs = []
+
+    def fake_heaps(specs, workdir, device="cpu", jobs=1):
+        runs.append(specs)
+        if len(runs) == 2:
+            raise KeyboardInterrupt  # the call's timeout
+        return [truth(s.material["friction"]) + rng.normal(0.0, SPREAD) for s in specs], 0.0
+
+    monkeypatch.setattr(cal, "run_heaps", fake_heaps)
+    library = tmp_path / "materials.yaml"
+    library.write_text(yaml.safe_dump({"materials": {"lime": dict(ENTRY)}}))
+    level = (0.6 - cal.SLIDING[0]) / (cal.SLIDING[1] - cal.SLIDING[0])  # truth: 32 deg
+    args = ["--material", "lime", "--angle", "32", "--library", str(library)]
+    args += ["--work", str(tmp_path / "w"), "--heaps", "4", "--levels", str(level)]
+    with pytest.raises(KeyboardInterrupt):
+        cal.calibrate_main(args)
+    kept = yaml.safe_load(library.read_text())["materials"]["lime"]["calibration"]
+    assert [t["heaps"] for t in kept["trials"]] == [4] and not kept["resolved"]
+    first = [s.seed for s in runs[0]]
+    assert kept["trials"][0]["seeds"] == first
+    # Resumed with 16 heaps a run: the first run adds to the recorded trial.
+    resumed = args + ["--resume", "--heaps", "16"]
+    assert cal.calibrate_main(resumed) == 0
+    record = yaml.safe_load(library.read_text())["materials"]["lime"]["calibration"]
+    pooled = record["trials"][0]
+    assert len(record["trials"]) == 1 and len(runs[2]) == 16
+    assert pooled["seeds"][:20] == first + [s.seed for s in runs[2]]
+    assert len(set(pooled["seeds"])) == pooled["heaps"] >= 20  # no seed run twice
+    assert pooled["angles_deg"][:4] == kept["trials"][0]["angles_deg"]
+    assert record["resolved"] and record["heaps"] == pooled["heaps"]
+    # A record made under other settings is not gone on from.
+    assert cal.calibrate_main(resumed + ["--time-step-factor", "0.1"]) == 2
+
+
+def test_the_first_trials_can_start_at_a_raised_cohesion(monkeypatch, tmp_path):
+    """``tension_scale``: the first trials' liquid has that scale of water's surface tension."""
+    seen = []
+
+    def fake_heaps(specs, workdir, device="cpu", jobs=1):
+        seen.extend(specs)
+        return [40.0] * len(specs), 0.0
+
+    monkeypatch.setattr(cal, "run_heaps", fake_heaps)
+    entry = {**ENTRY, "moisture": 6.0}
+    cal.calibrate(entry, 40.0, 1.5, 500, tmp_path, heaps=3, levels=(0.5, 1.0), tension_scale=2.0)
+    assert [s.liquid["surface_tension"] for s in seen] == pytest.approx([2 * 0.0728] * 6)

@@ -19,12 +19,12 @@ solver:
 
 materials:
   fines:
-    library: sinter_fines        # calibrated to 36 deg at 4 wt %
+    library: fines_886           # seed Table 7, 886 HC: 38 deg at 6 wt %
     accept_uncalibrated: >-
-      calibrated under EPSD rolling (2026-12-14); under constant torque its plate heaps stand
-      at 35.2 +- 1.0 deg (level 0.7) and 35.4 +- 0.7 (0.8, 16 heaps), not yet resolved to
-      36 +- 1.5 (H200, 2026-12-24; tools/calibrate_library.sh)
-    moisture: 6.0                # seed Table 7, 886 HC (its target angle is 38 deg)
+      the best trial of its calibration (constant torque, surface tension x2, level 0.644:
+      38.66 +- 0.64 deg over 40 heaps, H200, 2026-12-24) holds the target within its 95 %
+      interval (+- 1.26 deg), which is still wider than the 1.5 deg tolerance allows; about
+      50 more heaps there would resolve it (tools/calibrate_library.sh with --resume)
   steel:
     density: 7850.0
     youngs_modulus: 2.0e11
@@ -48,8 +48,9 @@ liquid:
   # a parcel's weight with its cube, so the water's 0.0728 N/m would make the parcels' cohesion
   # against their weight (the granular Bond number) 25x weaker than the fines'. Surface tension
   # x 5^2 keeps the fines' Bond number (the rule of dem_twin/bench/speed_error.py); the bridge
-  # volume follows the parcel's mass, so its reach scales with the size too.
-  surface_tension: 1.82          # N/m: 0.0728 x 25
+  # volume follows the parcel's mass, so its reach scales with the size too. The fines' own
+  # calibration doubled water's tension (config/materials.yaml, fines_886).
+  surface_tension: 3.64          # N/m: 0.0728 x 2 x 25
   max_moisture: 10.0             # wt %: the wettest feed the study and the live input may ask
 
 interactions:

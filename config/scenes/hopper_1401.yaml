@@ -41,6 +41,14 @@ materials:
     friction: 0.7
     rolling_friction: 0.1
 
+liquid:
+  # Coarse graining (lumps of 50 mm for the 10 mm heaps coal is calibrated on, 5x): a bridge's
+  # force grows with the radius and a lump's weight with its cube, so water's 0.0728 N/m would
+  # make the lumps' cohesion against their weight (the granular Bond number) 25x weaker than
+  # the calibration's. Surface tension x 5^2 keeps it (the rule of the other wet scenes,
+  # checked at load: dem_twin/scene/materials.py check_cohesion).
+  surface_tension: 1.82          # N/m: 0.0728 x 25
+
 interactions:
   - materials: [coal, steel]
     friction: 0.6                # seed 5.3

@@ -22,11 +22,7 @@ solver:
 
 materials:
   fines:
-    library: sinter_fines        # seed Table 7 (RF/SP), calibrated to 36 deg
-    accept_uncalibrated: >-
-      calibrated under EPSD rolling (2026-12-14); under constant torque its plate heaps stand
-      at 35.2 +- 1.0 deg (level 0.7) and 35.4 +- 0.7 (0.8, 16 heaps), not yet resolved to
-      36 +- 1.5 (H200, 2026-12-24; tools/calibrate_library.sh)
+    library: sinter_fines        # seed Table 7 (RF/SP): 35.69 +- 1.09 deg, target 36
   steel:
     density: 7850.0
     youngs_modulus: 2.0e11

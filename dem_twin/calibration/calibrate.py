@@ -337,7 +337,11 @@ def calibrate_main(argv) -> int:
             print(f"dem-twin calibrate: {path}: materials.{args.material}.calibration: {prior}")
             return 2
 
+    devices = [(entry.get("calibration") or {}).get("device")] if prior else []
+    devices = ", ".join(dict.fromkeys([d for d in devices if d] + [args.device]))
+
     def checkpoint(record: dict) -> None:  # the library holds every run's heaps as they come
+        record["calibration"]["device"] = devices  # a resumed trial's heaps: both devices'
         path.write_text(replace_entry(path.read_text(), args.material, {**entry, **record}))
 
     record = calibrate(

@@ -116,6 +116,10 @@ class LibraryUse:
     source: str
     unresolved: str = ""
     """Why the entry's calibration did not resolve its target (empty: it did, or no record)."""
+    tension_scale: float = 1.0
+    """The entry's calibrated cohesion: its heaps' surface tension over water's."""
+    size: float = 0.0
+    """The entry's mean (or fixed) diameter [m] (0: not given)."""
 
 
 def check_calibrations(uses: list[LibraryUse], materials: list[Material], solver) -> None:
@@ -149,6 +153,37 @@ def check_calibrations(uses: list[LibraryUse], materials: list[Material], solver
             )
 
 
+WATER_SURFACE_TENSION = 0.0728
+"""[N/m], at 20 C: the calibration heaps' liquid at a tension scale of 1."""
+
+
+def check_cohesion(uses: list[LibraryUse], liquid: LiquidConfig, feeders, materials) -> None:
+    """A wet entry's calibration holds for the cohesion its heaps had: water's surface
+    tension times its ``surface_tension_scale`` at the entry's size, and for parcels coarser
+    than that (coarse graining) that tension times the squared size ratio, which keeps the
+    granular Bond number (a bridge's force grows with the radius, a parcel's weight with its
+    cube). A scene whose liquid differs by more than 1 % is refused, naming the tension it
+    needs, unless it says why it runs the entry anyway."""
+    names = [m.name for m in materials]
+    for use in uses:
+        wet = materials[names.index(use.material)].moisture > 0
+        if use.accepted or not wet or not use.calibrated_for or use.size <= 0:
+            continue
+        for f in feeders:
+            if names[f.material] != use.material or f.sizes.mean <= 0:
+                continue
+            ratio = f.sizes.mean / use.size
+            need = WATER_SURFACE_TENSION * use.tension_scale * ratio**2
+            if abs(liquid.surface_tension - need) > 0.01 * need:
+                raise SceneError(
+                    f"{use.source}: liquid.surface_tension: {liquid.surface_tension:g} N/m; "
+                    f"{use.key}.library {use.entry!r} is calibrated at {use.tension_scale:g} x "
+                    f"water's, so feeder {f.name!r}'s parcels ({ratio:.3g} x its size) need "
+                    f"{need:.4g} N/m (the Bond number kept), or say why the scene runs it "
+                    "anyway (accept_uncalibrated: REASON)"
+                )
+
+
 def _library_entry(m: Section, material: str) -> tuple[dict, LibraryUse]:
     """A material taken from config/materials.yaml (``library: NAME``), with any of its
     properties overridden by the other keys of the entry, and what its calibration holds for
@@ -163,6 +198,9 @@ def _library_entry(m: Section, material: str) -> tuple[dict, LibraryUse]:
     record = entries[name].get("calibration") or {}
     held = record.get("calibrated_for")
     use = LibraryUse(material, name, held, accepted, m.path, m.source)
+    use.tension_scale = float(entries[name].get("surface_tension_scale", 1.0))
+    size = entries[name].get("size") or {}
+    use.size = float(size.get("mean", size.get("diameter", 0.0)))
     if record.get("resolved") is False:
         use.unresolved = (
             f"{record['measured_angle_deg']} +- {record['interval95_deg']} deg against "

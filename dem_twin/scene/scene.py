@@ -18,7 +18,13 @@ from ..core.materials import Material, PairOverride
 from ..core.sensors import GridSpec
 from .feeders import TONNES_PER_HOUR, read_feeder, read_particles
 from .files import bundle, merge, parse_overrides, read_scene_file, scene_dict
-from .materials import LiquidConfig, check_calibrations, read_liquid, read_materials
+from .materials import (
+    LiquidConfig,
+    check_calibrations,
+    check_cohesion,
+    read_liquid,
+    read_materials,
+)
 from .meshes import check_units
 from .reader import SceneError, Section, box, each, or_inf
 from .walls import WallEntry, read_walls
@@ -165,6 +171,7 @@ def load_scene(path_or_dict, overrides: dict | None = None) -> Scene:
                 f"is not a belt (belts: {sorted(belts)})"
             )
     feeders = each(root.sections("feeders"), lambda s: read_feeder(s, materials, belts))
+    check_cohesion(library, liquid, feeders, materials)
     outlets = each(root.sections("outlets"), lambda s: box(s, with_name=True))
     regions = each(root.sections("regions"), lambda s: box(s, with_name=True))
     particles = read_particles(root, names)

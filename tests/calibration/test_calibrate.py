@@ -235,3 +235,40 @@ def test_the_first_trials_can_start_at_a_raised_cohesion(monkeypatch, tmp_path):
     entry = {**ENTRY, "moisture": 6.0}
     cal.calibrate(entry, 40.0, 1.5, 500, tmp_path, heaps=3, levels=(0.5, 1.0), tension_scale=2.0)
     assert [s.liquid["surface_tension"] for s in seen] == pytest.approx([2 * 0.0728] * 6)
+
+
+def test_a_wet_entry_runs_with_the_cohesion_it_was_calibrated_at(monkeypatch, tmp_path):
+    """A wet entry calibrated on 8 mm heaps at twice water's surface tension: parcels of
+    16 mm keep the heaps' granular Bond number (bridge force over weight, ~ tension / d^2) at
+    0.0728 x 2 x 2^2 = 0.5824 N/m. The scene's liquid must say so, or the scene says why not."""
+    from dem_twin.scene import materials
+
+    library = yaml.safe_load(open("config/materials.yaml"))
+    entry = library["materials"]["sinter_fines"]
+    assert entry["size"]["mean"] == 0.008 and entry["calibration"]["resolved"]
+    entry["surface_tension_scale"] = 2.0
+    path = tmp_path / "materials.yaml"
+    path.write_text(yaml.safe_dump(library))
+    monkeypatch.setattr(materials, "shipped_config", lambda name: path)
+    scene = """
+materials:
+  fines: {library: sinter_fines, moisture: %s}
+  steel: {density: 7850, youngs_modulus: 2e11, poisson_ratio: 0.3, restitution: 0.3,
+          friction: 0.4}
+domain: {lower: [-1, -1, -1], upper: [1, 1, 1]}
+solver: {rolling_model: constant_torque}
+liquid: {surface_tension: %s}
+feeders:
+  - {name: feed, material: fines, mass_flow: 10.0, region: {lower: [0, 0, 0], upper: [0.5, 0.5,
+     0.5]}, size: {distribution: fixed, diameter: 0.016}}
+"""
+    wrong = tmp_path / "wrong.yaml"
+    wrong.write_text(scene % (4.0, 0.2912))  # water x 4: the size kept, not the cohesion
+    with pytest.raises(SceneError, match=r"wrong.yaml: liquid.surface_tension: .*need 0.5824 N/m"):
+        load_scene(wrong)
+    right = tmp_path / "right.yaml"
+    right.write_text(scene % (4.0, 0.5824))
+    assert load_scene(right).liquid.surface_tension == pytest.approx(0.5824)
+    dry = tmp_path / "dry.yaml"  # no liquid bridges: no cohesion to keep
+    dry.write_text(scene % (0.0, 0.0728))
+    assert load_scene(dry).materials[0].moisture == 0.0

@@ -50,6 +50,7 @@ from pathlib import Path
 
 import yaml
 
+from .ensemble import EnsembleError, parse_ensemble
 from .helptext import first_paragraph
 
 AXES = ("design", "material", "moisture", "belt_speed", "feed_rate")
@@ -105,7 +106,7 @@ def load_spec(path) -> Spec:
     if not isinstance(data, dict):
         raise SweepError(f"{source}: expected a mapping of keys")
     known = {"name", "scene", "duration", "steady_after", "report_every", "device", "record"}
-    unknown = set(data) - known - {"variants", "belt", "feeder"}
+    unknown = set(data) - known - {"variants", "belt", "feeder", "ensemble"}
     if unknown:
         raise SweepError(f"{source}: unknown keys {sorted(unknown)}")
     duration = _number(data.get("duration"), "duration", source)
@@ -152,8 +153,12 @@ def load_spec(path) -> Spec:
         if "scene" not in data:
             raise SweepError(f"{source}: expected scene (or variants.design)")
         axes = {"design": [("base", scene_file(data["scene"], "scene"))], **axes}
+    try:
+        ensemble = parse_ensemble(data.get("ensemble"), source)
+    except EnsembleError as exc:
+        raise SweepError(str(exc)) from None
     cases = []
-    for combo in itertools.product(*axes.values()):
+    for index, combo in enumerate(itertools.product(*axes.values())):
         labels, scene = {}, None
         for axis, (label, value) in zip(axes, combo, strict=True):
             labels[axis] = label
@@ -161,8 +166,11 @@ def load_spec(path) -> Spec:
                 scene = scene_dict(value)
             else:
                 _apply(scene, axis, value, data, source)
-        name = "_".join(f"{axis}-{_label(labels[axis])}" for axis in axes)
-        cases.append(Case(name.replace("/", "-"), labels, scene))
+        name = "_".join(f"{axis}-{_label(labels[axis])}" for axis in axes).replace("/", "-")
+        if ensemble is None:
+            cases.append(Case(name, labels, scene))
+        else:
+            cases += _members(ensemble, index, Case(name, labels, scene), data, source)
     spec = Spec(
         name=str(data.get("name", source.stem)),
         duration=duration,
@@ -177,6 +185,55 @@ def load_spec(path) -> Spec:
         text = json.dumps(settings, sort_keys=True, default=str)
         case.key = hashlib.sha256(text.encode()).hexdigest()[:16]
     return spec
+
+
+def _members(ensemble, index: int, case: Case, spec: dict, source: Path) -> list[Case]:
+    """The ensemble's members of one combination of the variants (dem_twin/ensemble.py)."""
+    from .scene import SceneError, load_scene
+
+    feeders = [f for f in case.scene.get("feeders") or [] if isinstance(f, dict)]
+    bulk = list(dict.fromkeys(f.get("material") for f in feeders))
+    if not bulk:
+        raise SweepError(f"{source}: ensemble: the scene has no feeder, so no bulk material")
+    try:
+        loaded = load_scene(copy.deepcopy(case.scene))
+    except SceneError as exc:
+        raise SweepError(f"{source}: ensemble: {case.name}: {exc}") from None
+    material = next(m for m in loaded.materials if m.name == bulk[0])
+    base = {f"material.{k}": getattr(material, k) for k in ensemble.material}
+    base["moisture"] = material.moisture
+    wanted_feeder = spec.get("feeder")
+    rates = [f.get("mass_flow") for f in feeders if wanted_feeder in (None, f.get("name"))]
+    base["feed_rate"] = rates[0] if rates else None
+    wanted_belt = spec.get("belt") or next((f.get("on_belt") for f in feeders), None)
+    belts = case.scene.get("belts") or []
+    speeds = [b.get("speed") for b in belts if wanted_belt in (None, b.get("name"))]
+    base["belt_speed"] = speeds[0] if speeds else None
+    for key in ensemble.perturb:
+        if base[key] is None:
+            raise SweepError(f"{source}: ensemble.perturb.{key}: the scene sets no {key}")
+    out = []
+    for member in range(ensemble.members):
+        drawn = ensemble.draw(index, member, base)
+        scene = copy.deepcopy(case.scene)
+        for axis in ("moisture", "belt_speed", "feed_rate"):
+            if axis in drawn:
+                _apply(scene, axis, drawn[axis], spec, source)
+        liquid = scene.setdefault("liquid", {})
+        if "moisture" in drawn and drawn["moisture"] > liquid.get("max_moisture", 0.0):
+            liquid["max_moisture"] = drawn["moisture"]  # the bridges' reach sized to fit
+        for key, value in drawn.items():
+            if key.startswith("material."):
+                for name in bulk:
+                    entry = scene["materials"].get(name) or {}
+                    scene["materials"][name] = {**entry, key.removeprefix("material."): value}
+        for k, f in enumerate(f for f in scene.get("feeders") or [] if isinstance(f, dict)):
+            f["seed"] = drawn["feed_seed"] + k
+        labels = {**case.labels, "member": member}
+        labels.update({f"{k}_drawn": v for k, v in drawn.items() if k != "feed_seed"})
+        labels["feed_seed"] = drawn["feed_seed"]
+        out.append(Case(f"{case.name}_member-{member:02d}", labels, scene))
+    return out
 
 
 def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
@@ -332,10 +389,11 @@ def sweep(
         finally:
             ray.shutdown()
     ordered = [records[c.name] for c in spec.cases]
+    from .ensemble import report_lines, statistics
     from .sinks.sweep_report import write_report, write_table
 
     write_table(ordered, out / "table.csv")
-    write_report(spec, ordered, out)
+    write_report(spec, ordered, out, report_lines(statistics(ordered, out / "cases", out)))
     return ordered
 
 

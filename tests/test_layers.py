@@ -30,8 +30,8 @@ LAYERS = {
     ),
     "sinks": (("sinks/",), ("twin", "scene", "core", "resources", "helptext")),
     "studies": (
-        ("offline.py", "sweep.py", "workers.py", "design/", "calibration/", "bench/")
-        + ("reproduce/",),
+        ("offline.py", "sweep.py", "ensemble.py", "workers.py", "design/", "calibration/")
+        + ("bench/", "reproduce/"),
         BELOW_STUDIES,
     ),
     "ros": (("ros/",), ("studies", *BELOW_STUDIES)),

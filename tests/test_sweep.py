@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -205,3 +206,28 @@ def test_a_gpu_case_without_cuda_is_reported_failed(tmp_path):
     assert [r["status"] for r in records] == ["failed", "failed"]
     assert all("CUDA" in r["error"] for r in records), [r["error"] for r in records]
     assert sum("FAILED" in s for s in lines) == 2
+
+
+def test_an_ensemble_runs_its_members_and_reports_their_spread(tmp_path):
+    """Two members of the wet plate at 5 wt % with the moisture drawn at sd 1 wt %: each runs
+    its own draw and feed seeds (their figures differ), and the sweep reports the members'
+    mean and spread per figure and per grid cell."""
+    keys = {"ensemble": {"members": 2, "perturb": {"moisture": 1.0}}, "record": False}
+    spec = load_spec(write_spec(tmp_path, {"moisture": [5.0]}, **keys))
+    out = tmp_path / "out"
+    records = sweep(spec, out, workers=2, log=lambda s: None)
+    assert [r["status"] for r in records] == ["ok", "ok"], [r.get("error") for r in records]
+    for r in records:
+        twin = Twin(out / "cases" / r["case"] / "scene.yaml")
+        assert twin.scene.materials[0].moisture == r["labels"]["moisture_drawn"]
+    energies = [r["figures"]["total_impact_energy_J"] for r in records]
+    assert energies[0] != energies[1]
+    table = rows(out / "ensemble.csv")
+    row = next(t for t in table if t["figure"] == "total_impact_energy_J")
+    assert row["combination"] == "design-base_moisture-5" and row["members"] == "2"
+    assert float(row["mean"]) == pytest.approx(sum(energies) / 2)
+    assert float(row["std"]) == pytest.approx(abs(energies[0] - energies[1]) / 2**0.5)
+    assert "## Ensemble" in (out / "sweep.md").read_text()
+    maps = np.load(out / "ensemble" / "design-base_moisture-5.npz")
+    assert maps["grid_members"] == 2  # the plate's walls are planes: the impact grid's map
+    assert maps["grid_impact_energy_mean"].shape == maps["grid_impact_energy_std"].shape

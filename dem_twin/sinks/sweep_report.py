@@ -5,10 +5,14 @@ numeric variant axis, one line per combination of the other axes."""
 import csv
 from pathlib import Path
 
+import numpy as np
+
 from .plots import plt  # off-screen backend
 
 UNITS = {"moisture": "wt %", "belt_speed": "m/s", "feed_rate": "t/h"}
 STYLES = ("-", "--", ":", "-.")
+VARIANT_AXES = ("design", "material", "moisture", "belt_speed", "feed_rate")
+"""A case's labels that are the sweep's variants (an ensemble's members add others)."""
 
 FIGURES = (
     ("peak_cell_energy_J", "peak cell impact energy [J]"),
@@ -64,38 +68,48 @@ def _value(axis: str, value) -> str:
 
 
 def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
-    """``key`` of the finished cases against the last numeric axis; False if nothing to plot."""
+    """``key`` of the finished cases against the last numeric variant axis; an ensemble's
+    members of one combination as their mean with their spread (1 s) as error bars; False if
+    nothing to plot."""
     ok = [r for r in records if r["status"] == "ok" and r["figures"].get(key) is not None]
     if not ok:
         return False
-    axes = list(ok[0]["labels"])
+    axes = [a for a in ok[0]["labels"] if a in VARIANT_AXES]
+    points: dict[tuple, list] = {}  # the variants' values: the members' figures
+    for r in ok:
+        points.setdefault(tuple(r["labels"][a] for a in axes), []).append(r["figures"][key])
+    mean = {k: float(np.mean(v)) for k, v in points.items()}
+    spread = {k: float(np.std(v, ddof=1)) if len(v) > 1 else 0.0 for k, v in points.items()}
     numeric = [a for a in axes if isinstance(ok[0]["labels"][a], int | float)]
     fig, ax = plt.subplots(figsize=(8.0, 4.0))
     if numeric:
-        x_axis = numeric[-1]
-        others = [a for a in axes if a != x_axis]
-        groups: dict[tuple, list] = {}
-        for r in ok:
-            groups.setdefault(tuple(r["labels"][a] for a in others), []).append(r)
+        x = axes.index(numeric[-1])
+        others = [a for k, a in enumerate(axes) if k != x]
+        lines: dict[tuple, list] = {}
+        for point in points:
+            lines.setdefault(point[:x] + point[x + 1 :], []).append(point)
         # Colour by the first other axis (the design), line style by the rest.
-        firsts = list(dict.fromkeys(g[0] for g in groups)) if others else []
-        rests = list(dict.fromkeys(g[1:] for g in groups))
-        for group, rows in groups.items():
-            rows.sort(key=lambda r: r["labels"][x_axis])
+        firsts = list(dict.fromkeys(g[0] for g in lines)) if others else []
+        rests = list(dict.fromkeys(g[1:] for g in lines))
+        for group, row in lines.items():
+            row.sort(key=lambda p: p[x])
             name = ", ".join(_value(a, v) for a, v in zip(others, group, strict=True))
-            ax.plot(
-                [r["labels"][x_axis] for r in rows],
-                [r["figures"][key] for r in rows],
+            ax.errorbar(
+                [p[x] for p in row],
+                [mean[p] for p in row],
+                yerr=[spread[p] for p in row],
                 marker="o",
+                capsize=3,
                 color=f"C{firsts.index(group[0]) % 10}" if others else "C0",
                 linestyle=STYLES[rests.index(group[1:]) % len(STYLES)],
                 label=name or key,
             )
-        unit = UNITS.get(x_axis)
-        ax.set_xlabel(x_axis.replace("_", " ") + (f" [{unit}]" if unit else ""))
-    else:  # named axes only: one bar per case
-        ax.bar(range(len(ok)), [r["figures"][key] for r in ok])
-        ax.set_xticks(range(len(ok)), [r["case"] for r in ok], rotation=30, ha="right")
+        unit = UNITS.get(axes[x])
+        ax.set_xlabel(axes[x].replace("_", " ") + (f" [{unit}]" if unit else ""))
+    else:  # named axes only: one bar per combination
+        names = ["_".join(map(str, p)) for p in points]
+        ax.bar(range(len(points)), list(mean.values()), yerr=list(spread.values()), capsize=3)
+        ax.set_xticks(range(len(points)), names, rotation=30, ha="right")
     ax.set_ylabel(label)
     ax.grid(alpha=0.3)
     if numeric and len(ax.get_lines()) > 1:
@@ -106,8 +120,9 @@ def plot(records: list[dict], key: str, label: str, path: Path) -> bool:
     return True
 
 
-def write_report(spec, records: list[dict], out: Path) -> Path:
-    """``sweep.md`` (table, plots, failures) and the plots' PNGs in ``out``."""
+def write_report(spec, records: list[dict], out: Path, extra: list[str] = ()) -> Path:
+    """``sweep.md`` (table, plots, the ``extra`` lines, failures) and the plots' PNGs in
+    ``out``."""
     header = [c for c in columns(records) if c not in ("error",)]
     ok = sum(r["status"] == "ok" for r in records)
     wall = sum(r.get("wall_s") or 0.0 for r in records)
@@ -130,6 +145,7 @@ def write_report(spec, records: list[dict], out: Path) -> Path:
         png = out / f"{key}.png"
         if plot(records, key, label, png):
             lines += [f"![{label}]({png.name})", ""]
+    lines += list(extra)
     failed = [r for r in records if r["status"] != "ok"]
     if failed:
         lines += ["Failed cases:", ""]

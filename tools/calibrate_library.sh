@@ -8,7 +8,9 @@
 # BUDGET [s]: no calibration starts later than that, and each is cut off at the budget.
 # Usage (from the repository root): DEVICE=cuda OUT=cal_out tools/calibrate_library.sh [ITEMS]
 # ITEM: NAME:ANGLE[:EXTRA], EXTRA the calibrate options with commas for spaces
-# (coal:41:--levels,0.7,0.8,0.9).
+# (coal:41:--levels,0.7,0.8,0.9). A search cut off keeps its finished runs' heaps in
+# $OUT/materials.yaml: copy it over config/materials.yaml and go on with --resume
+# (fines_886:38:--resume,--tension-scale,2,--levels,0.644,--heaps,16).
 OUT=${OUT:-calibrate_out}
 DEVICE=${DEVICE:-cuda}
 BUDGET=${BUDGET:-540}

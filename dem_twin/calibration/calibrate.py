@@ -15,6 +15,10 @@ and says how many heaps that took. When the material is wet and the highest fric
 falls short, cohesion is raised by doubling the liquid's surface tension. The heaps run the
 settings the scenes run (``--rolling-model``, ``--contact-model``, ``--time-step-factor``);
 the entry records them, and a scene that uses the entry under other settings is refused.
+Every finished run's heaps are written to the library at once, so a search cut off (a device
+call's time limit) keeps them, and ``--resume`` goes on from them (new seeds only, under the
+same settings); ``--tension-scale`` starts at a raised cohesion where an earlier search found
+friction alone short.
 """
 
 import argparse

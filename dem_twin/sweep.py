@@ -233,6 +233,10 @@ def _members(ensemble, index: int, case: Case, spec: dict, source: Path) -> list
         labels.update({f"{k}_drawn": v for k, v in drawn.items() if k != "feed_seed"})
         labels["feed_seed"] = drawn["feed_seed"]
         out.append(Case(f"{case.name}_member-{member:02d}", labels, scene))
+    try:  # a perturbation the scene refuses (a calibrated entry's stiffness) fails here
+        load_scene(copy.deepcopy(out[0].scene))
+    except SceneError as exc:
+        raise SweepError(f"{source}: ensemble.perturb: {out[0].name}: {exc}") from None
     return out
 
 

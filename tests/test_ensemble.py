@@ -5,6 +5,7 @@ known figures and patch maps."""
 
 import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -121,6 +122,21 @@ def test_statistics_of_members_of_known_figures_and_maps(tmp_path):
     assert maps["grid_impact_energy_mean"] == pytest.approx(np.full((2, 1, 1), 2.0))
     assert maps["grid_impact_energy_std"] == pytest.approx(np.full((2, 1, 1), 1.0))
     assert (tmp_path / "ensemble.csv").read_text().startswith("combination,figure,members")
+
+
+def test_a_perturbation_the_scene_refuses_is_an_error_at_load(tmp_path):
+    """Lime's calibration holds for its Young's modulus: an ensemble that draws the stiffness
+    of the 633 chute's lime is refused when the spec is read, naming the scene's reason."""
+    spec = {
+        "name": "stiffness",
+        "scene": str(Path("config/scenes/chute_633.yaml").resolve()),
+        "duration": 1.0,
+        "ensemble": {"members": 2, "perturb": {"material": {"youngs_modulus": 0.2}}},
+    }
+    path = tmp_path / "spec.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    with pytest.raises(SweepError, match=r"spec.yaml: ensemble.perturb: .*youngs_modulus"):
+        load_spec(path)
 
 
 @pytest.mark.parametrize(

@@ -30,6 +30,7 @@ import numpy as np
 import yaml
 
 from ..helptext import first_paragraph
+from ..scene.materials import WATER_SURFACE_TENSION
 from .heap import HeapSpec
 from .trials import Trial, run_heaps
 
@@ -66,7 +67,7 @@ def _spec(
         method="plate",
         particles=particles,
         solver={k: settings[k] for k in DEFAULT_SETTINGS},
-        liquid={"surface_tension": 0.0728 * tension_scale},
+        liquid={"surface_tension": WATER_SURFACE_TENSION * tension_scale},
         seed=seed,
     )
 
@@ -341,8 +342,8 @@ def calibrate_main(argv) -> int:
             print(f"dem-twin calibrate: {path}: materials.{args.material}.calibration: {prior}")
             return 2
 
-    devices = [(entry.get("calibration") or {}).get("device")] if prior else []
-    devices = ", ".join(dict.fromkeys([d for d in devices if d] + [args.device]))
+    held = str((entry.get("calibration") or {}).get("device") or "") if prior else ""
+    devices = ", ".join(dict.fromkeys([*filter(None, held.split(", ")), args.device]))
 
     def checkpoint(record: dict) -> None:  # the library holds every run's heaps as they come
         record["calibration"]["device"] = devices  # a resumed trial's heaps: both devices'

@@ -10,11 +10,15 @@ from ..core.materials import Material
 from ..resources import shipped_config
 from .reader import SceneError, Section
 
+WATER_SURFACE_TENSION = 0.0728
+"""[N/m], water at 20 C: a scene's liquid by default, and the calibration heaps' liquid at a
+tension scale of 1."""
+
 
 @dataclass
 class LiquidConfig:
-    surface_tension: float = 0.0728
-    """[N/m], water at 20 C."""
+    surface_tension: float = WATER_SURFACE_TENSION
+    """[N/m]"""
     contact_angle: float = 0.0
     """[rad]"""
     density: float = 1000.0
@@ -73,7 +77,7 @@ def read_liquid(sec: Section, materials: list[Material]) -> LiquidConfig:
     """The ``liquid`` section; every material's moisture must be within its ``max_moisture``."""
     wettest = max(m.moisture for m in materials)
     cfg = LiquidConfig(
-        surface_tension=sec.number("surface_tension", 0.0728, 0.0, what=" [N/m]"),
+        surface_tension=sec.number("surface_tension", WATER_SURFACE_TENSION, 0.0, what=" [N/m]"),
         contact_angle=math.radians(sec.number("contact_angle_deg", 0.0, 0.0, 90.0)),
         density=sec.number("density", 1000.0, 0.0, low_open=True, what=" [kg/m^3]"),
         max_moisture=sec.number("max_moisture", wettest, 0.0, 99.0, what=" [wt %]"),
@@ -151,10 +155,6 @@ def check_calibrations(uses: list[LibraryUse], materials: list[Material], solver
                 f"`dem-twin calibrate --material {use.entry}` with these settings, or say why "
                 "the scene runs it anyway (accept_uncalibrated: REASON)"
             )
-
-
-WATER_SURFACE_TENSION = 0.0728
-"""[N/m], at 20 C: the calibration heaps' liquid at a tension scale of 1."""
 
 
 def check_cohesion(uses: list[LibraryUse], liquid: LiquidConfig, feeders, materials) -> None:

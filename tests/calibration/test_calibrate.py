@@ -209,10 +209,13 @@ def test_a_search_cut_off_keeps_its_heaps_and_a_resumed_search_pools_them(monkey
     assert [t["heaps"] for t in kept["trials"]] == [4] and not kept["resolved"]
     first = [s.seed for s in runs[0]]
     assert kept["trials"][0]["seeds"] == first
+    # The kept heaps came from two devices (as sinter_fines' did): the label names each once.
+    library.write_text(library.read_text().replace("device: cpu", "device: cuda, cpu"))
     # Resumed with 16 heaps a run: the first run adds to the recorded trial.
     resumed = args + ["--resume", "--heaps", "16"]
     assert cal.calibrate_main(resumed) == 0
     record = yaml.safe_load(library.read_text())["materials"]["lime"]["calibration"]
+    assert record["device"] == "cuda, cpu"
     pooled = record["trials"][0]
     assert len(record["trials"]) == 1 and len(runs[2]) == 16
     assert pooled["seeds"][:20] == first + [s.seed for s in runs[2]]

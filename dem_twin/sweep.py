@@ -202,12 +202,9 @@ def _members(ensemble, index: int, case: Case, spec: dict, source: Path) -> list
     material = next(m for m in loaded.materials if m.name == bulk[0])
     base = {f"material.{k}": getattr(material, k) for k in ensemble.material}
     base["moisture"] = material.moisture
-    wanted_feeder = spec.get("feeder")
-    rates = [f.get("mass_flow") for f in feeders if wanted_feeder in (None, f.get("name"))]
+    rates = [f.get("mass_flow") for f in _rated_feeders(case.scene, spec)]
     base["feed_rate"] = rates[0] if rates else None
-    wanted_belt = spec.get("belt") or next((f.get("on_belt") for f in feeders), None)
-    belts = case.scene.get("belts") or []
-    speeds = [b.get("speed") for b in belts if wanted_belt in (None, b.get("name"))]
+    speeds = [b.get("speed") for b in _speed_belts(case.scene, spec)[0]]
     base["belt_speed"] = speeds[0] if speeds else None
     for key in ensemble.perturb:
         if base[key] is None:
@@ -246,10 +243,8 @@ def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
     bulk = {f.get("material") for f in feeders}
     if axis in ("material", "moisture") and not bulk:
         raise SweepError(f"{source}: {axis}: the scene has no feeder, so no bulk material")
-    if axis == "feed_rate":
-        wanted = spec.get("feeder")
-        if not any(wanted in (None, f.get("name")) for f in feeders):
-            raise SweepError(f"{source}: feed_rate: the scene has no feeder {wanted!r}")
+    if axis == "feed_rate" and not _rated_feeders(scene, spec):
+        raise SweepError(f"{source}: feed_rate: the scene has no feeder {spec.get('feeder')!r}")
     if axis == "material":
         materials = scene.setdefault("materials", {})
         for name in bulk:
@@ -258,20 +253,29 @@ def _apply(scene: dict, axis: str, value, spec: dict, source: Path) -> None:
         for name in bulk:
             scene["materials"][name] = {**(scene["materials"].get(name) or {}), "moisture": value}
     elif axis == "feed_rate":
-        wanted = spec.get("feeder")
-        for f in feeders:
-            if wanted in (None, f.get("name")):
-                f["mass_flow"] = value
+        for f in _rated_feeders(scene, spec):
+            f["mass_flow"] = value
     elif axis == "belt_speed":
-        belts = scene.get("belts") or []
-        wanted = spec.get("belt") or next(
-            (f.get("on_belt") for f in feeders if f.get("on_belt")), None
-        )
-        hits = [b for b in belts if wanted in (None, b.get("name"))]
+        hits, wanted = _speed_belts(scene, spec)
         if not hits:
             raise SweepError(f"{source}: belt_speed: the scene has no belt {wanted!r}")
         for b in hits:
             b["speed"] = value
+
+
+def _rated_feeders(scene: dict, spec: dict) -> list[dict]:
+    """The feeders ``feed_rate`` sets: the spec's ``feeder``, or every one."""
+    wanted = spec.get("feeder")
+    feeders = [f for f in scene.get("feeders") or [] if isinstance(f, dict)]
+    return [f for f in feeders if wanted in (None, f.get("name"))]
+
+
+def _speed_belts(scene: dict, spec: dict) -> tuple[list[dict], str | None]:
+    """The belts ``belt_speed`` sets (the spec's ``belt``, else the feed belt, else every
+    one) and the name asked for."""
+    feeders = [f for f in scene.get("feeders") or [] if isinstance(f, dict)]
+    wanted = spec.get("belt") or next((f["on_belt"] for f in feeders if f.get("on_belt")), None)
+    return [b for b in scene.get("belts") or [] if wanted in (None, b.get("name"))], wanted
 
 
 # --------------------------------------------------------------------------------- a case

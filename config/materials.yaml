@@ -593,14 +593,14 @@ materials:
     surface_tension_scale: 2.0
     calibration:
       target_angle_deg: 38.0
-      measured_angle_deg: 38.66
-      standard_error_deg: 0.64
-      heap_spread_deg: 4.07
-      interval95_deg: 1.26
+      measured_angle_deg: 38.51
+      standard_error_deg: 0.49
+      heap_spread_deg: 3.95
+      interval95_deg: 0.97
       tolerance_deg: 1.5
-      resolved: false
-      heaps: 40
-      heaps_built: 96
+      resolved: true
+      heaps: 64
+      heaps_built: 120
       calibrated_for:
         rolling_model: constant_torque
         contact_model: hertz
@@ -771,10 +771,10 @@ materials:
         wall_s: 262.0
       - level: 0.644
         tension_scale: 2.0
-        heaps: 40
-        mean_deg: 38.66
-        standard_error_deg: 0.64
-        spread_deg: 4.07
+        heaps: 64
+        mean_deg: 38.51
+        standard_error_deg: 0.49
+        spread_deg: 3.95
         angles_deg:
         - 30.77
         - 42.29
@@ -816,6 +816,30 @@ materials:
         - 41.05
         - 39.59
         - 36.68
+        - 36.05
+        - 39.63
+        - 37.09
+        - 35.74
+        - 33.42
+        - 40.54
+        - 42.76
+        - 36.56
+        - 31.21
+        - 39.13
+        - 31.1
+        - 43.88
+        - 44.89
+        - 42.99
+        - 37.22
+        - 39.43
+        - 34.91
+        - 37.37
+        - 38.57
+        - 33.05
+        - 39.39
+        - 41.59
+        - 41.75
+        - 40.11
         seeds:
         - 57
         - 58
@@ -857,7 +881,31 @@ materials:
         - 94
         - 95
         - 96
-        wall_s: 578.3
+        - 97
+        - 98
+        - 99
+        - 100
+        - 101
+        - 102
+        - 103
+        - 104
+        - 105
+        - 106
+        - 107
+        - 108
+        - 109
+        - 110
+        - 111
+        - 112
+        - 113
+        - 114
+        - 115
+        - 116
+        - 117
+        - 118
+        - 119
+        - 120
+        wall_s: 917.9
       date: '2026-12-24'
   lime_live:
     target_angle_deg: 32.0

@@ -6,10 +6,12 @@ import warp as wp
 from .geometry import candidate_element
 from .types import (
     FLAG_HOLD,
+    FLAG_NEIGHBOUR_CAPACITY,
     FLAG_NEIGHBOUR_OVERFLOW,
     FLAG_REBUILD,
     FLAG_REBUILDS,
     FLAG_REBUILDS_AT_SORT,
+    FLAG_WALL_CANDIDATE_CAPACITY,
     FLAG_WALL_CANDIDATE_OVERFLOW,
     FLAG_WALL_REBUILD,
     FLAG_WALL_REBUILDS,
@@ -21,7 +23,13 @@ from .types import (
     Contacts,
     Walls,
     vec8f,
+    world_flag,
 )
+
+BUILD_ALL = wp.constant(0)
+"""``build_wall_candidates`` in a full build: the worlds that asked for one."""
+BUILD_WALLS = wp.constant(1)
+"""``build_wall_candidates`` on its own: the worlds that asked for wall candidates alone."""
 
 
 @wp.func
@@ -43,18 +51,23 @@ def cell_keys(
     origin: wp.vec3,
     inv_cell: float,
     table_mask: int,
+    world_capacity: int,
     keys: wp.array(dtype=int),
     order: wp.array(dtype=int),
     cells: wp.array(dtype=wp.vec3i),
 ):
+    """World-major keys: world w's cells hash into keys w * (table + 1) + hash, its free slots
+    into the key after them, so the sorted slots of each world stay together and in the order
+    its own run sorts them (the sort is stable)."""
     i = wp.tid()
     order[i] = i
+    base = (i // world_capacity) * (table_mask + 2)
     if flags[i] != PARTICLE_ACTIVE:
-        keys[i] = table_mask + 1  # sorts after every real cell
+        keys[i] = base + table_mask + 1  # sorts after every real cell of its world
         return
     c = cell_of(x[i], origin, inv_cell)
     cells[i] = c
-    keys[i] = cell_hash(c, table_mask)
+    keys[i] = base + cell_hash(c, table_mask)
 
 
 @wp.kernel(enable_backward=False)
@@ -67,7 +80,7 @@ def cell_ranges(
 ):
     s = wp.tid()
     k = keys[s]
-    if k > table_mask:
+    if k % (table_mask + 2) > table_mask:  # a free slot
         return
     if s == 0 or keys[s - 1] != k:
         cell_start[k] = s
@@ -85,6 +98,7 @@ class CellGrid:
     cell_start: wp.array(dtype=int)
     cell_end: wp.array(dtype=int)
     table_mask: int
+    """Each world's hash table has table_mask + 1 keys (and one for its free slots)."""
 
 
 @wp.struct
@@ -92,6 +106,9 @@ class History:
     """The lists as they were before a build, indexed by the old rows (``row_of``), with the
     ids the old rows held."""
 
+    capacity: wp.array(dtype=int)
+    """Per world: the neighbour capacity the old lists were built with (a world's entries
+    beyond it are another world's width, never its own history)."""
     row_of: wp.array(dtype=int)
     id: wp.array(dtype=int)
     neighbour: wp.array2d(dtype=int)
@@ -130,6 +147,9 @@ def build_neighbour_lists(
     i = wp.tid()
     if solver_flags[FLAG_HOLD] == HOLD_SORT:
         return  # the host sorts and builds
+    world = i // contacts.world_capacity
+    if solver_flags[world_flag(world, FLAG_REBUILD)] == 0:
+        return  # this world keeps its lists
     position_at_build[i] = x[i]
     if flags[i] != PARTICLE_ACTIVE:
         count_out[i] = 0
@@ -137,16 +157,18 @@ def build_neighbour_lists(
     xi = x[i]
     ri = radius[i]
     ci = cells[i]
-    capacity = neighbour.shape[0]
-    carry_r = spring_r.shape[0] == capacity and spring_r.shape[1] == neighbour.shape[1]
+    base = world * (table_mask + 2)
+    capacity = solver_flags[world_flag(world, FLAG_NEIGHBOUR_CAPACITY)]
+    width = neighbour.shape[0]
+    carry_r = spring_r.shape[0] == width and spring_r.shape[1] == neighbour.shape[1]
     p = row_of[i]
-    old_n = wp.min(count_old[p], neighbour_old.shape[0])
+    old_n = wp.min(count_old[p], old.capacity[world])
     n = int(0)
     for dz in range(-1, 2):
         for dy in range(-1, 2):
             for dx in range(-1, 2):
                 c = wp.vec3i(ci[0] + dx, ci[1] + dy, ci[2] + dz)
-                key = cell_hash(c, table_mask)
+                key = base + cell_hash(c, table_mask)
                 for s in range(cell_start[key], cell_end[key]):
                     j = order[s]
                     cj = cells[j]
@@ -177,6 +199,7 @@ def build_neighbour_lists(
                         n += 1
     count_out[i] = n
     if n > capacity:
+        wp.atomic_max(solver_flags, world_flag(world, FLAG_NEIGHBOUR_OVERFLOW), n)
         wp.atomic_max(solver_flags, FLAG_NEIGHBOUR_OVERFLOW, n)
         solver_flags[FLAG_HOLD] = HOLD_OVERFLOW
 
@@ -192,9 +215,10 @@ def free_wall_slot(contacts: Contacts, h: int, i: int):
 
 
 @wp.func
-def add_wall_candidate(contacts: Contacts, i: int, n: int, code: int):
-    """Candidate ``n`` of particle i is element ``code`` (if it fits); returns n + 1."""
-    if n < contacts.wall_candidate.shape[0]:
+def add_wall_candidate(contacts: Contacts, i: int, n: int, code: int, capacity: int):
+    """Candidate ``n`` of particle i is element ``code`` (if it fits its world's
+    ``capacity``); returns n + 1."""
+    if n < capacity:
         contacts.wall_candidate[n, i] = code
     return n + 1
 
@@ -215,9 +239,10 @@ def build_wall_candidates(
     x: wp.array(dtype=wp.vec3),
     radius: wp.array(dtype=float),
     flags: wp.array(dtype=int),
-    walls: Walls,
+    world_walls: wp.array(dtype=Walls),
     half_skin: float,
     bridge_reach: float,
+    mode: int,
     contacts: Contacts,
 ):
     """The wall elements particle i can touch, or stay bridged to, before the next build.
@@ -236,6 +261,15 @@ def build_wall_candidates(
     i = wp.tid()
     if contacts.flags[FLAG_HOLD] == HOLD_SORT:
         return  # the host sorts and builds
+    world = i // contacts.world_capacity
+    full = contacts.flags[world_flag(world, FLAG_REBUILD)]
+    if mode == BUILD_ALL and full == 0:
+        return  # this world keeps its lists
+    alone = contacts.flags[world_flag(world, FLAG_WALL_REBUILD)] != 0 and full == 0
+    if mode == BUILD_WALLS and not alone:
+        return  # a full build lists its walls, or this world keeps its candidates
+    walls = world_walls[world]
+    capacity = contacts.flags[world_flag(world, FLAG_WALL_CANDIDATE_CAPACITY)]
     xi = x[i]
     contacts.wall_position_at_build[i] = xi
     if flags[i] != PARTICLE_ACTIVE:
@@ -260,7 +294,7 @@ def build_wall_candidates(
         while wp.mesh_query_aabb_next(query, t):
             p, normal, d, wb, ori = candidate_element(walls, t, xi)
             if d < near:
-                n = add_wall_candidate(contacts, i, n, t)
+                n = add_wall_candidate(contacts, i, n, t, capacity)
             if d < reach and bridged != 0:
                 h = bridged_slot(contacts, i, wb, normal, bridged)
                 if h >= 0:
@@ -275,11 +309,11 @@ def build_wall_candidates(
                     h = bridged_slot(contacts, i, wb, normal, bridged)
                     if h >= 0:
                         if d <= nearest[h] + skin:
-                            n = add_wall_candidate(contacts, i, n, t)
+                            n = add_wall_candidate(contacts, i, n, t, capacity)
     wide = wp.max(near, radius[i] + bridge_reach)
     for k in range(walls.plane_count):
         if wp.dot(xi - walls.plane_point[k], walls.plane_normal[k]) < wide:
-            n = add_wall_candidate(contacts, i, n, walls.triangle_count + k)
+            n = add_wall_candidate(contacts, i, n, walls.triangle_count + k, capacity)
     for k in range(walls.cylinder_count):
         rel = xi - walls.cyl_centre[k]
         along = wp.dot(rel, walls.cyl_axis[k])
@@ -292,12 +326,14 @@ def build_wall_candidates(
             close = rho - walls.cyl_radius[k] < wide
             close = close and wp.abs(along) - walls.cyl_half_length[k] < wide
         if close:
-            n = add_wall_candidate(contacts, i, n, walls.triangle_count + walls.plane_count + k)
+            code = walls.triangle_count + walls.plane_count + k
+            n = add_wall_candidate(contacts, i, n, code, capacity)
     contacts.wall_candidate_count[i] = n
     if n == 0:
         for q in range(contacts.wall_slot_wall.shape[0]):
             free_wall_slot(contacts, q, i)
-    if n > contacts.wall_candidate.shape[0]:
+    if n > capacity:
+        wp.atomic_max(contacts.flags, world_flag(world, FLAG_WALL_CANDIDATE_OVERFLOW), n)
         wp.atomic_max(contacts.flags, FLAG_WALL_CANDIDATE_OVERFLOW, n)
         contacts.flags[FLAG_HOLD] = HOLD_OVERFLOW
 
@@ -341,27 +377,62 @@ def gather_columns_vec3(
 
 
 @wp.kernel(enable_backward=False)
-def hold_if_sort_due(flags: wp.array(dtype=int), sort_interval: int):
+def keep_unsorted(
+    order: wp.array(dtype=int), sorted_worlds: wp.array(dtype=int), world_capacity: int
+):
+    """The sort's order left as it is in the worlds not due a sort."""
+    i = wp.tid()
+    if sorted_worlds[i // world_capacity] == 0:
+        order[i] = i
+
+
+@wp.kernel(enable_backward=False)
+def world_capacities(flags: wp.array(dtype=int), capacity: wp.array(dtype=int)):
+    """Each world's neighbour capacity (one thread a world), as the lists are built now."""
+    w = wp.tid()
+    capacity[w] = flags[world_flag(w, FLAG_NEIGHBOUR_CAPACITY)]
+
+
+@wp.kernel(enable_backward=False)
+def hold_if_sort_due(flags: wp.array(dtype=int), sort_interval: int, worlds: int):
     """Before a rebuild inside a graph (single thread): hold the steps if the spatial sort is
-    due, so the host sorts at the rebuild, as stepping without a graph does."""
-    if sort_interval > 0 and flags[FLAG_REBUILDS] - flags[FLAG_REBUILDS_AT_SORT] >= sort_interval:
-        flags[FLAG_HOLD] = HOLD_SORT
+    due in a world that rebuilds, so the host sorts at the rebuild, as stepping without a
+    graph does."""
+    if sort_interval > 0:
+        for w in range(worlds):
+            if flags[world_flag(w, FLAG_REBUILD)] != 0:
+                built = flags[world_flag(w, FLAG_REBUILDS)]
+                if built - flags[world_flag(w, FLAG_REBUILDS_AT_SORT)] >= sort_interval:
+                    flags[FLAG_HOLD] = HOLD_SORT
 
 
 @wp.kernel(enable_backward=False)
-def end_rebuild(flags: wp.array(dtype=int)):
-    """After a build (single thread): clear the rebuild requests (its wall candidates are new
-    too) and count the build, unless the build was left to the host."""
+def end_rebuild(flags: wp.array(dtype=int), worlds: int):
+    """After a build (single thread): clear the rebuild requests of the worlds built (their
+    wall candidates are new too) and count their builds, unless the build was left to the
+    host; the batch still asks for wall candidates where a world does."""
     if flags[FLAG_HOLD] != HOLD_SORT:
+        walls = int(0)
+        for w in range(worlds):
+            if flags[world_flag(w, FLAG_REBUILD)] != 0:
+                flags[world_flag(w, FLAG_REBUILD)] = 0
+                flags[world_flag(w, FLAG_WALL_REBUILD)] = 0
+                flags[world_flag(w, FLAG_REBUILDS)] = flags[world_flag(w, FLAG_REBUILDS)] + 1
+            walls = walls | flags[world_flag(w, FLAG_WALL_REBUILD)]
         flags[FLAG_REBUILD] = 0
-        flags[FLAG_WALL_REBUILD] = 0
-        flags[FLAG_REBUILDS] = flags[FLAG_REBUILDS] + 1
+        flags[FLAG_WALL_REBUILD] = walls
 
 
 @wp.kernel(enable_backward=False)
-def end_wall_rebuild(flags: wp.array(dtype=int)):
-    """After a wall-candidate build (single thread): clear its request, unless the build was
-    left to the host."""
+def end_wall_rebuild(flags: wp.array(dtype=int), worlds: int):
+    """After a wall-candidate build (single thread): clear the requests of the worlds built
+    and count their builds, unless the build was left to the host (the worlds that also ask
+    for a full build keep theirs for it)."""
     if flags[FLAG_HOLD] != HOLD_SORT:
+        for w in range(worlds):
+            alone = flags[world_flag(w, FLAG_REBUILD)] == 0  # else a full build lists them
+            if flags[world_flag(w, FLAG_WALL_REBUILD)] != 0 and alone:
+                flags[world_flag(w, FLAG_WALL_REBUILD)] = 0
+                count = flags[world_flag(w, FLAG_WALL_REBUILDS)]
+                flags[world_flag(w, FLAG_WALL_REBUILDS)] = count + 1
         flags[FLAG_WALL_REBUILD] = 0
-        flags[FLAG_WALL_REBUILDS] = flags[FLAG_WALL_REBUILDS] + 1

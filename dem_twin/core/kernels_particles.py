@@ -78,19 +78,23 @@ def remove_at_outlets(
     outlet_count: int,
     domain_lower: wp.vec3,
     domain_upper: wp.vec3,
+    world_capacity: int,
     outlet_mass: wp.array(dtype=float),
     outlet_number: wp.array(dtype=int),
-    anomalies: Anomalies,
+    world_anomalies: wp.array(dtype=Anomalies),
 ):
     """Free the slots of particles inside an outlet box or outside the domain.
 
     ``outlet_mass[k]``/``outlet_number[k]`` accumulate the mass [kg] and count removed by
     outlet k; index ``outlet_count`` counts particles that left the domain (lost), which are
     also anomalies: summed per domain face and per wall each last touched, and recorded.
+    Each world has its own ``outlet_count + 1`` totals and its own anomaly counters.
     """
     i = wp.tid()
     if flags[i] != PARTICLE_ACTIVE:
         return
+    world = i // world_capacity
+    row = world * (outlet_count + 1)
     p = x[i]
     for k in range(outlet_count):
         lo = outlet_lower[k]
@@ -98,16 +102,17 @@ def remove_at_outlets(
         if p[0] >= lo[0] and p[1] >= lo[1] and p[2] >= lo[2]:
             if p[0] <= hi[0] and p[1] <= hi[1] and p[2] <= hi[2]:
                 flags[i] = 0
-                wp.atomic_add(outlet_mass, k, mass[i])
-                wp.atomic_add(outlet_number, k, 1)
+                wp.atomic_add(outlet_mass, row + k, mass[i])
+                wp.atomic_add(outlet_number, row + k, 1)
                 return
     face = domain_face(p, domain_lower, domain_upper)
     if face >= 0:
         flags[i] = 0
         m = mass[i]
-        wp.atomic_add(outlet_mass, outlet_count, m)
-        wp.atomic_add(outlet_number, outlet_count, 1)
+        wp.atomic_add(outlet_mass, row + outlet_count, m)
+        wp.atomic_add(outlet_number, row + outlet_count, 1)
         wall = last_wall[i]
+        anomalies = world_anomalies[world]
         wp.atomic_add(anomalies.sums, SUM_LOST_FACE + face, m)
         none = anomalies.sums.shape[0] - 1
         wp.atomic_add(anomalies.sums, wp.where(wall >= 0, SUM_LOST_WALL + wall, none), m)

@@ -6,7 +6,9 @@ One thread per particle gathers the forces of all its contacts and writes only i
 and its own contact history, or, with half lists, a pair kernel computes each pair once and
 adds it to both particles, and the step kernel adds walls and integrates (``step_pairs`` tells
 the list kinds and the split step). State is double-buffered (read ``*_in``, write ``*_out``)
-so the step is race-free.
+so the step is race-free. Slots are shared out to worlds in equal blocks
+(``Contacts.world_capacity``): each thread takes its world's pair table, walls, sensors and
+anomaly counters, so several worlds step in the same launches.
 
 The model choices are compile-time constants: each factory is cached and specialised to the
 constants it needs, so a scene compiles only the work it has (no bridge, wall or sensor code
@@ -110,9 +112,9 @@ def _make_step(
     def step(
         # Model:
         params: StepParams,
-        pairs: PairParams,
+        world_pairs: wp.array(dtype=PairParams),
         particles: Particles,
-        walls: Walls,
+        world_walls: wp.array(dtype=Walls),
         # State in:
         x_in: wp.array(dtype=wp.vec3),
         v_in: wp.array(dtype=wp.vec3),
@@ -125,9 +127,9 @@ def _make_step(
         v_out: wp.array(dtype=wp.vec3),
         w_out: wp.array(dtype=wp.vec3),
         bridges_out: wp.array(dtype=int),
-        # Sensors and anomalies (accumulated):
-        sensors: Sensors,
-        anomalies: Anomalies,
+        # Sensors and anomalies (accumulated), per world:
+        world_sensors: wp.array(dtype=Sensors),
+        world_anomalies: wp.array(dtype=Anomalies),
         # Half lists: pair sums from ``pairs_once``, read and cleared here (else unused):
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
@@ -150,6 +152,10 @@ def _make_step(
             w_out[i] = w_in[i]
             bridges_out[i] = 0
             return
+        world = i // contacts.world_capacity
+        pairs = world_pairs[world]
+        sensors = world_sensors[world]
+        anomalies = world_anomalies[world]
         x, v, w, r, m, inertia, mat, share_i = own_state(
             particles, x_in, v_in, w_in, bridges_in, i
         )
@@ -181,7 +187,8 @@ def _make_step(
 
         if wp.static(has_walls):
             f, tq, ratio, wall_bridges = wall_contacts(
-                params, pairs, walls, contacts, i, x, v, w, r, m, inertia, mat, share_i,
+                params, pairs, world_walls[world], contacts, i, x, v, w, r, m, inertia, mat,
+                share_i,
                 particles.id[i], sensors, anomalies, scratch,
             )  # fmt: skip
             force += f
@@ -196,10 +203,10 @@ def _make_step(
         v_out[i] = v_new
         w_out[i] = w_new
         bridges_out[i] = bridges
-        request_pair_rebuild(params, contacts, i, x_new)
+        request_pair_rebuild(params, contacts, world, i, x_new)
         if wp.static(has_walls):
-            request_wall_rebuild(params, contacts, i, x_new)
+            request_wall_rebuild(params, contacts, world, i, x_new)
         if max_ratio > 0.0:
-            wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
+            wp.atomic_max(contacts.max_overlap_ratio, world, max_ratio)
 
     return step

@@ -9,6 +9,11 @@ the GPU, and on the CPU Warp's recorded operation stream, replayed in C++ (which
 Python argument packing of every launch: several times faster on small scenes,
 BENCHMARKS.md). Graphs hold the addresses of the arrays they were captured with, so each is
 kept for the state and control it was captured for.
+
+A solver may step several worlds (``Solver`` of a list of models): independent runs in equal
+blocks of one state's slots, each under its own control, in the same launches and graphs.
+Each world is built, sorted and grown as it would be alone (``lists.py``), so on the CPU a
+world of a batch is the same run alone, bit for bit.
 """
 
 import logging
@@ -18,14 +23,14 @@ import numpy as np
 import warp as wp
 
 from . import kernels_particles as kp
-from .anomalies import Anomalies
+from .binding import Binding, check_worlds
 from .contact_laws import RESTING_STEPS
 from .control import Control
 from .kernels_step import make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
 from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions
-from .state import ANOMALY_FIELDS, State, array_bytes
+from .state import State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_FAULT_COUNT,
@@ -36,6 +41,7 @@ from .types import (
     HOLD_OVERFLOW,
     TOUCH_CONTACT,
     EntryScratch,
+    PairParams,
     StepParams,
 )
 
@@ -52,44 +58,34 @@ capture follows each growth of the lists)."""
 class NonFiniteStateError(RuntimeError):
     """Some particles reached a non-finite state (they were frozen and deactivated)."""
 
-    def __init__(self, message: str, particle_ids: list[int]):
+    def __init__(self, message: str, particle_ids: list[int], worlds: list[int]):
         super().__init__(message)
         self.particle_ids = particle_ids
-
-
-class _Binding:
-    """What the launches of one (state, control) pair read: the walls the step sees (the
-    model's, with the control's speeds and the state's pose) and the anomaly counters with
-    the control's speed limit; and the graphs captured with them."""
-
-    def __init__(self, model: Model, state: State, control: Control):
-        self.state, self.control = state, control
-        pose = state.wall_pose
-        self.walls = control.wall_struct(pose.walls if pose is not None else None)
-        self.anomalies = Anomalies()
-        for name in ANOMALY_FIELDS:
-            setattr(self.anomalies, name, getattr(state.anomalies, name))
-        self.anomalies.speed_limit = control.speed_limit
-        self.graphs: dict[int, object] = {}
-        """Graphs by the (even, power-of-two) number of steps each replays."""
-        self.home = None
-        """The position buffer the graphs were captured with."""
-        self.contacts = state.contacts
-        """The lists the graphs were captured with (a growth makes new ones)."""
+        self.worlds = worlds
+        """The world of each particle (ids are each world's own)."""
 
 
 class Solver:
     """Advances states of ``model`` with ``capacity`` particle slots by ``step``.
 
     Args:
-        model: the static model.
-        capacity: particle slots of its states.
-        options: time step, skins, list sizes and kernel choices.
+        model: the static model, or one per world (models that differ in walls, materials
+            and sensors, not in contact laws: ``binding.check_worlds``).
+        capacity: particle slots of each world of its states.
+        options: time step, skins, list sizes and kernel choices (one for every world).
     """
 
-    def __init__(self, model: Model, capacity: int, options: SolverOptions):
+    def __init__(self, model, capacity: int, options: SolverOptions):
         if capacity < 1:
             raise ValueError("particle capacity must be at least 1")
+        self.models: list[Model] = list(model) if isinstance(model, (list, tuple)) else [model]
+        """The model of each world."""
+        check_worlds(self.models)
+        model = self.models[0]
+        self.worlds = len(self.models)
+        self.world_capacity = capacity
+        """Particle slots of each world."""
+        capacity *= self.worlds
         if options.bridge_reach > options.skin:
             raise ValueError(
                 f"skin {options.skin} m is shorter than the bridge rupture distance "
@@ -98,6 +94,7 @@ class Solver:
         self.model = model
         self.options = options
         self.capacity = capacity
+        """Particle slots of all worlds."""
         self.device = model.device
         half = options.half_lists
         self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
@@ -137,6 +134,7 @@ class Solver:
         self.lists = ListBuilder(
             model,
             capacity,
+            self.worlds,
             2.0 * options.max_radius + options.skin,
             options.skin,
             self.params.wall_half_skin,
@@ -150,9 +148,15 @@ class Solver:
         """Half lists: force, torque and bridges of each particle's pairs, summed by the pair
         kernel and cleared by the step kernel."""
         self._scratch: EntryScratch | None = None
-        self._density = wp.array(model.material_density, dtype=float, device=self.device)
+        self._density = [
+            wp.array(m.material_density, dtype=float, device=self.device) for m in self.models
+        ]
+        self._pairs = wp.array(
+            [m.pairs for m in self.models], dtype=PairParams, device=self.device
+        )
+        """Per world: the material pairs' contact parameters."""
         self._outlet_lower, self._outlet_upper = self._outlet_boxes()
-        self._bindings: dict[tuple[int, int], _Binding] = {}
+        self._bindings: dict[tuple, Binding] = {}
         self._graphs_failed = False
         self.graph_steps = GRAPH_STEPS if self.device.is_cuda else CPU_GRAPH_STEPS
         """Largest graph [steps]: longer batches replay it repeatedly."""
@@ -162,17 +166,17 @@ class Solver:
         """A new, empty state for this solver's model and capacity."""
         o = self.options
         return State(
-            self.model,
-            self.capacity,
+            self.models,
+            self.world_capacity,
             o.neighbour_capacity,
             o.wall_candidate_capacity,
             len(o.outlets),
             o.entry_major,
         )
 
-    def control(self, moisture=(), feed_rate: dict | None = None) -> Control:
-        """A control at the model's initial wall speeds."""
-        return Control(self.model, moisture, feed_rate)
+    def control(self, moisture=(), feed_rate: dict | None = None, world: int = 0) -> Control:
+        """A control at the initial wall speeds of ``world``'s model."""
+        return Control(self.models[world], moisture, feed_rate)
 
     def forget(self, state: State) -> None:
         """Drop the graphs captured for ``state`` (a state no longer stepped)."""
@@ -200,15 +204,23 @@ class Solver:
             wp.array(upper, dtype=wp.vec3, device=self.device),
         )
 
-    def _binding(self, state: State, control: Control) -> _Binding:
-        if state.model is not self.model or control.model is not self.model:
-            raise ValueError("the state and the control must belong to the solver's model")
+    def _binding(self, state: State, control) -> Binding:
+        controls = list(control) if isinstance(control, (list, tuple)) else [control]
+        if len(controls) != self.worlds or len(state.models) != self.worlds:
+            raise ValueError(f"the solver steps {self.worlds} worlds: a state and a control each")
+        for k, m in enumerate(self.models):
+            if state.models[k] is not m or controls[k].model is not m:
+                raise ValueError(f"world {k}: the state and the control must be of its model")
         if state.capacity != self.capacity:
             raise ValueError(f"state of {state.capacity} slots, solver of {self.capacity}")
-        key = (id(state), id(control))
+        key = (id(state), *map(id, controls))
         b = self._bindings.get(key)
-        if b is None or b.state is not state or b.control is not control:
-            b = self._bindings[key] = _Binding(self.model, state, control)
+        if (
+            b is None
+            or b.state is not state
+            or any(a is not c for a, c in zip(b.controls, controls, strict=True))
+        ):
+            b = self._bindings[key] = Binding(state, controls)
         if b.contacts is not state.contacts:  # the lists grew: new arrays
             b.graphs, b.home, b.contacts = {}, None, state.contacts
         return b
@@ -228,9 +240,18 @@ class Solver:
 
     # ----------------------------------------------------------------------------- particles
     def add_particles(
-        self, state: State, position, velocity, angular_velocity, radius, material, liquid=None
+        self,
+        state: State,
+        position,
+        velocity,
+        angular_velocity,
+        radius,
+        material,
+        liquid=None,
+        world: int = 0,
     ) -> np.ndarray:
-        """Insert particles into free slots of ``state``; returns their ids.
+        """Insert particles into free slots of ``world`` of ``state``; returns their ids
+        (each world numbers its own).
 
         Args:
             position, velocity, angular_velocity: shape [k, 3] [m], [m/s], [rad/s].
@@ -246,14 +267,17 @@ class Solver:
         material = np.asarray(material, dtype=np.int32).reshape(k)
         if np.any(radius <= 0) or np.any(radius > self.options.max_radius * (1 + 1e-6)):
             raise ValueError(f"particle radii must be in (0, {self.options.max_radius}] m")
-        if np.any(material < 0) or np.any(material >= self.model.material_count):
+        if np.any(material < 0) or np.any(material >= self.models[world].material_count):
             raise ValueError("particle material index out of range")
-        free = state.free_slots()
+        free = state.free_slots(world)
         if len(free) < k:
-            raise RuntimeError(f"particle capacity {state.capacity} exhausted ({k} to insert)")
+            raise RuntimeError(
+                f"particle capacity {state.world_capacity} exhausted ({k} to insert)"
+            )
         slots = free[:k].astype(np.int32)
-        ids = np.arange(state.next_id, state.next_id + k, dtype=np.int32)
-        state.next_id += k
+        first = state.next_id[world]
+        ids = np.arange(first, first + k, dtype=np.int32)
+        state.next_id[world] += k
         d = self.device
 
         def arr(a, dtype):
@@ -272,7 +296,7 @@ class Solver:
                 arr(material, int),
                 arr(ids, int),
                 arr(np.zeros(k) if liquid is None else np.asarray(liquid).reshape(k), float),
-                self._density,
+                self._density[world],
                 state.x[0],
                 state.v[0],
                 state.w[0],
@@ -282,7 +306,7 @@ class Solver:
             ],
             device=d,
         )
-        self.lists.request_rebuild(state)
+        self.lists.request_rebuild(state, world)
         return ids.astype(np.int64)
 
     def remove_particles(self, state: State, slots) -> None:
@@ -360,14 +384,14 @@ class Solver:
         """Bytes of device memory ``state`` and this solver's scratch for it hold."""
         scratch = self._entry_scratch(state)
         fields = ("force", "torque", "ratio", "point", "normal", "distance", "body")
-        own = [*self._pair_sums, self._density, *(getattr(scratch, f) for f in fields)]
+        own = [*self._pair_sums, *self._density, *(getattr(scratch, f) for f in fields)]
         return state.device_bytes() + self.lists.device_bytes() + array_bytes(own)
 
-    def _launch_step(self, b: _Binding) -> None:
+    def _launch_step(self, b: Binding) -> None:
         k, s, d = self._kernels, b.state, self.device
         c, n = s.contacts, self.capacity
         motion = [s.x[0], s.v[0], s.w[0], s.bridges[0]]
-        common = [self.params, self.model.pairs, s.particles, *motion, c, s.sensors, b.anomalies]
+        common = [self.params, self._pairs, s.particles, *motion, c, b.sensors, b.anomalies]
         if k.pairs_once is not None:
             wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
         scratch = self._entry_scratch(s)
@@ -386,7 +410,7 @@ class Solver:
             dim=n,
             inputs=[
                 self.params,
-                self.model.pairs,
+                self._pairs,
                 s.particles,
                 b.walls,
                 *motion,
@@ -395,7 +419,7 @@ class Solver:
                 s.v[1],
                 s.w[1],
                 s.bridges[1],
-                s.sensors,
+                b.sensors,
                 b.anomalies,
                 *self._pair_sums,
                 scratch,
@@ -405,8 +429,8 @@ class Solver:
         for buffers in (s.x, s.v, s.w, s.bridges):
             buffers[0], buffers[1] = buffers[1], buffers[0]
 
-    def _move_walls(self, b: _Binding) -> None:
-        pose, control = b.state.wall_pose, b.control
+    def _move_walls(self, b: Binding) -> None:
+        pose, control = b.state.wall_pose, b.controls[0]  # one world: check_worlds
         walls = pose.walls
         wp.launch(
             kp.move_triangles,
@@ -431,7 +455,7 @@ class Solver:
         # Moving geometry invalidates wall candidates: rebuild every step it moves.
         self.lists.request_rebuild(b.state)
 
-    def _remove_outside(self, b: _Binding) -> None:
+    def _remove_outside(self, b: Binding) -> None:
         o, s = self.options, b.state
         wp.launch(
             kp.remove_at_outlets,
@@ -447,6 +471,7 @@ class Solver:
                 len(o.outlets),
                 wp.vec3(*o.domain_lower),
                 wp.vec3(*o.domain_upper),
+                self.world_capacity,
                 s.outlet_mass,
                 s.outlet_number,
                 b.anomalies,
@@ -471,7 +496,7 @@ class Solver:
             self.lists.maybe_rebuild(state)  # the rebuild request stands, and the sort is due
         return held
 
-    def _step_graph(self, b: _Binding, count: int) -> int:
+    def _step_graph(self, b: Binding, count: int) -> int:
         """``count`` steps as graphs of power-of-two sizes up to the device's largest (each
         captured once, so a batch cut short by a feeder event reuses the graphs instead of
         capturing anew); an odd last step runs plainly. After a graph whose steps held, the
@@ -497,21 +522,21 @@ class Solver:
                 return left  # the host acts before any more steps
         return self._plain_steps(b, left)
 
-    def _plain_steps(self, b: _Binding, count: int) -> int:
+    def _plain_steps(self, b: Binding, count: int) -> int:
         for _ in range(count):
             self.lists.maybe_rebuild(b.state)
-            b = self._binding(b.state, b.control)  # a growth made new lists
+            b = self._binding(b.state, b.controls)  # a growth made new lists
             self._launch_step(b)
             if b.state.wall_pose is not None:
                 self._move_walls(b)
             self._remove_outside(b)
         return 0
 
-    def _capture(self, b: _Binding, size: int):
+    def _capture(self, b: Binding, size: int):
         """Capture ``size`` (even) steps as a graph; None if this build cannot capture."""
         s, lists = b.state, self.lists
         lists.maybe_rebuild(s)
-        b = self._binding(s, b.control)
+        b = self._binding(s, b.controls)
         # Sort once outside the capture so the radix sort's scratch memory already exists
         # at full size: memory allocated while capturing would be baked into the graph.
         lists.compute_order(s)
@@ -550,10 +575,13 @@ class Solver:
             ids_slots = state.contacts.fault_ids.numpy()[: min(f["faults"], FAULT_ID_CAPACITY)]
             self.remove_particles(state, ids_slots)
             ids = state.particles.id.numpy()[ids_slots].tolist()
+            worlds = (ids_slots // self.world_capacity).tolist()
             flags = state.contacts.flags
             flags[FLAG_FAULT_COUNT : FLAG_FAULT_COUNT + 1].zero_()
+            where = f" (worlds {sorted(set(worlds))})" if self.worlds > 1 else ""
             raise NonFiniteStateError(
                 f"{f['faults']} particle(s) reached a non-finite state at "
-                f"t={self.time(state):.6g} s and were removed; particle ids {ids}",
+                f"t={self.time(state):.6g} s and were removed; particle ids {ids}{where}",
                 ids,
+                worlds,
             )

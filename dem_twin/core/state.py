@@ -9,6 +9,11 @@ outlet took), the geometry of moving wall meshes, and the counters a run keeps (
 rebuilds, the next particle id). The static description of the scene is the ``Model``; the
 live inputs are the ``Control``; the ``Solver`` advances a state under both.
 
+A state may hold several worlds (``worlds``): independent runs of their own models (a design
+each, or one model under other inputs) in equal blocks of slots, stepped in the same launches
+with no contact across them, each with its own sensors, anomaly counters, outlet totals and
+particle ids.
+
 States are independent objects: ``copy`` makes a second one on the same device (a branch of a
 run), and ``save``/``load`` write and read a versioned checkpoint that carries the scene's
 fingerprint, so a run resumed from it continues exactly as the run it was taken from.
@@ -28,14 +33,17 @@ from .sensors import make_sensors
 from .types import (
     FAULT_ID_CAPACITY,
     FLAG_COUNT,
+    FLAG_NEIGHBOUR_CAPACITY,
     FLAG_REBUILDS,
+    FLAG_WALL_CANDIDATE_CAPACITY,
     FLAG_WALL_REBUILDS,
     MAX_WALL_CONTACTS,
     Contacts,
     Particles,
+    Walls,
 )
 
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2
 """Layout of a checkpoint file; a file of another version is refused."""
 
 PARTICLE_FIELDS = ("radius", "mass", "inertia", "material", "flags", "liquid", "id")
@@ -56,7 +64,11 @@ MOTION_FIELDS = ("x", "v", "w", "bridges")
 """The double-buffered arrays: position [m], velocity [m/s], spin [rad/s], bridges."""
 WALL_POSE_FIELDS = ("origin", "tri_a", "tri_b", "tri_c", "tri_normal")
 """Geometry of moving wall meshes in ``types.Walls`` (held only when some mesh moves)."""
-COUNTERS = ("step_count", "next_id", "holds", "held_steps", "overflow_events")
+COUNTERS = (
+    "step_count", "next_id", "holds", "held_steps", "overflow_events", "world_overflow_events",
+)  # fmt: skip
+LIST_COUNTERS = ("next_id", "world_overflow_events")
+"""Counters held per world."""
 
 
 class CheckpointError(ValueError):
@@ -64,11 +76,12 @@ class CheckpointError(ValueError):
 
 
 class State:
-    """The device state of one run of ``model``.
+    """The device state of a run of ``model``, or of one run per world.
 
     Args:
-        model: the static model it belongs to.
-        capacity: particle slots.
+        model: the static model it belongs to, or one per world (models of one structure:
+            ``Solver`` checks them).
+        world_capacity: particle slots of each world.
         neighbour_capacity, wall_candidate_capacity: list entries per particle (grown by the
             solver when a build overflows them).
         outlets: number of outlet boxes (mass is counted per outlet, then lost mass).
@@ -77,28 +90,38 @@ class State:
 
     def __init__(
         self,
-        model: Model,
-        capacity: int,
+        model,
+        world_capacity: int,
         neighbour_capacity: int,
         wall_candidate_capacity: int,
         outlets: int = 0,
         entry_major: bool = False,
     ):
-        if capacity < 1:
+        if world_capacity < 1:
             raise ValueError("particle capacity must be at least 1")
-        self.model = model
-        self.device = model.device
-        self.capacity = capacity
+        self.models: list[Model] = list(model) if isinstance(model, (list, tuple)) else [model]
+        """The model of each world."""
+        self.model = self.models[0]
+        self.worlds = len(self.models)
+        if self.worlds > 1 and any(m.moving_mesh for m in self.models):
+            raise ValueError("worlds with moving wall meshes are not supported")
+        self.device = self.model.device
+        self.world_capacity = world_capacity
+        """Particle slots of each world: slot i belongs to world i // world_capacity."""
+        self.capacity = capacity = world_capacity * self.worlds
+        """Particle slots of all worlds."""
         self.entry_major = entry_major
         self.step_count = 0
         """Steps advanced so far."""
-        self.next_id = 0
-        """Id the next inserted particle gets."""
+        self.next_id = [0] * self.worlds
+        """Per world: the id the next particle inserted there gets."""
         self.holds = 0
         """Times graph steps held their state for the host to sort or grow the lists."""
         self.held_steps = 0
         """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
         self.overflow_events = 0
+        self.world_overflow_events = [0] * self.worlds
+        """Per world: the builds that overflowed its lists (grown since)."""
         """Builds that overflowed a contact list (grown since)."""
         n = capacity
         self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
@@ -112,19 +135,32 @@ class State:
             setattr(p, name, self._zeros(n, dtype))
         self.particles = p
         self.contacts = self.allocate_contacts(neighbour_capacity, wall_candidate_capacity)
-        spec = model.spec
-        self.sensors = make_sensors(
-            model.grid, len(spec.triangles), len(spec.walls), self.device, model.patch_layout,
-            model.acoustic_pairs,
-        )  # fmt: skip
-        """Impact-energy grid, per-triangle and per-patch accumulators (``sensors.py``)."""
-        self.anomalies = make_anomalies(len(spec.walls), self.device)
-        """Deep overlaps, implausible impacts, dropped wall contacts, lost particles."""
-        self.outlet_mass = self._zeros(outlets + 1, float)
-        """Mass taken by each outlet box, then the mass lost from the domain [kg]."""
-        self.outlet_number = self._zeros(outlets + 1, int)
-        self.wall_pose = WallPose(model) if model.moving_mesh else None
+        self.world_sensors = [
+            make_sensors(
+                m.grid, len(m.spec.triangles), len(m.spec.walls), self.device, m.patch_layout,
+                m.acoustic_pairs,
+            )
+            for m in self.models
+        ]  # fmt: skip
+        """Per world: impact-energy grid, per-triangle and per-patch accumulators
+        (``sensors.py``)."""
+        self.sensors = self.world_sensors[0]
+        self.world_anomalies = [
+            make_anomalies(len(m.spec.walls), self.device) for m in self.models
+        ]
+        """Per world: deep overlaps, implausible impacts, dropped wall contacts, lost
+        particles."""
+        self.anomalies = self.world_anomalies[0]
+        self.outlets = outlets
+        self.outlet_mass = self._zeros(self.worlds * (outlets + 1), float)
+        """Per world: the mass taken by each outlet box, then the mass lost from the domain
+        [kg]."""
+        self.outlet_number = self._zeros(self.worlds * (outlets + 1), int)
+        self.wall_pose = WallPose(self.model) if self.model.moving_mesh else None
         """Moving meshes only: the walls' origins and triangles, moved by each step."""
+        geometry = [self.wall_pose.walls] if self.wall_pose is not None else []
+        geometry = geometry or [m.walls for m in self.models]
+        self._geometry = wp.array(geometry, dtype=Walls, device=self.device)
 
     # ----------------------------------------------------------------------------- allocation
     def _zeros(self, shape, dtype) -> wp.array:
@@ -164,10 +200,22 @@ class State:
         c.last_wall = wp.full(n, -1, dtype=int, device=self.device)
         c.position_at_build = self._zeros(n, wp.vec3)
         c.wall_position_at_build = self._zeros(n, wp.vec3)
-        c.flags = self._zeros(FLAG_COUNT, int)
+        flags = np.zeros((self.worlds + 1, FLAG_COUNT), dtype=np.int32)
+        flags[1:, FLAG_NEIGHBOUR_CAPACITY], flags[1:, FLAG_WALL_CANDIDATE_CAPACITY] = m, q
+        c.flags = wp.array(flags.reshape(-1), dtype=int, device=self.device)
+        c.world_capacity = self.world_capacity
         c.fault_ids = self._zeros(FAULT_ID_CAPACITY, int)
-        c.max_overlap_ratio = self._zeros(1, float)
+        c.max_overlap_ratio = self._zeros(self.worlds, float)
         return c
+
+    def world_walls(self) -> wp.array:
+        """Each world's wall geometry (the moving pose where a mesh moves), for the builds."""
+        return self._geometry
+
+    def world_slots(self, world: int) -> slice:
+        """The slots of ``world``."""
+        c = self.world_capacity
+        return slice(world * c, (world + 1) * c)
 
     @property
     def neighbour_capacity(self) -> int:
@@ -178,14 +226,27 @@ class State:
         return self.contacts.wall_candidate.shape[0]
 
     # ----------------------------------------------------------------------------- reading
-    def free_slots(self) -> np.ndarray:
-        """Indices of unused particle slots."""
-        return np.flatnonzero(self.particles.flags.numpy() == 0)
+    def free_slots(self, world: int | None = None) -> np.ndarray:
+        """Indices of unused particle slots (of ``world``; default of every world)."""
+        free = self.particles.flags.numpy() == 0
+        if world is not None:
+            free[: self.world_slots(world).start] = False
+            free[self.world_slots(world).stop :] = False
+        return np.flatnonzero(free)
 
-    def particle_arrays(self) -> dict[str, np.ndarray]:
-        """Host copies of the active particles' state (device coordinates)."""
+    def world_outlet_mass(self, world: int = 0) -> np.ndarray:
+        """The mass [kg] each outlet of ``world`` took, then the mass it lost."""
+        k = self.outlets + 1
+        return self.outlet_mass.numpy()[world * k : (world + 1) * k]
+
+    def particle_arrays(self, world: int | None = None) -> dict[str, np.ndarray]:
+        """Host copies of the active particles' state (device coordinates), of ``world``
+        (default of every world)."""
         p = self.particles
         active = p.flags.numpy() == 1
+        if world is not None:
+            active[: self.world_slots(world).start] = False
+            active[self.world_slots(world).stop :] = False
         return {
             "position": self.x[0].numpy()[active].astype(np.float64),
             "velocity": self.v[0].numpy()[active].astype(np.float64),
@@ -196,26 +257,38 @@ class State:
             "id": p.id.numpy()[active].astype(np.int64),
         }
 
+    def _world_flag(self, world: int, flag: int) -> int:
+        return int(self.contacts.flags.numpy()[(world + 1) * FLAG_COUNT + flag])
+
     @property
     def rebuild_count(self) -> int:
-        """Neighbour rebuilds so far (read from the device)."""
-        return int(self.contacts.flags.numpy()[FLAG_REBUILDS])
+        """Neighbour rebuilds of world 0 so far (read from the device)."""
+        return self.rebuilds(0)
+
+    def rebuilds(self, world: int) -> int:
+        """Neighbour rebuilds of ``world`` so far (read from the device)."""
+        return self._world_flag(world, FLAG_REBUILDS)
 
     @property
     def wall_rebuild_count(self) -> int:
-        """Wall-candidate builds on their own so far (read from the device)."""
-        return int(self.contacts.flags.numpy()[FLAG_WALL_REBUILDS])
+        """Wall-candidate builds on their own of world 0 so far (read from the device)."""
+        return self._world_flag(0, FLAG_WALL_REBUILDS)
 
-    def max_overlap_ratio(self, reset: bool = True) -> float:
-        """Largest overlap / radius since the last reset."""
-        value = float(self.contacts.max_overlap_ratio.numpy()[0])
-        if reset:
+    def max_overlap_ratio(self, reset: bool = True, world: int | None = None) -> float:
+        """Largest overlap / radius since the last reset (in ``world``; default in any, and
+        then every world's is reset)."""
+        values = self.contacts.max_overlap_ratio.numpy()
+        value = float(values.max() if world is None else values[world])
+        if reset and world is None:
             self.contacts.max_overlap_ratio.zero_()
+        elif reset:
+            self.contacts.max_overlap_ratio[world : world + 1].zero_()
         return value
 
-    def read_anomalies(self) -> AnomalyWindow:
-        """The anomalies since the last read (then zeroed; see ``core.anomalies``)."""
-        return read_and_reset(self.anomalies)
+    def read_anomalies(self, world: int = 0) -> AnomalyWindow:
+        """The anomalies of ``world`` since the last read (then zeroed; see
+        ``core.anomalies``)."""
+        return read_and_reset(self.world_anomalies[world])
 
     # ----------------------------------------------------------------------------- copies
     def _arrays(self) -> dict[str, wp.array]:
@@ -227,12 +300,16 @@ class State:
             out[f"particles.{name}"] = getattr(self.particles, name)
         for name in ENTRY_FIELDS + SLOT_FIELDS:
             out[f"contacts.{name}"] = getattr(self.contacts, name)
-        for name in sensor_fields.FIELDS:
-            out[f"sensors.{name}"] = getattr(self.sensors, name)
-        for name in (*PATCH_FIELDS, "unmapped", *NOISE_FIELDS):
-            out[f"sensors.patches.{name}"] = getattr(self.sensors.patches, name)
-        for name in ANOMALY_FIELDS:
-            out[f"anomalies.{name}"] = getattr(self.anomalies, name)
+        for w, (sensors, anomalies) in enumerate(
+            zip(self.world_sensors, self.world_anomalies, strict=True)
+        ):
+            world = f"world{w}." if w else ""
+            for name in sensor_fields.FIELDS:
+                out[f"{world}sensors.{name}"] = getattr(sensors, name)
+            for name in (*PATCH_FIELDS, "unmapped", *NOISE_FIELDS):
+                out[f"{world}sensors.patches.{name}"] = getattr(sensors.patches, name)
+            for name in ANOMALY_FIELDS:
+                out[f"{world}anomalies.{name}"] = getattr(anomalies, name)
         out["outlet_mass"], out["outlet_number"] = self.outlet_mass, self.outlet_number
         if self.wall_pose is not None:
             for name in WALL_POSE_FIELDS:
@@ -249,7 +326,10 @@ class State:
     def assign(self, other: "State") -> None:
         """Make this state equal to ``other`` (a state of the same model and capacity),
         reallocating the contact lists where ``other``'s have grown."""
-        if other.model is not self.model or other.capacity != self.capacity:
+        same = len(other.models) == len(self.models) and all(
+            a is b for a, b in zip(other.models, self.models, strict=True)
+        )
+        if not same or other.capacity != self.capacity:
             raise ValueError("states of different models or capacities cannot be assigned")
         if self.entry_major != other.entry_major:
             raise ValueError("states of different entry layouts cannot be assigned")
@@ -262,16 +342,17 @@ class State:
         if self.wall_pose is not None:
             self.wall_pose.mesh.refit()
         for name in COUNTERS:
-            setattr(self, name, getattr(other, name))
+            value = getattr(other, name)
+            setattr(self, name, list(value) if isinstance(value, list) else value)
 
     def copy(self) -> "State":
         """An independent state equal to this one."""
         out = State(
-            self.model,
-            self.capacity,
+            self.models,
+            self.world_capacity,
             self.neighbour_capacity,
             self.wall_candidate_capacity,
-            len(self.outlet_mass) - 1,
+            self.outlets,
             self.entry_major,
         )
         out.assign(self)
@@ -288,10 +369,11 @@ class State:
         header = {
             "version": CHECKPOINT_VERSION,
             "fingerprint": fingerprint,
-            "capacity": self.capacity,
+            "world_capacity": self.world_capacity,
+            "worlds": self.worlds,
             "neighbour_capacity": self.neighbour_capacity,
             "wall_candidate_capacity": self.wall_candidate_capacity,
-            "outlets": len(self.outlet_mass) - 1,
+            "outlets": self.outlets,
             "entry_major": self.entry_major,
             "counters": {name: getattr(self, name) for name in COUNTERS},
             "host": extra.pop("host", None),
@@ -304,9 +386,10 @@ class State:
         tmp.replace(path)
 
     @classmethod
-    def load(cls, path, model: Model, fingerprint: str) -> tuple["State", dict]:
-        """Read a checkpoint written by ``save`` for a model of the same scene; returns the
-        state and the ``extra`` it was saved with.
+    def load(cls, path, model, fingerprint: str) -> tuple["State", dict]:
+        """Read a checkpoint written by ``save`` for a model of the same scene (or the models
+        of its worlds, the fingerprint theirs); returns the state and the ``extra`` it was
+        saved with.
 
         Raises:
             CheckpointError: not a checkpoint, another version, or another scene or model.
@@ -327,9 +410,12 @@ class State:
                 f"{path}: taken from another scene or model (fingerprint "
                 f"{header['fingerprint'][:12]}, this scene {fingerprint[:12]})"
             )
+        models = list(model) if isinstance(model, (list, tuple)) else [model]
+        if header["worlds"] != len(models):
+            raise CheckpointError(f"{path}: {header['worlds']} worlds, not {len(models)}")
         state = cls(
-            model,
-            header["capacity"],
+            models,
+            header["world_capacity"],
             header["neighbour_capacity"],
             header["wall_candidate_capacity"],
             header["outlets"],
@@ -343,7 +429,8 @@ class State:
         if state.wall_pose is not None:
             state.wall_pose.mesh.refit()
         for name, value in header["counters"].items():
-            setattr(state, name, int(value))
+            many = name in LIST_COUNTERS
+            setattr(state, name, [int(v) for v in value] if many else int(value))
         extra = {k[len("extra.") :]: data[k] for k in data.files if k.startswith("extra.")}
         extra["host"] = header["host"]
         return state, extra

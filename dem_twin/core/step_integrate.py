@@ -18,6 +18,7 @@ from .types import (
     FLAG_WALL_REBUILD,
     Contacts,
     StepParams,
+    world_flag,
 )
 
 
@@ -53,18 +54,24 @@ def symplectic_euler(
 
 
 @wp.func(inline=True)
-def request_pair_rebuild(params: StepParams, contacts: Contacts, i: int, x_new: wp.vec3):
-    """Flag a rebuild of the neighbour lists once particle i at x_new [m] has moved half the
-    skin since they were built."""
+def request_pair_rebuild(
+    params: StepParams, contacts: Contacts, world: int, i: int, x_new: wp.vec3
+):
+    """Flag a rebuild of the neighbour lists of ``world`` once its particle i at x_new [m]
+    has moved half the skin since they were built."""
     moved = x_new - contacts.position_at_build[i]
     if wp.dot(moved, moved) > params.half_skin * params.half_skin:
+        contacts.flags[world_flag(world, FLAG_REBUILD)] = 1
         contacts.flags[FLAG_REBUILD] = 1
 
 
 @wp.func(inline=True)
-def request_wall_rebuild(params: StepParams, contacts: Contacts, i: int, x_new: wp.vec3):
-    """Flag a rebuild of the wall candidates once particle i at x_new [m] has moved half the
-    wall skin since they were built."""
+def request_wall_rebuild(
+    params: StepParams, contacts: Contacts, world: int, i: int, x_new: wp.vec3
+):
+    """Flag a rebuild of the wall candidates of ``world`` once its particle i at x_new [m]
+    has moved half the wall skin since they were built."""
     moved = x_new - contacts.wall_position_at_build[i]
     if wp.dot(moved, moved) > params.wall_half_skin * params.wall_half_skin:
+        contacts.flags[world_flag(world, FLAG_WALL_REBUILD)] = 1
         contacts.flags[FLAG_WALL_REBUILD] = 1

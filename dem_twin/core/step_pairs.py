@@ -434,15 +434,15 @@ def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int,
     @wp.kernel(enable_backward=False, module="unique")
     def pairs_once(
         params: StepParams,
-        pairs: PairParams,
+        world_pairs: wp.array(dtype=PairParams),
         particles: Particles,
         x_in: wp.array(dtype=wp.vec3),
         v_in: wp.array(dtype=wp.vec3),
         w_in: wp.array(dtype=wp.vec3),
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
-        sensors: Sensors,
-        anomalies: Anomalies,
+        world_sensors: wp.array(dtype=Sensors),
+        world_anomalies: wp.array(dtype=Anomalies),
         pair_force: wp.array(dtype=wp.vec3),
         pair_torque: wp.array(dtype=wp.vec3),
         pair_bridges: wp.array(dtype=int),
@@ -451,6 +451,10 @@ def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int,
         i = wp.tid()
         if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
             return
+        world = i // contacts.world_capacity
+        pairs = world_pairs[world]
+        sensors = world_sensors[world]
+        anomalies = world_anomalies[world]
         x, v, w, r, m, inertia, mat, share_i = own_state(
             particles, x_in, v_in, w_in, bridges_in, i
         )
@@ -464,7 +468,7 @@ def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int,
             if bridges > 0:
                 wp.atomic_add(pair_bridges, i, bridges)
         if max_ratio > 0.0:
-            wp.atomic_max(contacts.max_overlap_ratio, 0, max_ratio)
+            wp.atomic_max(contacts.max_overlap_ratio, world, max_ratio)
 
     return pairs_once
 
@@ -478,15 +482,15 @@ def make_pair_entries(normal_model: int, rolling_model: int, capillary_model: in
     @wp.kernel(enable_backward=False, module="unique")
     def pair_entries(
         params: StepParams,
-        pairs: PairParams,
+        world_pairs: wp.array(dtype=PairParams),
         particles: Particles,
         x_in: wp.array(dtype=wp.vec3),
         v_in: wp.array(dtype=wp.vec3),
         w_in: wp.array(dtype=wp.vec3),
         bridges_in: wp.array(dtype=int),
         contacts: Contacts,
-        sensors: Sensors,
-        anomalies: Anomalies,
+        world_sensors: wp.array(dtype=Sensors),
+        world_anomalies: wp.array(dtype=Anomalies),
         scratch: EntryScratch,
     ):
         """Split step: entry s of particle i's list, its force and torque on i kept for the
@@ -496,6 +500,10 @@ def make_pair_entries(normal_model: int, rolling_model: int, capillary_model: in
             return
         if s >= wp.min(contacts.neighbour_count[i], contacts.neighbour.shape[0]):
             return
+        world = i // contacts.world_capacity
+        pairs = world_pairs[world]
+        sensors = world_sensors[world]
+        anomalies = world_anomalies[world]
         x, v, w, r, m, inertia, mat, share_i = own_state(
             particles, x_in, v_in, w_in, bridges_in, i
         )

@@ -550,7 +550,7 @@ def make_wall_contacts(
 @wp.kernel(enable_backward=False, module="unique")
 def wall_entries(
     particles: Particles,
-    walls: Walls,
+    world_walls: wp.array(dtype=Walls),
     x_in: wp.array(dtype=wp.vec3),
     contacts: Contacts,
     scratch: EntryScratch,
@@ -561,6 +561,7 @@ def wall_entries(
         return
     if q >= wp.min(contacts.wall_candidate_count[i], contacts.wall_candidate.shape[0]):
         return
+    walls = world_walls[i // contacts.world_capacity]
     p, n, d, wb, ori = candidate_element(walls, contacts.wall_candidate[q, i], x_in[i])
     scratch.point[q, i] = p
     scratch.normal[q, i] = n

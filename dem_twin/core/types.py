@@ -25,31 +25,50 @@ three; more is an anomaly: the nearest are kept and the rest counted as dropped)
 vec8f = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.float32)
 vec8i = wp.types.vector(length=MAX_WALL_CONTACTS, dtype=wp.int32)
 
-# Indices into Contacts.flags, the solver's device-side error and event counters.
+# Indices into Contacts.flags, the solver's device-side error and event counters: a row of
+# FLAG_COUNT for the whole batch (row 0: the hold, faults, and whether any world asks for a
+# build or overflowed), then one row per world (``world_flag``: its own build requests, build
+# counts, list capacities and overflows), so that each world is built, sorted and grown when
+# it would be alone.
 FLAG_REBUILD = 0
-"""1 when some particle moved more than half the skin since the last neighbour build."""
+"""1 when some particle moved more than half the skin since the last neighbour build (row 0:
+in any world)."""
 FLAG_NEIGHBOUR_OVERFLOW = 1
-"""Largest neighbour count seen above capacity M (0 when none overflowed)."""
+"""Largest neighbour count seen above capacity M (0 when none overflowed; row 0: any world)."""
 FLAG_WALL_CANDIDATE_OVERFLOW = 2
-"""Largest wall-candidate count seen above capacity Q."""
+"""Largest wall-candidate count seen above capacity Q (row 0: any world)."""
 FLAG_FAULT_COUNT = 3
-"""Particles whose new state was non-finite (state not written, id logged)."""
+"""Particles whose new state was non-finite (state not written, id logged; row 0)."""
 FLAG_REBUILDS = 4
-"""Neighbour rebuilds so far (counted on the device, so graphs count them too)."""
+"""Neighbour rebuilds so far (a world's row; counted on the device, so graphs count them)."""
 FLAG_HOLD = 5
-"""Nonzero: the steps hold their state until the host acts (``HOLD_SORT``, ``HOLD_OVERFLOW``).
-Inside a graph batch, where the host cannot act between steps, this keeps every step exactly
-as stepping without a graph would run it."""
+"""Nonzero: the steps hold their state until the host acts (``HOLD_SORT``, ``HOLD_OVERFLOW``;
+row 0: every world holds). Inside a graph batch, where the host cannot act between steps,
+this keeps every step exactly as stepping without a graph would run it."""
 FLAG_HELD_STEPS = 6
-"""Steps that held their state (the host runs them again)."""
+"""Steps that held their state (row 0; the host runs them again)."""
 FLAG_REBUILDS_AT_SORT = 7
-"""``FLAG_REBUILDS`` at the last spatial sort."""
+"""``FLAG_REBUILDS`` at the world's last spatial sort."""
 FLAG_WALL_REBUILD = 8
 """1 when some particle moved more than half the wall skin since the last wall-candidate
-build (walls are listed with a skin of their own: see ``StepParams.wall_half_skin``)."""
+build (walls are listed with a skin of their own: see ``StepParams.wall_half_skin``; row 0:
+in any world)."""
 FLAG_WALL_REBUILDS = 9
 """Wall-candidate builds on their own (not part of a neighbour rebuild) so far."""
-FLAG_COUNT = 10
+FLAG_NEIGHBOUR_CAPACITY = 10
+"""The world's neighbour capacity: the list width its own run would have (the batch's lists
+are as wide as its widest world's)."""
+FLAG_WALL_CANDIDATE_CAPACITY = 11
+"""The world's wall-candidate capacity."""
+FLAG_COUNT = 12
+
+
+@wp.func
+def world_flag(world: int, flag: int):
+    """Index into ``Contacts.flags`` of ``flag`` in the row of ``world``."""
+    return (world + 1) * FLAG_COUNT + flag
+
+
 HOLD_SORT = 1
 """A rebuild found the spatial sort due: the build is left to the host, which sorts."""
 HOLD_OVERFLOW = 2
@@ -184,11 +203,13 @@ class Contacts:
     wall_position_at_build: wp.array(dtype=wp.vec3)
     """Positions [m] at the last wall-candidate build (for its displacement trigger)."""
     flags: wp.array(dtype=int)
-    """Error and event counters, indexed by the FLAG_* constants."""
+    """Error and event counters: row 0 the batch's, then a row per world (``FLAG_*``)."""
+    world_capacity: int
+    """Particle slots per world: slot i belongs to world i // world_capacity."""
     fault_ids: wp.array(dtype=int)
     """Ids of particles with non-finite state (first FAULT_ID_CAPACITY)."""
     max_overlap_ratio: wp.array(dtype=float)
-    """Largest overlap / radius seen since the last reset, shape [1]."""
+    """Largest overlap / radius seen since the last reset, per world."""
 
 
 @wp.struct

@@ -8,7 +8,7 @@ import pytest
 import trimesh
 
 import dem_twin
-from dem_twin.core.state import CheckpointError
+from dem_twin.core.state import CHECKPOINT_VERSION, CheckpointError
 
 from .helpers import DEVICE, ROCK, make
 
@@ -147,7 +147,8 @@ def test_checkpoint_of_another_scene_is_refused(tmp_path):
     with pytest.raises(CheckpointError, match="junk.ckpt: not a dem_twin checkpoint"):
         dem_twin.Twin(WET_PLATE, checkpoint=junk, device=DEVICE)
     data = dict(np.load(path))
-    data["header"] = np.array(str(data["header"]).replace('"version": 1', '"version": 99'))
+    this = f'"version": {CHECKPOINT_VERSION}'
+    data["header"] = np.array(str(data["header"]).replace(this, '"version": 99'))
     old = tmp_path / "old.ckpt"
     with open(old, "wb") as f:
         np.savez(f, **data)

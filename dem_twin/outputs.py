@@ -14,7 +14,8 @@ from .core.wear import triangle_areas
 
 
 class Outputs:
-    """The outputs of a ``Twin`` (its scene, model, state, feeders and window bookkeeping)."""
+    """The outputs of a ``Twin`` (its scene, model, state, feeders and window bookkeeping):
+    those of its world of the state (``Twin.world``)."""
 
     def _start_outputs(self) -> None:
         self._cumulative = None
@@ -50,7 +51,7 @@ class Outputs:
     def particles(self) -> dict[str, np.ndarray]:
         """Host copies of the active particles: position [m], velocity [m/s],
         angular_velocity [rad/s], radius [m], mass [kg], material (index), id."""
-        p = self.state.particle_arrays()
+        p = self.state.particle_arrays(world=self.world)
         p["position"] += self.origin
         return p
 
@@ -64,7 +65,7 @@ class Outputs:
         """
         if self.scene.grid is None:
             raise ValueError("the scene defines no sensors.impact_grid")
-        window = read_and_reset(self.state.sensors)
+        window = read_and_reset(self.state.world_sensors[self.world])
         if self._cumulative is None:
             self._cumulative = {k: v.copy() for k, v in window.items()}
             self._cumulative_start = self._window_start
@@ -255,17 +256,18 @@ class Outputs:
         p = self.particles()
         m = p["mass"]
         inertia = 0.4 * m * p["radius"] ** 2
-        outlet_mass = self.state.outlet_mass.numpy()
-        max_overlap = self.state.max_overlap_ratio(reset=True)
+        world = self.world
+        outlet_mass = self.state.world_outlet_mass(world)
+        max_overlap = self.state.max_overlap_ratio(reset=True, world=world)
         self.anomalies.add(
-            self.state.read_anomalies(), self._health_read_at, self.time, max_overlap
+            self.state.read_anomalies(world), self._health_read_at, self.time, max_overlap
         )
         self._health_read_at = self.time
         faults = sum(len(f["particle_ids"]) for f in self.faults)
         return {
             "time": self.time,
             "particle_count": int(len(m)),
-            "particle_capacity": self.solver.capacity,
+            "particle_capacity": self.state.world_capacity,
             "particle_mass": float(m.sum()),
             "kinetic_energy": float(
                 0.5 * np.sum(m * np.sum(p["velocity"] ** 2, axis=1))
@@ -273,8 +275,8 @@ class Outputs:
             ),
             "momentum": (m[:, None] * p["velocity"]).sum(axis=0).tolist(),
             "max_overlap_ratio": max_overlap,
-            "rebuilds": self.state.rebuild_count,
-            "overflow_events": self.state.overflow_events,
+            "rebuilds": self.state.rebuilds(world),
+            "overflow_events": self.state.world_overflow_events[world],
             "faults": list(self.faults),
             "outlet_mass": {
                 name: float(outlet_mass[k]) for k, (name, _, _) in enumerate(self.scene.outlets)
@@ -283,7 +285,7 @@ class Outputs:
             "inserted_mass": sum(f.mass_inserted for f in self.feeders),
             "feeder_mass_owed": {f.spec.name: f.mass_owed for f in self.feeders},
             "insertion_shortfall": self.insertion_shortfall,
-            "anomalies": self.anomalies.summary(self.state.overflow_events, faults),
+            "anomalies": self.anomalies.summary(self.state.world_overflow_events[world], faults),
         }
 
 

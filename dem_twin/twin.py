@@ -3,7 +3,9 @@
 No ROS here. The ROS node, the CLI and the offline tools all drive this class. It is a thin
 facade: ``build`` translates the scene, the core's ``Model`` (static), ``State`` (what a step
 changes), ``Control`` (the live inputs) and ``Solver`` do the physics, the feeders decide what
-to insert, and ``Outputs`` reads the results.
+to insert, and ``Outputs`` reads the results. A twin may also be one world of a batch
+(``worlds.Worlds``): it then reads and feeds its own world of the batch's state, and the
+batch's worlds advance together.
 """
 
 import logging
@@ -37,22 +39,42 @@ class Twin(Outputs):
 
     def __init__(self, scene, device: str = "cpu", checkpoint=None):
         init_device(device)
-        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        built = build(scene)
+        solver = Solver(Model(built.spec, device), built.capacity, built.options)
+        self._attach(scene, built, solver, solver.state(), 0, None)
+        if checkpoint is not None:
+            self.load_checkpoint(checkpoint)
+
+    @classmethod
+    def world_of(cls, scene: Scene, built, solver: Solver, state: State, world: int, batch):
+        """The twin of ``scene`` (built as ``built``) as world ``world`` of ``batch``'s
+        ``solver`` and ``state`` (``worlds.Worlds`` makes them)."""
+        twin = cls.__new__(cls)
+        twin._attach(scene, built, solver, state, world, batch)
+        return twin
+
+    def _attach(self, scene: Scene, built, solver: Solver, state: State, world: int, batch):
+        self.scene = scene
         for wall in self.scene.walls:
             for line in wall.repairs:
                 log.warning("mesh repaired: %s", line)
-        built = build(self.scene)
         self.origin = built.origin
         """World position [m] of the device's coordinate origin (``build.local_origin``)."""
         self.fingerprint = built.fingerprint
         """What checkpoints of this scene carry (``build.fingerprint``)."""
         self.time_step_report = built.time_step_report
-        self.model = Model(built.spec, device)
-        self.solver = Solver(self.model, built.capacity, built.options)
-        self.state: State = self.solver.state()
+        self.world = world
+        """This twin's world of the state (0 when it runs alone)."""
+        self.batch = batch
+        """The ``worlds.Worlds`` this twin is a world of (None: it runs alone)."""
+        self.solver = solver
+        self.model = solver.models[world]
+        self.state: State = state
         self.control = self.solver.control(
             moisture=[m.moisture for m in self.scene.materials],
             feed_rate={f.name: f.mass_flow for f in self.scene.feeders},
+            world=world,
         )
         self.feeders = [Feeder(spec) for spec in self.scene.feeders]
         self.anomalies = AnomalyLog([w.name for w in self.scene.walls], self.origin)
@@ -71,13 +93,12 @@ class Twin(Outputs):
                 p["radius"],
                 p["material"],
                 self.liquid_volume(p["radius"], p["material"]),
+                world=world,
             )
         for w in self.scene.walls:
             if w.follow_belt is not None:
                 self._follow(w)
         self._update_speed_limit()
-        if checkpoint is not None:
-            self.load_checkpoint(checkpoint)
 
     def liquid_volume(self, radius, material) -> np.ndarray:
         """Liquid volume [m^3] new particles of these radii [m] and material indices carry,
@@ -108,8 +129,10 @@ class Twin(Outputs):
             if material in (None, m.name):
                 self.control.moisture[k] = float(moisture)
         if existing:
-            p = self.state.particles
-            liquid = self.liquid_volume(p.radius.numpy(), p.material.numpy())
+            p, mine = self.state.particles, self.state.world_slots(self.world)
+            liquid = p.liquid.numpy().copy()
+            radius, material = p.radius.numpy()[mine], p.material.numpy()[mine]
+            liquid[mine] = self.liquid_volume(radius, material)
             p.liquid.assign(liquid.astype(np.float32))
 
     def moisture(self, material: int) -> float:
@@ -203,30 +226,25 @@ class Twin(Outputs):
 
     def step(self, count: int = 1, use_graph: bool | None = None) -> None:
         """Advance ``count`` steps, inserting feeder material on the way (``use_graph``: as
-        ``Solver.step``; None: graphs where they work)."""
-        remaining = int(count)
-        while remaining > 0:
-            self._feed()
-            chunk = min(remaining, GRAPH_STEPS)  # one graph: faults surface within it
-            for f in self.feeders:
-                if f.next_time < math.inf and f.next_time > self.time:
-                    chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))
-            try:
-                self.solver.step(self.state, self.state, self.control, chunk, use_graph)
-            except NonFiniteStateError as exc:
-                # Recover: the faulty particles were frozen, never propagated, and removed.
-                log.error("%s", exc)
-                self.faults.append({"time": self.time, "particle_ids": exc.particle_ids})
-            remaining -= chunk
+        ``Solver.step``; None: graphs where they work). A world of a batch advances the
+        whole batch: its worlds share one clock."""
+        advance([self] if self.batch is None else self.batch.twins, count, use_graph)
+
+    def _steps_to_feed(self, chunk: int) -> int:
+        """``chunk`` steps, or fewer to stop at this twin's next feeder event."""
+        for f in self.feeders:
+            if f.next_time < math.inf and f.next_time > self.time:
+                chunk = min(chunk, max(1, math.ceil((f.next_time - self.time) / self.dt)))
+        return chunk
 
     def _feed(self) -> None:
         due = [f for f in self.feeders if f.due(self.time + 0.5 * self.dt)]
         if not due:
             return
-        s = self.state
-        active = s.particles.flags.numpy() == 1
-        centres = s.x[0].numpy()[active] + self.origin
-        radii = s.particles.radius.numpy()[active]
+        s, mine = self.state, self.state.world_slots(self.world)
+        active = s.particles.flags.numpy()[mine] == 1
+        centres = s.x[0].numpy()[mine][active] + self.origin
+        radii = s.particles.radius.numpy()[mine][active]
         for f in due:
             velocity = None
             if f.spec.on_belt is not None:
@@ -235,7 +253,7 @@ class Twin(Outputs):
                     f.spec.on_belt
                 ) * np.asarray(belt.belt_direction)
             flow = self.control.feed_rate[f.spec.name]
-            free = len(s.free_slots())
+            free = len(s.free_slots(self.world))
             pos, rad, vel = f.plan(self.time, flow, centres, radii, velocity, capacity=free)
             if f.held_back:
                 self.insertion_shortfall += f.held_back
@@ -248,7 +266,7 @@ class Twin(Outputs):
                 mats = np.full(len(pos), f.spec.material)
                 liquid = self.liquid_volume(rad, mats)
                 self.solver.add_particles(
-                    s, pos - self.origin, vel, np.zeros_like(vel), rad, mats, liquid
+                    s, pos - self.origin, vel, np.zeros_like(vel), rad, mats, liquid, self.world
                 )
                 centres = np.concatenate([centres, pos])
                 radii = np.concatenate([radii, rad])
@@ -259,7 +277,8 @@ class Twin(Outputs):
         planning, the anomalies so far and the outputs' running totals
         (``core.state.State.save``). A twin of the
         same scene started from it (``checkpoint=``) continues exactly as this one would: bit
-        for bit on the CPU."""
+        for bit on the CPU. (A world of a batch is saved with its batch: ``Worlds``.)"""
+        self._alone("save_checkpoint")
         host = {
             "control": self.control.snapshot(),
             "feeders": {f.spec.name: f.snapshot() for f in self.feeders},
@@ -276,6 +295,7 @@ class Twin(Outputs):
         Raises:
             CheckpointError: the file is not a checkpoint of this scene and build.
         """
+        self._alone("load_checkpoint")
         state, extra = State.load(path, self.model, self.fingerprint)
         host = extra.pop("host")
         feeders = host["feeders"]
@@ -291,3 +311,33 @@ class Twin(Outputs):
         self.anomalies.restore(host["anomalies"])
         self._restore_outputs(host["outputs"], extra)
         log.info("continuing from checkpoint %s at t=%.6g s", path, self.time)
+
+    def _alone(self, what: str) -> None:
+        if self.batch is not None:
+            raise ValueError(f"{what}: world {self.world} of a batch; use the batch's own")
+
+
+def advance(twins: list[Twin], count: int, use_graph: bool | None = None) -> None:
+    """Advance ``count`` steps of the twins of one solver and state (a twin alone, or the
+    worlds of a batch), each inserting its feeders' material on the way."""
+    first = twins[0]
+    controls = first.control if len(twins) == 1 else [t.control for t in twins]
+    remaining = int(count)
+    while remaining > 0:
+        for t in twins:
+            t._feed()
+        chunk = min(remaining, GRAPH_STEPS)  # one graph: faults surface within it
+        for t in twins:
+            chunk = t._steps_to_feed(chunk)
+        try:
+            first.solver.step(first.state, first.state, controls, chunk, use_graph)
+        except NonFiniteStateError as exc:
+            # Recover: the faulty particles were frozen, never propagated, and removed.
+            log.error("%s", exc)
+            for t in twins:
+                ids = [
+                    i for i, w in zip(exc.particle_ids, exc.worlds, strict=True) if w == t.world
+                ]
+                if ids:
+                    t.faults.append({"time": t.time, "particle_ids": ids})
+        remaining -= chunk

@@ -1,9 +1,58 @@
 """An offline run of a scene (``dem-twin run``; each case of ``dem-twin sweep``): the twin
 stepped for a simulated duration in report-sized parts, each part's frame written to the run
-folder's files, an MCAP recording and a rerun recording, as asked."""
+folder's files, an MCAP recording and a rerun recording, as asked; or the worlds of a batch
+(``worlds.Worlds``), each into files and a recording of its own."""
 
 import time
 from collections.abc import Callable
+
+
+class _Sinks:
+    """Where one twin's parts go: the run folder's files, an MCAP and a rerun recording."""
+
+    def __init__(self, twin, scene_path, part: float, device: str, out, steady_after, record, rrd):
+        self.twin, self.out, self.rrd = twin, out, rrd
+        self.files = self.recording = self.view = None
+        if out is not None:
+            from .sinks.files import FileSink
+
+            self.files = FileSink(out, steady_after)
+            self.files.open(twin.sink_meta())
+        if record is not None:
+            from .sinks.mcap_run import OfflineRecording
+
+            self.recording = OfflineRecording(record, scene_path, twin, part, device)
+        if rrd is not None:
+            from .sinks.rerun_view import RerunSink
+
+            self.view = RerunSink(rrd)
+            self.view.open(twin.sink_meta())
+
+    def write(self, begin: float) -> dict:
+        """The part that ended now (from ``begin`` [s]) written; returns its diagnostics."""
+        twin = self.twin
+        if self.files is None and self.recording is None and self.view is None:
+            return twin.diagnostics()
+        frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
+        if self.files is not None:
+            self.files.write(frame)
+        if self.recording is not None:
+            self.recording.write(frame, begin, twin.time)
+        if self.view is not None:
+            self.view.write({**frame, "particles": twin.particles()})
+        return frame["diagnostics"]
+
+    def close(self, summary: dict) -> dict:
+        if self.files is not None:
+            summary["run"] = self.files.close()
+            summary["outputs"] = summary["run"]["files"]
+            summary["output_dir"] = str(self.out)
+        if self.recording is not None:
+            summary["recording"] = str(self.recording.close())
+        if self.view is not None:
+            self.view.close()
+            summary["rrd"] = str(self.rrd)
+        return summary
 
 
 def run_offline(
@@ -36,21 +85,30 @@ def run_offline(
         on_part: called with the twin after each part (a study sampling the particles).
     """
     reports = max(int(round(duration / report_every)), 1)
-    sink = recording = view = None
-    if out is not None:
-        from .sinks.files import FileSink
+    sinks = _Sinks(twin, scene_path, duration / reports, device, out, steady_after, record, rrd)
+    return _run([sinks], duration, device, reports, progress, checkpoint, on_part)[0]
 
-        sink = FileSink(out, steady_after)
-        sink.open(twin.sink_meta())
-    if record is not None:
-        from .sinks.mcap_run import OfflineRecording
 
-        recording = OfflineRecording(record, scene_path, twin, duration / reports, device)
-    if rrd is not None:
-        from .sinks.rerun_view import RerunSink
+def run_worlds_offline(
+    worlds, scene_paths, duration: float, device: str, report_every: float, outs, steady_after,
+    records,
+) -> list[dict]:  # fmt: skip
+    """Run the worlds of ``worlds`` (a ``worlds.Worlds`` of the scenes at ``scene_paths``)
+    together for ``duration`` simulated seconds, each world's parts into its own folder of
+    ``outs`` and recording of ``records`` (None: none), as ``run_offline`` runs one twin;
+    returns each world's summary (one wall clock: the real-time factor is each world's)."""
+    reports = max(int(round(duration / report_every)), 1)
+    sinks = [
+        _Sinks(t, path, duration / reports, device, out, steady_after, record, None)
+        for t, path, out, record in zip(worlds, scene_paths, outs, records, strict=True)
+    ]
+    return _run(sinks, duration, device, reports, None, None, None)
 
-        view = RerunSink(rrd)
-        view.open(twin.sink_meta())
+
+def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_part):
+    """The parts of an offline run of the twins of ``sinks`` (one twin, or the worlds of one
+    batch, which advance together)."""
+    twin = sinks[0].twin
     # The first step compiles (or loads) every kernel: timed apart, so the real-time factor
     # is the simulation's own. The parts end where they would without it.
     total, first = twin.steps_for(duration), twin.state.step_count
@@ -62,17 +120,7 @@ def run_offline(
     for k in range(reports):
         begin = twin.time if k else first * twin.dt
         twin.step(first + total * (k + 1) // reports - twin.state.step_count)
-        if sink is not None or recording is not None or view is not None:
-            frame = twin.frame()  # reads (and resets) the diagnostics' window maxima
-            if sink is not None:
-                sink.write(frame)
-            if recording is not None:
-                recording.write(frame, begin, twin.time)
-            if view is not None:
-                view.write({**frame, "particles": twin.particles()})
-            d = frame["diagnostics"]
-        else:
-            d = twin.diagnostics()
+        d = [s.write(begin) for s in sinks][0]
         if checkpoint is not None:
             twin.save_checkpoint(checkpoint)
         if on_part is not None:
@@ -86,30 +134,27 @@ def run_offline(
                 f"wall {time.perf_counter() - start:6.1f} s"
             )
     wall = time.perf_counter() - start
-    d = twin.diagnostics()
-    summary = {
-        "scene": twin.scene.name,
-        "device": device,
-        "simulated_s": twin.time,
-        "wall_s": wall,
-        "first_step_s": compile_s,
-        "real_time_factor": (twin.time - simulated_from) / wall,
-        "steps": twin.state.step_count,
-        "dt_s": twin.dt,
-        "particles": d["particle_count"],
-        "inserted_kg": d["inserted_mass"],
-        "outlet_kg": d["outlet_mass"],
-        "lost_kg": d["lost_mass"],
-        "rebuilds": d["rebuilds"],
-        "anomalies": d["anomalies"],
-    }
-    if sink is not None:
-        summary["run"] = sink.close()
-        summary["outputs"] = summary["run"]["files"]
-        summary["output_dir"] = str(out)
-    if recording is not None:
-        summary["recording"] = str(recording.close())
-    if view is not None:
-        view.close()
-        summary["rrd"] = str(rrd)
-    return summary
+    summaries = []
+    for s in sinks:
+        t = s.twin
+        d = t.diagnostics()
+        summary = {
+            "scene": t.scene.name,
+            "device": device,
+            "simulated_s": t.time,
+            "wall_s": wall,
+            "first_step_s": compile_s,
+            "real_time_factor": (t.time - simulated_from) / wall,
+            "steps": t.state.step_count,
+            "dt_s": t.dt,
+            "particles": d["particle_count"],
+            "inserted_kg": d["inserted_mass"],
+            "outlet_kg": d["outlet_mass"],
+            "lost_kg": d["lost_mass"],
+            "rebuilds": d["rebuilds"],
+            "anomalies": d["anomalies"],
+        }
+        if len(sinks) > 1:
+            summary["worlds"] = len(sinks)
+        summaries.append(s.close(summary))
+    return summaries

@@ -10,6 +10,7 @@ A spec names a base scene, the variants and the simulated duration::
     report_every: 0.5                    # one frame (and recording window) per this [s]
     device: auto                         # auto: a GPU per task where Ray has GPUs, else CPU
     record: true                         # each case records its MCAP (replayable)
+    worlds: 8                            # cases per task, stepped as worlds of one solver
     belt: belt_633                       # the belt belt_speed sets (default: the feed belt)
     variants:                            # every combination runs, in this order
       design:                            # alternative scenes (meshes): label: scene file
@@ -30,6 +31,11 @@ case that fails (bad input, a crash) is reported with its error and the others g
 re-run tries it again. The sweep then writes ``table.csv`` (one row per case: peak and total
 impact energy, each wall's impact energy, wear hot spot, sound levels, mass flow, wall time)
 and ``sweep.md`` with comparison plots.
+
+With ``worlds`` above 1, each task runs that many cases together as the worlds of one solver
+(``worlds.Worlds``: the launches a small chute leaves idle on a GPU step them all), each into
+its own folder as alone; on the CPU each case's figures are then those of its run alone, bit
+for bit. Cases whose scenes differ in a solver option run one by one.
 
 It runs on a local Ray instance (``--workers`` CPUs and ``--gpus`` GPUs, default all) unless
 ``--address`` joins an existing cluster, whose nodes must have dem_twin installed and see the
@@ -80,6 +86,8 @@ class Spec:
     device: str
     record: bool
     cases: list[Case]
+    worlds: int = 1
+    """Cases per task, stepped together as worlds of one solver."""
 
 
 def _number(value, key: str, source: Path, low: float = 0.0) -> float:
@@ -106,6 +114,7 @@ def load_spec(path) -> Spec:
     if not isinstance(data, dict):
         raise SweepError(f"{source}: expected a mapping of keys")
     known = {"name", "scene", "duration", "steady_after", "report_every", "device", "record"}
+    known |= {"worlds"}
     unknown = set(data) - known - {"variants", "belt", "feeder", "ensemble"}
     if unknown:
         raise SweepError(f"{source}: unknown keys {sorted(unknown)}")
@@ -118,6 +127,9 @@ def load_spec(path) -> Spec:
         raise SweepError(f"{source}: report_every: expected > 0 and <= duration {duration}")
     if steady_after >= duration:
         raise SweepError(f"{source}: steady_after: expected < duration {duration}")
+    worlds = data.get("worlds", 1)
+    if isinstance(worlds, bool) or not isinstance(worlds, int) or worlds < 1:
+        raise SweepError(f"{source}: worlds: expected a whole number of cases per task >= 1")
     device = data.get("device", "auto")
     if device not in ("auto", "cpu", "cuda"):
         raise SweepError(f"{source}: device: expected auto, cpu or cuda, got {device!r}")
@@ -179,6 +191,7 @@ def load_spec(path) -> Spec:
         device=device,
         record=bool(data.get("record", True)),
         cases=cases,
+        worlds=worlds,
     )
     for case in cases:
         settings = [case.scene, duration, steady_after, report_every, spec.record]
@@ -312,6 +325,45 @@ def run_case(case: Case, folder: str, spec: Spec, device: str) -> dict:
     return record
 
 
+def run_pack(cases: list[Case], folders: list[str], spec: Spec, device: str) -> list[dict]:
+    """Run ``cases`` together as the worlds of one solver, each into its folder; returns
+    their records (never raises). Scenes that cannot share a solver run one by one."""
+    from .offline import run_worlds_offline
+    from .worlds import Worlds
+
+    outs = [Path(f) for f in folders]
+    paths = []
+    for case, out in zip(cases, outs, strict=True):
+        out.mkdir(parents=True, exist_ok=True)
+        paths.append(out / "scene.yaml")
+        paths[-1].write_text(yaml.safe_dump(case.scene, sort_keys=False))
+    records = [
+        {"case": c.name, "labels": c.labels, "key": c.key, "device": device, "status": "failed"}
+        for c in cases
+    ]
+    start = time.perf_counter()
+    try:
+        worlds = Worlds(paths, device=device)
+    except Exception:  # scenes that cannot share a solver, or one that does not load: each
+        # case runs alone (and a failing one reports its own error)
+        return [run_case(c, f, spec, device) for c, f in zip(cases, folders, strict=True)]
+    try:
+        recs = [str(out / "recording.mcap") if spec.record else None for out in outs]
+        summaries = run_worlds_offline(
+            worlds, paths, spec.duration, device, spec.report_every, outs, spec.steady_after, recs
+        )
+        for record, summary in zip(records, summaries, strict=True):
+            record.update(status="ok", figures=figures(summary["run"]), run=_strip(summary))
+            record["worlds"] = len(cases)
+    except Exception as exc:  # the pack fails together: each case reports the error
+        for record in records:
+            record.update(error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
+    for record, out in zip(records, outs, strict=True):
+        record["wall_s"] = time.perf_counter() - start
+        (out / "case.json").write_text(json.dumps(record, indent=2))
+    return records
+
+
 def _strip(summary: dict) -> dict:
     return {k: v for k, v in summary.items() if k not in ("run", "outputs")}
 
@@ -381,19 +433,25 @@ def sweep(
                 raise SweepError("device cuda: the Ray cluster has no GPU")
             task = ray.remote(num_cpus=1, num_gpus=1 if gpus else 0, max_retries=0)(_task)
             log(f"on Ray: {ray.cluster_resources().get('CPU', 0):g} CPUs, {gpus:g} GPUs")
+            packs = [todo[k : k + spec.worlds] for k in range(0, len(todo), spec.worlds)]
             pending = {
-                task.remote(case, str(out / "cases" / case.name), spec): case for case in todo
+                task.remote(pack, [str(out / "cases" / c.name) for c in pack], spec): pack
+                for pack in packs
             }
             while pending:
                 (ref,), _ = ray.wait(list(pending), num_returns=1)
-                case = pending.pop(ref)
+                pack = pending.pop(ref)
                 try:
-                    record = ray.get(ref)
+                    done = ray.get(ref)
                 except ray.exceptions.RayError as exc:  # the worker died (a crash, memory)
-                    record = {"case": case.name, "labels": case.labels, "status": "failed"}
-                    record["error"] = f"{type(exc).__name__}: {str(exc).splitlines()[0]}"
-                records[case.name] = record
-                log(_progress(record, len(records), len(spec.cases)))
+                    done = []
+                    for case in pack:
+                        record = {"case": case.name, "labels": case.labels, "status": "failed"}
+                        record["error"] = f"{type(exc).__name__}: {str(exc).splitlines()[0]}"
+                        done.append(record)
+                for record in done:
+                    records[record["case"]] = record
+                    log(_progress(record, len(records), len(spec.cases)))
         finally:
             ray.shutdown()
     ordered = [records[c.name] for c in spec.cases]
@@ -405,13 +463,15 @@ def sweep(
     return ordered
 
 
-def _task(case: Case, folder: str, spec: Spec) -> dict:
+def _task(pack: list[Case], folders: list[str], spec: Spec) -> list[dict]:
     import ray
 
     device = spec.device
     if device == "auto":
         device = "cuda" if ray.get_gpu_ids() else "cpu"
-    return run_case(case, folder, spec, device)
+    if len(pack) == 1:
+        return [run_case(pack[0], folders[0], spec, device)]
+    return run_pack(pack, folders, spec, device)
 
 
 def _progress(record: dict, done: int, total: int) -> str:

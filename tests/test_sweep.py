@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from dem_twin import Twin
-from dem_twin.sweep import SweepError, load_spec, main, sweep
+from dem_twin.sweep import SweepError, load_spec, main, run_case, sweep
 
 PLATE = Path(__file__).parent / "ros" / "wet_plate.yaml"
 DURATION = 0.8  # s: dry fines reach the outlet after about 0.5 s
@@ -231,3 +231,26 @@ def test_an_ensemble_runs_its_members_and_reports_their_spread(tmp_path):
     maps = np.load(out / "ensemble" / "design-base_moisture-5.npz")
     assert maps["grid_members"] == 2  # the plate's walls are planes: the impact grid's map
     assert maps["grid_impact_energy_mean"].shape == maps["grid_impact_energy_std"].shape
+
+
+def test_cases_packed_as_worlds_give_the_figures_of_their_runs_alone(tmp_path):
+    """``worlds: 2`` packs the two cases into one task as worlds of one solver: each case's
+    figures and run record are those of the case run alone, bit for bit on the CPU, and it
+    records its own MCAP."""
+    spec = load_spec(write_spec(tmp_path, {"moisture": [0.0, 5.0]}, worlds=2))
+    assert spec.worlds == 2
+    records = sweep(spec, tmp_path / "out", workers=2, log=lambda line: None)
+    assert [r["status"] for r in records] == ["ok"] * 2, [r.get("error") for r in records]
+    assert [r.get("worlds") for r in records] == [2, 2]
+    own = ("wall_s", "first_step_s", "real_time_factor", "worlds", "recording", "outputs")
+    own += ("output_dir",)
+    for case, packed in zip(spec.cases, records, strict=True):
+        alone = run_case(case, str(tmp_path / "alone" / case.name), spec, "cpu")
+        assert packed["figures"] == alone["figures"], case.name
+        same = {k: v for k, v in packed["run"].items() if k not in own}
+        assert same == {k: v for k, v in alone["run"].items() if k not in own}, case.name
+    assert records[1]["figures"]["downhill_t_per_h"] != records[0]["figures"]["downhill_t_per_h"]
+    case = tmp_path / "out" / "cases" / records[1]["case"]
+    assert (case / "recording.mcap").stat().st_size > 0
+    with pytest.raises(SweepError, match="worlds: expected a whole number"):
+        load_spec(write_spec(tmp_path, {"moisture": [0.0]}, worlds=0))

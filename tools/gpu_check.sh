@@ -7,7 +7,11 @@
 #    model's terms (no microphones) and fused, at a coarser time step and at the live preset,
 #    with each kernel's device time per step;
 # 5. the dense-bed benchmark at 100k and 1M particles, fused and split, and split with
-#    entry-major storage at 1M (the ratios are their gains, measured in one call on one card).
+#    entry-major storage at 1M (the ratios are their gains, measured in one call on one card);
+# 6. many worlds of the 633 chute against the chute alone (``bench worlds``), first of all
+#    when WORLDS=1 (the core tests on the GPU include the worlds' own).
+# BASE: a folder holding the previous code's dem_twin package; the live loop then also runs
+# with it, in the same call, for the ratio (BENCHMARKS.md's rule).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run. BUDGET: seconds
 # after which the remaining parts are skipped (default 540, inside one device call's 600).
 set -x
@@ -22,16 +26,28 @@ live() {  # the 633 chute's live loop, each kernel's device time per step
     left 60 && timeout 60 python3 -m dem_twin.bench live ${SCENE:-config/scenes/chute_633.yaml} \
         --device cuda --fill 2 --wall 5 --profile "$@" >> "$OUT/live.jsonl" 2>> "$OUT/live.err"
 }
+worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one run each
+    left 150 && timeout 150 python3 -m dem_twin.bench worlds ${SCENE:-config/scenes/chute_633.yaml} \
+        --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 "$@" \
+        >> "$OUT/worlds.jsonl" 2>> "$OUT/worlds.err"
+}
+base_live() {  # the live loop with the previous code (BASE), for the ratio
+    [ -n "$BASE" ] && left 60 && PYTHONPATH="$BASE:$PYTHONPATH" timeout 60 python3 -m dem_twin.bench \
+        live ${SCENE:-config/scenes/chute_633.yaml} --device cuda --fill 2 --wall 5 --profile "$@" \
+        >> "$OUT/live_base.jsonl" 2>> "$OUT/live.err"
+}
 bench() {
     left 80 && timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 \
         --skin 0.6 "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
+[ -n "$WORLDS" ] && worlds
+[ -n "$WORLDS" ] && live && base_live
 bench -n 100000 --wall-triangles 100 10000 100000
 (time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-240} python3 -m pytest ${TESTS:-tests/core} \
     -q -p no:cacheprovider -o addopts="--import-mode=importlib" 2>&1 | tail -30) 2>&1 \
     | tee "$OUT/cuda_tests.txt"
 left 60 && timeout 60 python3 tools/graph_check.py --device cuda > "$OUT/graph_check.txt" 2>&1
-live  # the default: split on CUDA at this size
+[ -z "$WORLDS" ] && live && base_live  # the default: split on CUDA at this size
 live --set "sensors.microphones=[]"  # without the sound model's terms (their cost per step)
 live --set solver.split_step=false
 bench -n 100000 --split on --profile
@@ -55,6 +71,14 @@ for d in results("bench.jsonl"):
           "split step" if d.get("split_step") else "fused step",
           f"{d['ms_per_step']:.4f} ms/step", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
           f"step kernel {d['step_kernel_GB_per_s']:.0f} GB/s (compulsory traffic)")
+for d in results("worlds.jsonl"):
+    print(d["device"], d["scene"], d["worlds"], "worlds", f"{d['particles_per_world']:.0f} particles each",
+          f"RTF {d['real_time_factor_per_world']:.3f} each", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
+          f"gain {d.get('throughput_gain_over_alone', float('nan')):.2f} over alone",
+          f"{d['ms_per_step']:.4f} ms/step")
+for d in results("live_base.jsonl"):
+    print("previous code:", d["scene"], d["overrides"], f"fast RTF {d['fast_real_time_factor']:.2f}",
+          f"{d['fast_ms_per_step']:.4f} ms/step")
 for d in results("live.jsonl"):
     print(d["scene"], d["overrides"], f"dt {d['dt_s']:.3g}", d["particles_active"], "particles",
           "split step" if d.get("split_step") else "fused step",

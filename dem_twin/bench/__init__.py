@@ -2,7 +2,8 @@
 
 ``bench`` alone times a dense bed (``bed``); ``bench live SCENE`` the live loop's real-time
 factor; ``bench liggghts`` the CPU path against LIGGGHTS; ``bench speed-error SCENE...`` speed
-against error; ``bench soak SCENE`` a long run with memory sampled. ``python -m
+against error; ``bench soak SCENE`` a long run with memory sampled; ``bench worlds SCENE``
+many worlds of a scene on one device. ``python -m
 dem_twin.bench`` takes the same arguments.
 """
 
@@ -13,6 +14,7 @@ BENCHES = {
     "liggghts": "dem_twin.bench.liggghts",
     "soak": "dem_twin.bench.soak",
     "speed-error": "dem_twin.bench.speed_error",
+    "worlds": "dem_twin.bench.worlds",
 }
 
 

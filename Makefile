@@ -15,7 +15,7 @@ MSGS_INPUTS := $(shell find dem_msgs -path dem_msgs/build -prune -o -type f -pri
 TWIN_INPUTS := setup.py package.xml resource/dem_twin \
 	$(shell find config meshes -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: demo blockage-demo test setup lint format lock clean cad
+.PHONY: demo blockage-demo designs-demo test setup lint format lock clean cad
 
 demo: setup
 	$(BIN)/dem-twin demo
@@ -24,6 +24,13 @@ demo: setup
 # 5 to 7 s, and the node's plant alarms say so in /diagnostics and ~/status, then clear.
 blockage-demo: setup
 	$(BIN)/dem-twin demo --bag blockage
+
+# The 633 chute as built and its two curved-insert options live together, as worlds of one
+# solver under the demo's inputs: each design's impact energy and sound levels, and their
+# spread. DEVICE=cuda on a GPU; on the CPU 2 simulated seconds take about 6 minutes.
+DEVICE ?= cpu
+designs-demo: setup
+	$(BIN)/dem-twin demo --bag designs --device $(DEVICE)
 
 # Two pytest-xdist workers, one per core of the CI machine; the tests that start processes or
 # use ROS share one of them and run in turn (tests/conftest.py).

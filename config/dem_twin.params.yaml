@@ -39,6 +39,11 @@ dem_twin:
     # checkpoint_path every checkpoint_period seconds and at shutdown (empty: off): after a
     # crash, start again with checkpoint set to that file.
     checkpoint: ""                       # at configure
+    # Other scenes run beside scene as worlds of one solver, under the same plant inputs
+    # (design options, or an ensemble): each world's outputs under ~/world_<k>/, the worlds'
+    # mean and spread of each window under ~/ensemble/mean/ and ~/ensemble/spread/. Not with
+    # checkpoints.
+    worlds: [""]                         # empty: scene alone, at configure
     checkpoint_path: ""                  # at configure
     checkpoint_period: 60.0              # 1 - 86400 [s, wall clock], at activate
     # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine

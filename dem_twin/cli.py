@@ -138,7 +138,9 @@ def _parser() -> argparse.ArgumentParser:
         default="inputs",
         help="inputs: the demo's inputs (default); plant: a plant's inputs with its sound "
         "level meters and belt scale; blockage: the same, the chute blocked from 5 to 7 s; "
-        "or an .mcap file made like them (tools/make_blockage_bag.py; give --duration)",
+        "designs: the demo's inputs into the 633 chute as built and both its options, live "
+        "together as worlds; or an .mcap file made like them (tools/make_blockage_bag.py; "
+        "give --duration)",
     )
     demo.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     demo.add_argument("--out", default=None, help="folder for the files (bags/demo_<time>/)")

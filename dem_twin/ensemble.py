@@ -196,3 +196,45 @@ def report_lines(rows: list[dict]) -> list[str]:
         )
     lines += ["", "Maps' mean and spread per patch and grid cell: `ensemble/<combination>.npz`."]
     return lines + [""]
+
+
+# ----------------------------------------------------------------------- live worlds' windows
+GRID_CHANNELS = ("impact_energy", "impact_count", "outside_count")
+"""The impact grid's window channels the worlds' statistics cover."""
+SOUND_KEYS = ("sound_levels", "sound_levels_a", "sound_bands")
+"""The microphone levels [dB] the worlds' statistics cover (overall, A-weighted, bands)."""
+
+
+def window_statistics(frames: list[dict]) -> dict[str, dict]:
+    """The mean and the spread (sample standard deviation; 0 for one world) over the worlds'
+    frames of one window (``Twin.frame()``), each as a frame of the same layout holding the
+    impact grid's window channels (where every world has a grid of one shape) and the levels
+    of the microphones every world has (by name): {"mean": frame, "spread": frame}."""
+    out = {"mean": {}, "spread": {}}
+
+    def both(values: list) -> tuple:
+        stack = np.asarray(values, dtype=np.float64)
+        spread = stack.std(axis=0, ddof=1) if len(stack) > 1 else np.zeros_like(stack[0])
+        return stack.mean(axis=0), spread
+
+    grids = [f.get("sensors") for f in frames]
+    shapes = {tuple(g["grid_shape"]) if g else None for g in grids}
+    if len(shapes) == 1 and None not in shapes:
+        first = grids[0]
+        for key in out:
+            out[key]["sensors"] = {"start": first["start"], "end": first["end"], "window": {}}
+        for channel in GRID_CHANNELS:
+            mean, spread = both([g["window"][channel] for g in grids])
+            if channel != "impact_energy":  # counts: to the nearest whole count
+                mean, spread = np.rint(mean), np.rint(spread)
+            out["mean"]["sensors"]["window"][channel] = mean
+            out["spread"]["sensors"]["window"][channel] = spread
+    names = [set(f.get("sound_levels", {})) for f in frames]
+    common = [n for n in frames[0].get("sound_levels", {}) if all(n in s for s in names)]
+    if common:
+        for key in SOUND_KEYS:
+            out["mean"][key], out["spread"][key] = {}, {}
+            for name in common:
+                mean, spread = both([f[key][name] for f in frames])
+                out["mean"][key][name], out["spread"][key][name] = mean, spread
+    return out

@@ -2,7 +2,9 @@
 wall clock (or run as fast as possible), cut into accumulation windows.
 
 No ROS here: the node (``dem_twin.ros.node``) feeds messages in and publishes what comes out,
-and ``dem-twin bench`` can time the same loop without a middleware.
+and ``dem-twin bench`` can time the same loop without a middleware. The twin may be world 0 of
+a batch (``worlds.Worlds``): the other worlds then run under the same plant inputs, and each
+window carries their frames too.
 """
 
 import math
@@ -67,11 +69,14 @@ class InputChannel:
 
 @dataclass
 class Window:
-    """Outputs of one accumulation window: a ``Twin.frame()`` and its span [s]."""
+    """Outputs of one accumulation window: a ``Twin.frame()`` and its span [s], and the other
+    worlds' frames where the twin is world 0 of a batch."""
 
     frame: dict
     start: float
     end: float
+    others: list = field(default_factory=list)
+    """The frames of worlds 1, 2, ... of the batch (none for a twin alone)."""
 
 
 @dataclass
@@ -111,6 +116,11 @@ class LiveTwin:
     def __post_init__(self):
         if not (math.isfinite(self.window) and self.window > 0):
             raise ValueError(f"window must be a positive number of seconds, got {self.window}")
+        batch = self.twin.batch
+        if batch is not None and self.twin.world != 0:
+            raise ValueError("a live batch is driven through its world 0")
+        self.others = [] if batch is None else list(batch.twins[1:])
+        """The batch's other worlds: the same plant inputs drive them."""
         scene = self.twin.scene
         if self.belt is None:
             self.belt = scene.fed_belt()
@@ -126,9 +136,15 @@ class LiveTwin:
             "moisture": self.moisture(),
             "feed_rate": self.feed_rate(),
         }
+        for other in self.others:  # every world must take each input the first takes
+            belts = [w.name for w in other.scene.walls if w.kind == "belt"]
+            if self.belt is not None and self.belt not in belts:
+                raise ValueError(
+                    f"world {other.world} ({other.scene.name}) has no belt {self.belt}"
+                )
         for name, (unit, low, high) in INPUT_RANGES.items():
             if name == "moisture":
-                high = min(high, scene.liquid.max_moisture)
+                high = min(high, *(t.scene.liquid.max_moisture for t in (self.twin, *self.others)))
             self.inputs.setdefault(name, InputChannel(name, unit, low, high, values[name]))
 
     # --------------------------------------------------------------------------- inputs
@@ -157,12 +173,13 @@ class LiveTwin:
         reason = channel.check(value)
         if not reason:
             try:
-                if name == "belt_speed":
-                    self.twin.set_belt_speed(value, self.belt)
-                elif name == "moisture":
-                    self.twin.set_moisture(value)
-                else:
-                    self.twin.set_feed_rate(value)
+                for twin in (self.twin, *self.others):  # every world under the plant's inputs
+                    if name == "belt_speed":
+                        twin.set_belt_speed(value, self.belt)
+                    elif name == "moisture":
+                        twin.set_moisture(value)
+                    else:
+                        twin.set_feed_rate(value)
             except ValueError as exc:
                 reason = f"{name} {value:g} {channel.unit}: {exc}"
         if reason:
@@ -236,7 +253,8 @@ class LiveTwin:
             return chunk, []
         self._steps_in_window = 0
         start = twin.time - self._window_steps * twin.dt
-        return chunk, [Window(twin.frame(), start, twin.time)]
+        others = [t.frame() for t in self.others]
+        return chunk, [Window(twin.frame(), start, twin.time, others)]
 
     def rates(self) -> Rates:
         """Real-time factor and step rate since the last call (or since ``start``)."""

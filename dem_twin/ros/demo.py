@@ -5,7 +5,9 @@ bags/demo_inputs.mcap into it (a feed-belt speed ramp and a moisture step, as th
 send them), listens to what the node publishes, and prints where the impact energy went, the
 sound levels and the real-time factor. The node runs as fast as the device allows and
 publishes /clock; the inputs are played on that clock, so each reaches the twin at the
-simulated instant it was recorded at whatever the device's speed.
+simulated instant it was recorded at whatever the device's speed. ``--bag designs`` runs the
+633 chute as built and its two curved-insert options live together, as worlds of one solver
+under the same inputs, and prints each design's figures and their spread.
 """
 
 import json
@@ -42,20 +44,29 @@ PLANT_PARAMS = [
     "publish_rate:=5.0",
 ]
 """The node's parameters for the plant's own sensors (tools/make_blockage_bag.py)."""
+DESIGNS = ("chute_633.yaml", "chute_633_option1.yaml", "chute_633_option2.yaml")
+"""The designs the ``designs`` scenario runs as worlds: as built, options 1 and 2."""
 SCENARIOS = {
     "inputs": ("bags/demo_inputs.mcap", [], 5.0),
     "plant": ("bags/plant_normal.mcap", PLANT_PARAMS, 10.0),
     "blockage": ("bags/plant_blockage.mcap", PLANT_PARAMS, 10.0),
+    "designs": (
+        "bags/demo_inputs.mcap",
+        [f"scene:={DESIGNS[0]}", f"worlds:=[{', '.join(DESIGNS[1:])}]"],
+        2.0,
+    ),
 }
-"""What the demo plays (bag, the node's extra parameters, the bag's span [s]): the demo's
-inputs; the plant's inputs with its sound level meters and belt scale, normal; and the same
-with the chute blocked from 5 to 7 s (tools/make_blockage_bag.py)."""
+"""What the demo plays (bag, the node's extra parameters, the simulated span [s]): the demo's
+inputs; the plant's inputs with its sound level meters and belt scale, normal; the same with
+the chute blocked from 5 to 7 s (tools/make_blockage_bag.py); and the demo's inputs into the
+633 designs as worlds (their first 2 s: the three designs take about 3 min a simulated second
+on one CPU core)."""
 
 
 class Monitor(Node):
     """Collects the node's grids, sound levels and status."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, worlds: int = 1, **kwargs):
         super().__init__(
             "dem_twin_demo", parameter_overrides=[Parameter("use_sim_time", value=True)], **kwargs
         )
@@ -70,6 +81,22 @@ class Monitor(Node):
         self.create_subscription(
             SoundLevels, "/dem_twin/sound_levels", self.sounds.append, latched
         )
+        self.world_grids = {k: [] for k in range(1, worlds)}
+        self.world_sounds = {k: [] for k in range(1, worlds)}
+        """The other worlds' grids and sound levels (``worlds`` parameter)."""
+        self.spreads: list[ImpactEnergyGrid] = []
+        """The worlds' spread of each window's grid (~/ensemble/spread/impact_energy)."""
+        for k in self.world_grids:
+            topic = f"/dem_twin/world_{k}/"
+            self.create_subscription(
+                ImpactEnergyGrid, topic + "impact_energy", self.world_grids[k].append, latched
+            )
+            self.create_subscription(
+                SoundLevels, topic + "sound_levels", self.world_sounds[k].append, latched
+            )
+        if worlds > 1:
+            topic = "/dem_twin/ensemble/spread/impact_energy"
+            self.create_subscription(ImpactEnergyGrid, topic, self.spreads.append, latched)
         self.create_subscription(TwinStatus, "/dem_twin/status", self._on_status, 10)
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 50)
         self.alarms: list[dict] = []
@@ -108,16 +135,43 @@ class Monitor(Node):
         )
 
 
+def _within(messages: list, duration: float) -> list:
+    """The windows that end within ``duration`` simulated seconds (a window ends at a whole
+    step, within half a window of its mark)."""
+    kept = [m for m in messages if seconds_of(m.header.stamp) < duration + 0.5 * m.window_duration]
+    return kept or messages[:1]
+
+
+def _leq(per_window: dict) -> dict:
+    """Each microphone's equivalent level [dB] over its windows' levels."""
+    return {
+        name: round(10 * math.log10(np.mean(10 ** (np.array(v) / 10))), 1)
+        for name, v in per_window.items()
+    }
+
+
+def _design(grids: list, sounds: list, duration: float) -> dict:
+    """One world's impact energy, impacts and A-weighted levels over the run."""
+    grids, a_levels = _within(grids, duration), {}
+    for msg in _within(sounds, duration):
+        for level in msg.levels:
+            a_levels.setdefault(level.name, []).append(level.a_weighted_level)
+    return {
+        "impact_energy_J": round(float(sum(m.energy_total for m in grids)), 1),
+        "impacts": int(sum(m.impact_count_total for m in grids)),
+        "sound_level_dBA": _leq(a_levels),
+        "windows": len(grids),
+    }
+
+
 def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict:
     """Where the impact energy went (the hottest cells), levels and speed, from the messages
     of the windows that end within ``duration`` simulated seconds (the node runs on, as fast
-    as it can, while the demo waits for the bag's last inputs to be played)."""
+    as it can, while the demo waits for the bag's last inputs to be played); with worlds,
+    each world's figures too."""
 
-    def within(messages):  # a window ends at a whole step, within half a window of its mark
-        kept = [
-            m for m in messages if seconds_of(m.header.stamp) < duration + 0.5 * m.window_duration
-        ]
-        return kept or messages[:1]
+    def within(messages):
+        return _within(messages, duration)
 
     grids = within(monitor.grids)
     if not grids:
@@ -145,12 +199,6 @@ def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict
             levels.setdefault(level.name, []).append(level.sound_pressure_level)
             a_levels.setdefault(level.name, []).append(level.a_weighted_level)
 
-    def leq(per_window: dict) -> dict:
-        return {
-            name: round(10 * math.log10(np.mean(10 ** (np.array(v) / 10))), 1)
-            for name, v in per_window.items()
-        }
-
     sim = seconds_of(grids[-1].header.stamp)
     # The state at the end of the last window: the node runs on while the demo stops
     # listening, so later statuses describe simulated time past the summary's.
@@ -165,8 +213,8 @@ def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict
         "impact_energy_J": round(total, 1),
         "impacts": int(sum(m.impact_count_total for m in grids)),
         "hottest_cells": cells,
-        "sound_level_dB": leq(levels),
-        "sound_level_dBA": leq(a_levels),
+        "sound_level_dB": _leq(levels),
+        "sound_level_dBA": _leq(a_levels),
         "particles": s.particle_count if s else None,
         "anomaly_count": s.anomaly_count if s else None,
         "lost_kg": round(s.lost_mass, 4) if s else None,
@@ -176,6 +224,23 @@ def summarise(monitor: Monitor, wall: float, duration: float = math.inf) -> dict
             "feed_rate_t_h": round(s.feed_rate, 1),
         }
         if s
+        else None,
+        **_worlds(monitor, duration),
+    }
+
+
+def _worlds(monitor: Monitor, duration: float) -> dict:
+    """Each world's figures (world 0 first) and the worlds' mean spread a window."""
+    if not monitor.world_grids:
+        return {}
+    designs = [_design(monitor.grids, monitor.sounds, duration)]
+    for k, grids in monitor.world_grids.items():
+        designs.append(_design(grids, monitor.world_sounds[k], duration))
+    spreads = _within(monitor.spreads, duration)
+    return {
+        "worlds": designs,
+        "window_spread_J": round(float(np.mean([m.energy_total for m in spreads])), 2)
+        if spreads
         else None,
     }
 
@@ -212,6 +277,19 @@ def report(s: dict) -> str:
         f"  files in {s['files']['directory']}: the recording demo.mcap (replay it with "
         f"dem-twin replay), the viewer's demo.rrd (rerun demo.rrd), maps, grids, node.log"
     )
+    names = s.get("world_scenes") or []
+    for k, w in enumerate(s.get("worlds", [])):
+        levels = ", ".join(f"{n} {db:.1f} dB(A)" for n, db in w["sound_level_dBA"].items())
+        name = names[k] if k < len(names) else f"world {k}"
+        lines.append(
+            f"  world {k} ({name}): {w['impact_energy_J']:.0f} J in {w['impacts']} impacts "
+            f"over {w['windows']} windows; {levels}"
+        )
+    if s.get("worlds"):
+        lines.append(
+            f"  the worlds' spread of a window's impact energy: {s['window_spread_J']} J "
+            "(~/ensemble/spread/impact_energy)"
+        )
     for a in s.get("plant_alarms", []):
         lines.append(f"  t {a['sim_time_s']:.2f} s: {a['entry']} {a['level']}: {a['message']}")
     if s.get("scenario", "inputs") != "inputs" and not s.get("plant_alarms"):
@@ -256,7 +334,7 @@ def run(
     start = time.monotonic()
     try:
         monitor, player = (
-            Monitor(),
+            Monitor(worlds=len(DESIGNS) if scenario == "designs" else 1),
             Player(
                 str(shipped_file(bag) if scenario in SCENARIOS else Path(bag)),
                 follow_clock=True,
@@ -295,6 +373,8 @@ def run(
     summary = summarise(monitor, wall, duration)
     summary["device"] = device
     summary["scenario"] = scenario
+    if scenario == "designs":
+        summary["world_scenes"] = list(DESIGNS)
     summary["plant_alarms"] = monitor.alarms
     summary["plant_levels"] = monitor.levels
     summary["inputs_played"] = player.published

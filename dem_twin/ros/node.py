@@ -37,6 +37,7 @@ from ..sinks.recorder import Recorder
 from . import messages
 from .parameters import PARAMETERS, declare, validate
 from .watch import PlantWatch
+from .world_topics import WorldTopics
 
 ANOMALY_HOLD_S = 60.0
 """Wall seconds an anomaly keeps the twin's level at WARN."""
@@ -51,6 +52,7 @@ class TwinNode(LifecycleNode):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.live: LiveTwin | None = None
         self.watch: PlantWatch | None = None  # the plant's sensors, hold-up, wear ledger
+        self.world_topics: WorldTopics | None = None  # the other worlds' outputs, if any
         self.recorder = None  # files and rerun (record_dir, view_*), if any is on
         # Inputs wait here until applied between steps, in order of arrival (while paused
         # they wait; beyond 10000 the oldest go).
@@ -94,10 +96,12 @@ class TwinNode(LifecycleNode):
         """Publish an output (stamped ``seconds``) and record it."""
         publisher = self._pub[key]
         publisher.publish(msg)
+        self._record_output(publisher.topic_name, msg, seconds, key in LATCHED)
+
+    def _record_output(self, topic: str, msg, seconds: float, latched: bool = True) -> None:
         if self.bag is not None:
             now = self.get_clock().now().nanoseconds
-            stamp = int(round(seconds * 1e9))
-            self.bag.output(publisher.topic_name, msg, now, stamp, key in LATCHED)
+            self.bag.output(topic, msg, now, int(round(seconds * 1e9)), latched)
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         reason = validate({p.name: p.value for p in params})
@@ -123,7 +127,15 @@ class TwinNode(LifecycleNode):
 
         try:
             path = find_scene(self.p("scene"))
-            twin = Twin(path, device=self.p("device"), checkpoint=self.p("checkpoint") or None)
+            others = [find_scene(w) for w in self.p("worlds") if w]
+            if others and (self.p("checkpoint") or self.p("checkpoint_path")):
+                raise ValueError("worlds: a batch of worlds is not checkpointed (checkpoint)")
+            if others:
+                from ..worlds import Worlds
+
+                twin = Worlds([path, *others], device=self.p("device"))[0]
+            else:
+                twin = Twin(path, device=self.p("device"), checkpoint=self.p("checkpoint") or None)
             self.get_logger().info(
                 f"scene {twin.scene.name} ({path}) on {self.p('device')}: dt {twin.dt:.3e} s, "
                 f"capacity {twin.solver.capacity} particles; compiling kernels"
@@ -158,6 +170,10 @@ class TwinNode(LifecycleNode):
             self.get_logger().error(f"configure failed: {exc}")
             self.live = None
             return TransitionCallbackReturn.FAILURE
+        if self.live.others:
+            self.world_topics = WorldTopics(self, self.live, meta, self._record_output)
+            names = ", ".join(t.scene.name for t in self.live.others)
+            self.get_logger().info(f"worlds beside {twin.scene.name}: {names}")
         self._centres = window_messages.cell_centres(meta)
         self._mics = {m.name: m.position for m in twin.scene.microphones}
         recorder = Recorder(
@@ -237,6 +253,10 @@ class TwinNode(LifecycleNode):
         for sub in self._input_subscriptions:
             self.destroy_subscription(sub)
         self._input_subscriptions = []
+        if self.world_topics is not None:
+            for publisher in self.world_topics.publishers():
+                self.destroy_lifecycle_publisher(publisher)
+            self.world_topics = None
         self._inbox.clear()
         self.live = None
         return super().on_cleanup(state)
@@ -338,6 +358,8 @@ class TwinNode(LifecycleNode):
             frame, self._meta, self._centres, self._mics, w.end - w.start, seconds, frame_id
         ):
             self._publish(key, msg, seconds)
+        if self.world_topics is not None:
+            self.world_topics.publish(w, seconds, frame_id)
         for name, level, text in self.watch.window(w):  # alarms raised or cleared
             if level == "OK":  # (rclpy ties one call site to one severity)
                 self.get_logger().info(f"plant {name}: cleared: {text}")

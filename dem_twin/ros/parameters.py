@@ -84,6 +84,14 @@ PARAMETERS = {
         None,
         "the MCAP file; empty: bags/dem_twin_<UTC time>.mcap under the working directory",
     ),
+    "worlds": (
+        SA,
+        [""],
+        None,
+        "other scenes (paths, or files in config/scenes) run beside scene as worlds of one "
+        "solver under the same plant inputs, their outputs under ~/world_<k>/ and the worlds' "
+        "mean and spread under ~/ensemble/; empty: scene alone (at configure)",
+    ),
     "checkpoint": (
         S,
         "",

@@ -25,7 +25,7 @@ LAYERS = {
     "scene": (("scene/",), ("core", "resources")),
     "twin": (
         ("__init__.py", "twin.py", "build.py", "outputs.py", "live.py", "health.py")
-        + ("monitor.py", "liner.py"),
+        + ("monitor.py", "liner.py", "worlds.py"),
         ("scene", "core", "resources", "helptext"),
     ),
     "sinks": (("sinks/",), ("twin", "scene", "core", "resources", "helptext")),

@@ -184,7 +184,7 @@ class TwinNode(LifecycleNode):
             self.p("view_max_particles"),
         )
         if recorder:
-            recorder.open(meta)
+            recorder.open(meta, [t.sink_meta() for t in self.live.others])
             self.recorder = recorder
             self._window_wall = self.live.clock()
         if self.p("record"):
@@ -381,9 +381,14 @@ class TwinNode(LifecycleNode):
             "rates": {"real_time_factor": rtf},
             "liner_life": self.watch.life,
         }
+        others = w.others
         if self.recorder.wants_particles:
             extra["particles"] = live.twin.particles()
-        self.recorder.write({**w.frame, **extra})
+            others = [
+                {**f, "particles": t.particles()}
+                for f, t in zip(w.others, live.others, strict=True)
+            ]
+        self.recorder.write({**w.frame, **extra}, others)
 
     def _publish_particles(self) -> None:
         twin = self.live.twin

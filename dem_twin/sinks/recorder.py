@@ -42,11 +42,13 @@ class Recorder:
                 log.error("%s %s failed, sink dropped: %s", type(sink).__name__, what, exc)
                 self.sinks.remove(sink)
 
-    def open(self, meta: dict) -> None:
-        self._each("open", lambda s: s.open(meta))
+    def open(self, meta: dict, others: list[dict] = ()) -> None:
+        """``others``: the other worlds' ``sink_meta()`` (for the sinks that show worlds)."""
+        self._each("open", lambda s: s.open(meta, others) if _worlds(s) else s.open(meta))
 
-    def write(self, frame: dict) -> None:
-        self._each("write", lambda s: s.write(frame))
+    def write(self, frame: dict, others: list[dict] = ()) -> None:
+        """``others``: the other worlds' frames of the window (for the sinks that show them)."""
+        self._each("write", lambda s: s.write(frame, others) if _worlds(s) else s.write(frame))
 
     def log_text(self, text: str, level: str = "INFO") -> None:
         self._each("log", lambda s: s.log_text(text, level) if hasattr(s, "log_text") else None)
@@ -66,3 +68,7 @@ class Recorder:
         self._each("close", close)
         self.sinks = []
         return done
+
+
+def _worlds(sink) -> bool:
+    return getattr(sink, "takes_worlds", False)

@@ -149,3 +149,37 @@ def test_colours_follow_a_log_scale():
 def test_needs_a_file_or_a_port():
     with pytest.raises(ValueError, match="rrd"):
         RerunSink()
+
+
+def test_worlds_are_shown_side_by_side(tmp_path):
+    """A live batch's worlds: a 3D view each, side by side (named by scene), their walls,
+    particles and microphones under /world_<k>, their sound levels on the same plots; the
+    .rrd verifies."""
+    from dem_twin.worlds import Worlds
+
+    worlds = Worlds([shipped_scene("demo_transfer.yaml")] * 2)
+    rrd = tmp_path / "worlds.rrd"
+    sink = RerunSink(rrd=rrd)
+    sink.open(worlds[0].sink_meta(), [worlds[1].sink_meta()])
+    for _ in range(2):
+        worlds.run(0.1)
+        frames = [{**t.frame(), "particles": t.particles()} for t in worlds]
+        sink.write(frames[0], frames[1:])
+    sink.close()
+    assert rerun_cli("rrd", "verify", str(rrd)).returncode == 0
+    printed = rerun_cli("rrd", "print", str(rrd)).stdout
+    for entity in (
+        "/chute/walls",
+        "/world_1/walls",
+        "/world_1/particles",
+        "/world_1/microphones",
+        "/sound_a/mic_hood",
+        "/sound_a/world_1/mic_hood",
+    ):
+        assert entity in printed, entity  # fmt: skip
+    spatial = [v for v in views(blueprint(("demo_b",)).root_container)
+               if isinstance(v, rrb.Spatial3DView)]  # fmt: skip
+    assert [(str(v.origin), v.name) for v in spatial] == [
+        ("/chute", "chute"),
+        ("/world_1", "demo_b"),
+    ]

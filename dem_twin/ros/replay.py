@@ -5,7 +5,9 @@ parameters, every input as received, and the status messages that tie output sta
 simulated time. Each input is applied at the simulated instant it took effect in the recorded
 run; the new recording holds the same inputs and the replay's outputs (stamped in simulated
 time). On the CPU two replays of one bag are identical. ``--scene`` replays the same plant
-inputs through another design.
+inputs through another design; given several times, through each of them at once, as worlds
+of one solver (``worlds.Worlds``), each into a folder of its own (``<k>_<scene>/`` in the
+replay's folder) with what its replay alone would give, bit for bit on the CPU.
 
 The replay's folder (``--out``; default ``BAG_replay/`` in the working directory) holds the new
 recording, ``replay.mcap``, and the files ``dem-twin run --out`` writes (summary.json, grids,
@@ -84,29 +86,47 @@ def to_sim_time(stamps, status) -> np.ndarray:
     return np.asarray(stamps, float) - np.interp(stamps, s[:, 0], offset)
 
 
-def replay(bag: Path, out: Path, scene: Path | None = None, device: str = "cpu") -> dict:
-    """Replay ``bag`` into the folder ``out`` (see the module's docstring)."""
+def replay(bag: Path, out: Path, scene=None, device: str = "cpu") -> dict:
+    """Replay ``bag`` into the folder ``out`` (see the module's docstring); ``scene``: a scene
+    file, or several (then one summary each under ``designs``)."""
     data = read_bag(bag)
     params = data["parameters"]
+    scenes = [] if scene is None else [scene] if isinstance(scene, str | Path) else list(scene)
     with tempfile.TemporaryDirectory() as tmp:
-        if scene is None:
-            scene = unpack_scene(data["attachments"], Path(tmp))
-        twin = Twin(scene, device=device)
+        if not scenes:
+            scenes = [unpack_scene(data["attachments"], Path(tmp))]
+        if len(scenes) == 1:
+            twin = Twin(scenes[0], device=device)
+        else:
+            from ..worlds import Worlds
+
+            twin = Worlds(scenes, device=device)[0]
         if not data["offline"]:
             twin.step(1)  # as the node's configure does
         live = LiveTwin(twin, realtime=False, window=params["window"], belt=params["belt"] or None)
         for name in INPUTS:
             live.inputs[name].low, live.inputs[name].high = params[f"{name}_range"]
-        return _run(live, data, out, scene, params)
+        if len(scenes) == 1:
+            return _run(live, data, [out], scenes, params)[0]
+        outs = [out / f"{k}_{Path(s).stem}" for k, s in enumerate(scenes)]
+        return {"designs": _run(live, data, outs, scenes, params)}
 
 
-def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> dict:
+def _run(live: LiveTwin, data: dict, outs: list[Path], scenes: list, params: dict) -> list:
     from ..sinks.files import FileSink
     from .bag import NodeBag
 
+    twins = [live.twin, *live.others]
+    each = []
+    for twin, out, scene in zip(twins, outs, scenes, strict=True):
+        files = FileSink(out)
+        files.open(twin.sink_meta())
+        recording = out / "replay.mcap"
+        info = {"replay_of": data["source"], "mode": "replay"}
+        bag = NodeBag(str(recording), scene, params, info)
+        writer = WindowWriter(bag, twin, params["frame_id"], TwinStatus.MODE_REPLAY)
+        each.append((twin, out, files, recording, bag, writer))
     twin = live.twin
-    files = FileSink(out)
-    files.open(twin.sink_meta())
     inputs = data["inputs"]
     applied = to_sim_time([i[0] for i in inputs], data["status"]) if inputs else []
     # Windows end where the recorded run's did (the live loop's, or an offline run's reports);
@@ -115,9 +135,6 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
     if not ends:
         last = max(s for _, s in data["status"])
         ends = list(np.arange(1, int(last / params["window"] + 1e-9) + 1) * params["window"])
-    recording = out / "replay.mcap"
-    bag = NodeBag(str(recording), scene, params, {"replay_of": data["source"], "mode": "replay"})
-    writer = WindowWriter(bag, twin, params["frame_id"], TwinStatus.MODE_REPLAY)
     windows, start = 0, twin.time
     rejections: dict[str, int] = {}
     # Where a window ends on the step an input took effect at, the window goes first, as in
@@ -130,9 +147,10 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
         if target > twin.state.step_count:
             twin.step(target - twin.state.step_count)
         if kind == 0:
-            frame = twin.frame()
-            writer.write(frame, start, twin.time, live)
-            files.write(frame)
+            for world, _, files, _, _, writer in each:
+                frame = world.frame()
+                writer.write(frame, start, twin.time, live)
+                files.write(frame)
             windows, start = windows + 1, twin.time
             continue
         _, name, value, raw, log_ns = inputs[k]
@@ -141,20 +159,26 @@ def _run(live: LiveTwin, data: dict, out: Path, scene: Path, params: dict) -> di
             rejections[reason] = rejections.get(reason, 0) + 1
         topic = f"/{params[f'{name}_topic'].lstrip('/')}"
         now = int(round(twin.time * 1e9))  # the replay runs on simulated time
-        bag.input(name, topic, raw, now, log_ns, now)
-    bag.close()
-    summary = files.close() if windows else {}
-    return {
-        "recording": str(recording),
-        "files": str(out),
-        "scene": twin.scene.name,
-        "simulated_s": float(twin.time),
-        "windows": windows,
-        "inputs": len(inputs),
-        "rejected": sum(rejections.values()),
-        "rejections": rejections,
-        "anomaly_warnings": summary.get("anomaly_warnings", []),
-    }
+        for *_, bag, _ in each:
+            bag.input(name, topic, raw, now, log_ns, now)
+    results = []
+    for world, out, files, recording, bag, _ in each:
+        bag.close()
+        summary = files.close() if windows else {}
+        results.append(
+            {
+                "recording": str(recording),
+                "files": str(out),
+                "scene": world.scene.name,
+                "simulated_s": float(world.time),
+                "windows": windows,
+                "inputs": len(inputs),
+                "rejected": sum(rejections.values()),
+                "rejections": rejections,
+                "anomaly_warnings": summary.get("anomaly_warnings", []),
+            }
+        )
+    return results
 
 
 def main(argv=None) -> int:
@@ -166,7 +190,13 @@ def main(argv=None) -> int:
         default=None,
         help="folder for replay.mcap and the run's files (default BAG_replay/ here)",
     )
-    parser.add_argument("--scene", type=Path, default=None, help="replay through this scene")
+    parser.add_argument(
+        "--scene",
+        type=Path,
+        action="append",
+        default=None,
+        help="replay through this scene; repeated: through each at once, as worlds",
+    )
     parser.add_argument("--device", default="cpu", help="cpu or cuda (default cpu)")
     args = parser.parse_args(argv)
     out = args.out or Path.cwd() / f"{args.bag.stem}_replay"

@@ -32,6 +32,7 @@ from .test_msgs_roundtrip import next_domain_id, ros_env
 from .test_node import Probe, start_node
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
 
 OUTPUTS = {
     "/dem_twin/impact_energy": "dem_msgs/msg/ImpactEnergyGrid",
@@ -403,3 +404,32 @@ def test_play_drives_a_node_in_another_process(tmp_path):
     assert status.belt_speed == pytest.approx(4.0) and status.feed_rate == pytest.approx(200.0)
     # 51 each in the bag at 20 Hz; sensor-data QoS keeps the newest 5 while the node steps
     assert all(n > 40 for n in accepted.values()), accepted
+
+
+def test_replay_through_several_designs_at_once_as_worlds(recording, tmp_path):
+    """``--scene`` twice: the recorded inputs through both designs at once, as worlds of one
+    solver, each into its own folder with the windows its replay alone gives, cell for cell."""
+    bag, _ = recording
+    demo = ROOT / "config" / "scenes" / "demo_transfer.yaml"
+    smooth = yaml.safe_load(demo.read_text())  # another design: a smoother feed belt
+    for mesh in smooth["meshes"]:
+        mesh["file"] = str((demo.parent / mesh["file"]).resolve())
+    smooth["interactions"][1]["friction"] = 0.5  # lime on the feed belt's rubber, struck first
+    smooth["name"] = "demo_smooth_belt"
+    other = tmp_path / "demo_smooth_belt.yaml"
+    other.write_text(yaml.safe_dump(smooth))
+    run = _replay(bag, tmp_path / "both", "--scene", str(demo), "--scene", str(other))
+    assert run.returncode == 0, run.stderr
+    designs = yaml.safe_load(run.stdout)["designs"]
+    assert [d["scene"] for d in designs] == ["demo_transfer", "demo_smooth_belt"]
+    for k, scene in enumerate((demo, other)):
+        alone = _replay(bag, tmp_path / f"alone_{k}", "--scene", str(scene))
+        assert alone.returncode == 0, alone.stderr
+        together = grids(Path(designs[k]["recording"]))
+        by_itself = grids(tmp_path / f"alone_{k}" / "replay.mcap")
+        assert list(together) == list(by_itself) and len(together) >= 8
+        for key in together:
+            np.testing.assert_array_equal(together[key], by_itself[key])
+        assert (Path(designs[k]["files"]) / "summary.json").is_file()
+    first, second = (grids(Path(d["recording"])) for d in designs)
+    assert any(not np.array_equal(first[key], second[key]) for key in first)

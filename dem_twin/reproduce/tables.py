@@ -68,6 +68,22 @@ def anomaly_line(runs: list[dict]) -> str:
     )
 
 
+def devices(by: dict[str, list[dict]]) -> str:
+    """The devices the runs ran on; where there are several, which ran where."""
+    where: dict[str, list[str]] = {}
+    for design, runs in by.items():
+        for r in runs:
+            where.setdefault(r["device"], []).append(f"{design} seed {r['seed']}")
+    if len(where) == 1:
+        return next(iter(where))
+    return (
+        " and ".join(where)
+        + " ("
+        + "; ".join(f"{d}: {', '.join(w)}" for d, w in where.items())
+        + ")"
+    )
+
+
 def page_head(title: str, runs: list[dict], by: dict[str, list[dict]], base: str, note=""):
     """Markdown lines opening a study's report: the title, then what each run was (span,
     device, figures' span, seeds per design, ``note``), how to read the cells against
@@ -77,7 +93,7 @@ def page_head(title: str, runs: list[dict], by: dict[str, list[dict]], base: str
     return [
         f"# {title}",
         "",
-        f"Each run: {first['duration_s']:g} s simulated on {first['device']}, figures over "
+        f"Each run: {first['duration_s']:g} s simulated on {devices(by)}, figures over "
         f"{first['steady_after_s']:g}-{first['duration_s']:g} s; seeds {seeds}.{note} Cells: "
         "mean +- standard error (s: seed-to-seed standard deviation); against "
         f"{base.replace('_', ' ')}: the change and whether it is larger than the seeds' "

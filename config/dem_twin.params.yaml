@@ -44,6 +44,10 @@ dem_twin:
     # mean and spread of each window under ~/ensemble/mean/ and ~/ensemble/spread/. Not with
     # checkpoints.
     worlds: [""]                         # empty: scene alone, at configure
+    # Or an ensemble file (a sweep's ensemble section: members, seed, perturb): its members,
+    # drawn around scene (bulk material, feed seeds, input offsets), run beside it as worlds;
+    # each plant input reaches a member with the member's offset added.
+    ensemble: ""                         # empty: none, at configure
     checkpoint_path: ""                  # at configure
     checkpoint_period: 60.0              # 1 - 86400 [s, wall clock], at activate
     # The rerun viewer: serve the stream on view_port (0: off) at view_bind (this machine

@@ -238,3 +238,73 @@ def window_statistics(frames: list[dict]) -> dict[str, dict]:
                 mean, spread = both([f[key][name] for f in frames])
                 out["mean"][key][name], out["spread"][key][name] = mean, spread
     return out
+
+
+def live_members(ensemble: Ensemble, scene: dict) -> list[tuple[dict, dict]]:
+    """The ensemble's members around a live scene (a self-contained scene dict, as
+    ``scene.files.scene_dict`` makes): each member's scene (its bulk material's properties
+    drawn, its feeders on seeds of their own) and its inputs' offsets (``perturb``'s inputs,
+    drawn around the scene's own values), which the live loop adds to each plant input."""
+    import copy
+
+    from .scene import load_scene
+    from .scene.scene import TONNES_PER_HOUR
+
+    loaded = load_scene(copy.deepcopy(scene))
+    if not loaded.feeders:
+        raise EnsembleError("ensemble: the scene has no feeder, so no bulk material")
+    names = [m.name for m in loaded.materials]
+    bulk = list(dict.fromkeys(names[f.material] for f in loaded.feeders))
+    material = loaded.materials[names.index(bulk[0])]
+    base = {f"material.{k}": getattr(material, k) for k in ensemble.material}
+    base["moisture"] = material.moisture
+    base["feed_rate"] = sum(f.mass_flow for f in loaded.feeders) / TONNES_PER_HOUR
+    belt = loaded.fed_belt()
+    base["belt_speed"] = loaded.wall(belt).belt_speed if belt else 0.0
+    members = []
+    for member in range(ensemble.members):
+        drawn = ensemble.draw(0, member, base)
+        out = copy.deepcopy(scene)
+        for key, value in drawn.items():
+            if key.startswith("material."):
+                for name in bulk:
+                    entry = out["materials"].get(name) or {}
+                    out["materials"][name] = {**entry, key.removeprefix("material."): value}
+        for k, f in enumerate(f for f in out.get("feeders") or [] if isinstance(f, dict)):
+            f["seed"] = drawn["feed_seed"] + k
+        out["name"] = f"{out.get('name', 'scene')}_member-{member:02d}"
+        offsets = {key: drawn[key] - base[key] for key in ensemble.perturb}
+        members.append((out, offsets))
+    return members
+
+
+def read_ensemble(path) -> Ensemble:
+    """An ensemble file: a mapping with the keys of a sweep's ``ensemble`` section."""
+    import yaml
+
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise EnsembleError(f"{path}: cannot read the ensemble ({exc})") from None
+    return parse_ensemble(data, path)
+
+
+def live_worlds(scene, others=(), ensemble_file=None, device: str = "cpu"):
+    """The twin the live loop drives: ``scene`` alone, or world 0 of a batch with ``others``
+    (scene files) or with ``ensemble_file``'s members drawn around ``scene``; returns the twin
+    and each other world's input offsets (``LiveTwin.offsets``; none for scene files)."""
+    from .scene.files import scene_dict
+    from .twin import Twin
+    from .worlds import Worlds
+
+    others = list(others)
+    if others and ensemble_file:
+        raise EnsembleError("worlds and ensemble: give one of them")
+    offsets = []
+    if ensemble_file:
+        members = live_members(read_ensemble(ensemble_file), scene_dict(Path(scene)))
+        others, offsets = [m for m, _ in members], [o for _, o in members]
+    if not others:
+        return Twin(scene, device=device), offsets
+    return Worlds([scene, *others], device=device)[0], offsets

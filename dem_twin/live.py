@@ -112,6 +112,9 @@ class LiveTwin:
     """Belt the belt-speed input drives (None: the belt the first feeder loads)."""
     inputs: dict[str, InputChannel] = field(default_factory=dict)
     clock: object = time.monotonic
+    offsets: list = field(default_factory=list)
+    """Per other world of the batch: offsets added to each plant input there (an ensemble's
+    members, ``ensemble.live_members``), {input: offset in its unit}; none: the plant's."""
 
     def __post_init__(self):
         if not (math.isfinite(self.window) and self.window > 0):
@@ -173,13 +176,15 @@ class LiveTwin:
         reason = channel.check(value)
         if not reason:
             try:
-                for twin in (self.twin, *self.others):  # every world under the plant's inputs
+                for twin, offset in zip(self.worlds(), self._offsets(name), strict=True):
+                    # every world under the plant's inputs (an ensemble member's offset added)
+                    there = value + offset if name == "belt_speed" else max(value + offset, 0.0)
                     if name == "belt_speed":
-                        twin.set_belt_speed(value, self.belt)
+                        twin.set_belt_speed(there, self.belt)
                     elif name == "moisture":
-                        twin.set_moisture(value)
+                        twin.set_moisture(min(there, twin.scene.liquid.max_moisture))
                     else:
-                        twin.set_feed_rate(value)
+                        twin.set_feed_rate(there)
             except ValueError as exc:
                 reason = f"{name} {value:g} {channel.unit}: {exc}"
         if reason:
@@ -188,6 +193,14 @@ class LiveTwin:
         channel.accepted += 1
         channel.value = value
         return ""
+
+    def worlds(self) -> list[Twin]:
+        """Every world the inputs drive: the twin, then the batch's others."""
+        return [self.twin, *self.others]
+
+    def _offsets(self, name: str) -> list[float]:
+        rows = self.offsets or [{}] * len(self.others)
+        return [0.0, *(row.get(name, 0.0) for row in rows)]
 
     def input_age(self) -> float:
         """Wall seconds since the newest input arrived (inf when none has)."""

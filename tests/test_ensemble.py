@@ -155,3 +155,36 @@ def test_bad_ensembles_are_clear_errors(tmp_path, ensemble, message):
     with pytest.raises(SweepError, match=rf"spec.yaml: {message}"):
         load_spec(path)
     assert yaml.safe_load(path.read_text())["ensemble"] == ensemble
+
+
+def test_a_live_ensemble_runs_its_members_as_worlds_with_their_input_offsets(tmp_path):
+    """An ensemble file's members around the demo chute run as worlds beside it: each
+    member's bulk material drawn (friction, here), its feeders on their own seeds, and each
+    plant input reaching it with the member's offset (the moisture known to 1 wt %, the belt
+    speed to 0.1 m/s); the worlds then run apart."""
+    from dem_twin.ensemble import live_worlds
+    from dem_twin.live import LiveTwin
+    from dem_twin.resources import shipped_scene
+
+    spec = tmp_path / "ensemble.yaml"
+    spec.write_text(
+        "members: 3\nseed: 4\nperturb: {moisture: 1.0, belt_speed: 0.1, "
+        "material: {friction: 0.1}}\n"
+    )
+    twin, offsets = live_worlds(shipped_scene("demo_transfer.yaml"), ensemble_file=spec)
+    live = LiveTwin(twin, realtime=False, window=0.05)
+    live.offsets = offsets
+    worlds = live.worlds()
+    assert len(worlds) == 4 and len(offsets) == 3
+    assert len({round(o["moisture"], 9) for o in offsets}) == 3  # drawn apart
+    frictions = [t.scene.materials[0].friction for t in worlds]
+    assert frictions[0] == 0.3 and len(set(frictions)) == 4  # lime's, then each member's
+    seeds = [t.scene.feeders[0].seed for t in worlds]
+    assert len(set(seeds)) == 4
+    assert live.offer("moisture", 5.0) == "" and live.offer("belt_speed", 3.2) == ""
+    for t, o in zip(worlds, [{"moisture": 0.0, "belt_speed": 0.0}, *offsets], strict=True):
+        assert t.moisture(0) == pytest.approx(min(max(5.0 + o["moisture"], 0.0), 10.0))
+        assert t.belt_speed("feed_belt") == pytest.approx(3.2 + o["belt_speed"])
+    twin.step(400)
+    ke = [t.diagnostics()["kinetic_energy"] for t in worlds]
+    assert len(set(ke)) == 4

@@ -128,12 +128,13 @@ class TwinNode(LifecycleNode):
         try:
             path = find_scene(self.p("scene"))
             others = [find_scene(w) for w in self.p("worlds") if w]
-            if others and (self.p("checkpoint") or self.p("checkpoint_path")):
+            batch = others or self.p("ensemble")
+            if batch and (self.p("checkpoint") or self.p("checkpoint_path")):
                 raise ValueError("worlds: a batch of worlds is not checkpointed (checkpoint)")
-            if others:
-                from ..worlds import Worlds
+            if batch:
+                from ..ensemble import live_worlds
 
-                twin = Worlds([path, *others], device=self.p("device"))[0]
+                twin, offsets = live_worlds(path, others, self.p("ensemble"), self.p("device"))
             else:
                 twin = Twin(path, device=self.p("device"), checkpoint=self.p("checkpoint") or None)
             self.get_logger().info(
@@ -147,6 +148,7 @@ class TwinNode(LifecycleNode):
             twin.step(1)  # compiles (or loads) the kernels now, not on the first tick
             belt = self.p("belt") or None
             self.live = LiveTwin(twin, self.p("realtime"), self.p("window"), belt=belt)
+            self.live.offsets = offsets if batch else []
         except (OSError, ValueError, RuntimeError) as exc:
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE

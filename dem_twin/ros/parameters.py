@@ -92,6 +92,14 @@ PARAMETERS = {
         "solver under the same plant inputs, their outputs under ~/world_<k>/ and the worlds' "
         "mean and spread under ~/ensemble/; empty: scene alone (at configure)",
     ),
+    "ensemble": (
+        S,
+        "",
+        None,
+        "an ensemble file (members, seed, perturb: a sweep's ensemble section) whose members, "
+        "drawn around scene, run beside it as worlds, each plant input with the member's "
+        "offset; empty: none (at configure)",
+    ),
     "checkpoint": (
         S,
         "",

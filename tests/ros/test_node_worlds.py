@@ -117,3 +117,25 @@ def test_worlds_with_checkpoints_fail_configure_saying_so(tmp_path):
     output += rest
     assert "configure failed: worlds: a batch of worlds is not checkpointed" in output
     assert "Traceback" not in output
+
+
+def test_an_ensemble_file_runs_its_members_as_worlds(tmp_path):
+    """``ensemble``: the members drawn around the scene run as worlds 1, 2 and publish there."""
+    spec = tmp_path / "ensemble.yaml"
+    spec.write_text("members: 2\nperturb: {moisture: 1.0, material: {friction: 0.1}}\n")
+    domain = next_domain_id()
+    process = start_node(domain, tmp_path, "realtime:=false", "window:=0.05",
+                         f"ensemble:={spec}")  # fmt: skip
+    probe = Probe(domain)
+    got = {k: [] for k in (1, 2)}
+    for k, seen in got.items():
+        topic = f"/dem_twin/world_{k}/impact_energy"
+        probe.node.create_subscription(ImpactEnergyGrid, topic, seen.append, 100)
+    try:
+        probe.spin_until(lambda: all(len(v) >= 2 for v in got.values()), timeout=240)
+    finally:
+        probe.close()
+        process.send_signal(signal.SIGINT)
+        out, _ = process.communicate(timeout=60)
+    members = "demo_transfer_member-00, demo_transfer_member-01"
+    assert f"worlds beside demo_transfer: {members}" in out

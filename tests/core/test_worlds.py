@@ -97,7 +97,8 @@ def _run(models, options, feeds, belt_speeds, use_graph=True):
         world.update({f"s.{n}": v for n, v in read_and_reset(state.world_sensors[k]).items()})
         world["outlets"] = state.world_outlet_mass(k)
         window = state.read_anomalies(k)
-        world["anomalies"] = np.array(repr((window.counts, window.lost_face_mass)))
+        world["anomaly_counts"] = np.array([window.counts[kind] for kind in sorted(window.counts)])
+        world["lost_face_mass"] = np.array(list(window.lost_face_mass.values()))
         world["overlap"] = np.array(state.max_overlap_ratio(reset=False, world=k))
         flags = state.contacts.flags.numpy().reshape(-1, 12)[k + 1]
         world["builds"] = flags[[4, 9, 10, 11]]  # rebuilds, wall rebuilds, capacities

@@ -240,6 +240,18 @@ def window_statistics(frames: list[dict]) -> dict[str, dict]:
     return out
 
 
+def apply_draw(scene: dict, drawn: dict, bulk: list[str]) -> None:
+    """A member's draw (``Ensemble.draw``) into its scene dict: the bulk materials'
+    (``bulk``) drawn properties, and its feeders' seeds."""
+    for key, value in drawn.items():
+        if key.startswith("material."):
+            for name in bulk:
+                entry = scene["materials"].get(name) or {}
+                scene["materials"][name] = {**entry, key.removeprefix("material."): value}
+    for k, f in enumerate(f for f in scene.get("feeders") or [] if isinstance(f, dict)):
+        f["seed"] = drawn["feed_seed"] + k
+
+
 def live_members(ensemble: Ensemble, scene: dict) -> list[tuple[dict, dict]]:
     """The ensemble's members around a live scene (a self-contained scene dict, as
     ``scene.files.scene_dict`` makes): each member's scene (its bulk material's properties
@@ -265,13 +277,7 @@ def live_members(ensemble: Ensemble, scene: dict) -> list[tuple[dict, dict]]:
     for member in range(ensemble.members):
         drawn = ensemble.draw(0, member, base)
         out = copy.deepcopy(scene)
-        for key, value in drawn.items():
-            if key.startswith("material."):
-                for name in bulk:
-                    entry = out["materials"].get(name) or {}
-                    out["materials"][name] = {**entry, key.removeprefix("material."): value}
-        for k, f in enumerate(f for f in out.get("feeders") or [] if isinstance(f, dict)):
-            f["seed"] = drawn["feed_seed"] + k
+        apply_draw(out, drawn, bulk)
         out["name"] = f"{out.get('name', 'scene')}_member-{member:02d}"
         offsets = {key: drawn[key] - base[key] for key in ensemble.perturb}
         members.append((out, offsets))

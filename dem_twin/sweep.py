@@ -56,7 +56,7 @@ from pathlib import Path
 
 import yaml
 
-from .ensemble import EnsembleError, parse_ensemble
+from .ensemble import EnsembleError, apply_draw, parse_ensemble
 from .helptext import first_paragraph
 
 AXES = ("design", "material", "moisture", "belt_speed", "feed_rate")
@@ -232,13 +232,7 @@ def _members(ensemble, index: int, case: Case, spec: dict, source: Path) -> list
         liquid = scene.setdefault("liquid", {})
         if "moisture" in drawn and drawn["moisture"] > liquid.get("max_moisture", 0.0):
             liquid["max_moisture"] = drawn["moisture"]  # the bridges' reach sized to fit
-        for key, value in drawn.items():
-            if key.startswith("material."):
-                for name in bulk:
-                    entry = scene["materials"].get(name) or {}
-                    scene["materials"][name] = {**entry, key.removeprefix("material."): value}
-        for k, f in enumerate(f for f in scene.get("feeders") or [] if isinstance(f, dict)):
-            f["seed"] = drawn["feed_seed"] + k
+        apply_draw(scene, drawn, bulk)
         labels = {**case.labels, "member": member}
         labels.update({f"{k}_drawn": v for k, v in drawn.items() if k != "feed_seed"})
         labels["feed_seed"] = drawn["feed_seed"]

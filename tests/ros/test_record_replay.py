@@ -422,11 +422,12 @@ def test_replay_through_several_designs_at_once_as_worlds(recording, tmp_path):
     assert run.returncode == 0, run.stderr
     designs = yaml.safe_load(run.stdout)["designs"]
     assert [d["scene"] for d in designs] == ["demo_transfer", "demo_smooth_belt"]
-    for k, scene in enumerate((demo, other)):
-        alone = _replay(bag, tmp_path / f"alone_{k}", "--scene", str(scene))
-        assert alone.returncode == 0, alone.stderr
+    alone = _replay(bag, tmp_path / "alone", "--scene", str(other))
+    assert alone.returncode == 0, alone.stderr
+    # The demo's own replay gives the recorded run's windows (the test above): world 0's are
+    # compared with those, world 1's with its replay alone.
+    for k, by_itself in enumerate((grids(bag), grids(tmp_path / "alone" / "replay.mcap"))):
         together = grids(Path(designs[k]["recording"]))
-        by_itself = grids(tmp_path / f"alone_{k}" / "replay.mcap")
         assert list(together) == list(by_itself) and len(together) >= 8
         for key in together:
             np.testing.assert_array_equal(together[key], by_itself[key])

@@ -27,7 +27,7 @@ blockage-demo: setup
 
 # The 633 chute as built and its two curved-insert options live together, as worlds of one
 # solver under the demo's inputs: each design's impact energy and sound levels, and their
-# spread. DEVICE=cuda on a GPU; on the CPU 2 simulated seconds take about 6 minutes.
+# spread. DEVICE=cuda on a GPU; on the CPU its 2 simulated seconds took 68 s (BENCHMARKS.md).
 DEVICE ?= cpu
 designs-demo: setup
 	$(BIN)/dem-twin demo --bag designs --device $(DEVICE)

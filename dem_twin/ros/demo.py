@@ -59,8 +59,7 @@ SCENARIOS = {
 """What the demo plays (bag, the node's extra parameters, the simulated span [s]): the demo's
 inputs; the plant's inputs with its sound level meters and belt scale, normal; the same with
 the chute blocked from 5 to 7 s (tools/make_blockage_bag.py); and the demo's inputs into the
-633 designs as worlds (their first 2 s: the three designs take about 3 min a simulated second
-on one CPU core)."""
+633 designs as worlds (their first 2 s: 68 s on one CPU core, BENCHMARKS.md)."""
 
 
 class Monitor(Node):

@@ -293,8 +293,7 @@ def run_case(case: Case, folder: str, spec: Spec, device: str) -> dict:
 
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    record = {"case": case.name, "labels": case.labels, "key": case.key, "device": device}
-    record["status"] = "failed"
+    record = _failed(case, device)
     start = time.perf_counter()
     try:
         scene_path = out / "scene.yaml"
@@ -319,6 +318,12 @@ def run_case(case: Case, folder: str, spec: Spec, device: str) -> dict:
     return record
 
 
+def _failed(case: Case, device: str) -> dict:
+    """A case's record before it has run (failed until it says otherwise)."""
+    return {"case": case.name, "labels": case.labels, "key": case.key, "device": device,
+            "status": "failed"}  # fmt: skip
+
+
 def run_pack(cases: list[Case], folders: list[str], spec: Spec, device: str) -> list[dict]:
     """Run ``cases`` together as the worlds of one solver, each into its folder; returns
     their records (never raises). Scenes that cannot share a solver run one by one."""
@@ -331,10 +336,7 @@ def run_pack(cases: list[Case], folders: list[str], spec: Spec, device: str) -> 
         out.mkdir(parents=True, exist_ok=True)
         paths.append(out / "scene.yaml")
         paths[-1].write_text(yaml.safe_dump(case.scene, sort_keys=False))
-    records = [
-        {"case": c.name, "labels": c.labels, "key": c.key, "device": device, "status": "failed"}
-        for c in cases
-    ]
+    records = [_failed(c, device) for c in cases]
     start = time.perf_counter()
     try:
         worlds = Worlds(paths, device=device)

@@ -320,8 +320,7 @@ class Twin(Outputs):
 def advance(twins: list[Twin], count: int, use_graph: bool | None = None) -> None:
     """Advance ``count`` steps of the twins of one solver and state (a twin alone, or the
     worlds of a batch), each inserting its feeders' material on the way."""
-    first = twins[0]
-    controls = first.control if len(twins) == 1 else [t.control for t in twins]
+    first, controls = twins[0], [t.control for t in twins]
     remaining = int(count)
     while remaining > 0:
         for t in twins:

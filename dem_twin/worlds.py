@@ -87,8 +87,12 @@ class Worlds:
         self.step(self.twins[0].steps_for(duration))
 
 
+def _name(scene: Scene) -> str:
+    return str(scene.source or scene.name)
+
+
 def _names(scenes) -> str:
-    return ", ".join(s.source or s.name for s in scenes)
+    return ", ".join(map(_name, scenes))
 
 
 def _check_options(scenes: list[Scene], builts) -> None:
@@ -97,7 +101,6 @@ def _check_options(scenes: list[Scene], builts) -> None:
         for name, value in dataclasses.asdict(b.options).items():
             if value != first[name]:
                 raise WorldsError(
-                    f"{scene.source or scene.name}: solver option {name} {value} differs from "
-                    f"{scenes[0].source or scenes[0].name}'s {first[name]}: worlds share one "
-                    "solver"
+                    f"{_name(scene)}: solver option {name} {value} differs from "
+                    f"{_name(scenes[0])}'s {first[name]}: worlds share one solver"
                 )

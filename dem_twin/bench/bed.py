@@ -167,7 +167,8 @@ def dense_bed(
     return granular_bed(pos, radius, triangles, device, rolling, skin, **options)
 
 
-def _synced(device) -> float:
+def synced(device) -> float:
+    """Wall time [s] once the device has finished its queued work."""
     wp.synchronize_device(device)
     return time.perf_counter()
 
@@ -247,20 +248,20 @@ def run(
     for _ in range(max(settle // batch, 0)):
         bed.step(batch, use_graph=graph)
     rebuilds0 = state.rebuild_count
-    t0 = _synced(dev)
+    t0 = synced(dev)
     for _ in range(max(steps // batch, 1)):
         bed.step(batch, use_graph=graph)
-    t1 = _synced(dev)
+    t1 = synced(dev)
     timed = max(steps // batch, 1) * batch
     rebuilds = state.rebuild_count - rebuilds0
     # Phases, timed alone: the step's kernels, and one neighbour rebuild.
-    t2 = _synced(dev)
+    t2 = synced(dev)
     for _ in range(timed):
         solver.step_kernels(state, bed.control)
-    t3 = _synced(dev)
+    t3 = synced(dev)
     for _ in range(10):
         solver.lists.rebuild(state)
-    t4 = _synced(dev)
+    t4 = synced(dev)
     contacts = solver.contact_counts(state).sum()
     traffic = step_traffic_bytes(state)
     total = t1 - t0

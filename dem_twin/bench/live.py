@@ -15,7 +15,6 @@ import json
 import time
 
 import numpy as np
-import warp as wp
 
 from ..core.solver import GRAPH_STEPS
 from ..helptext import first_paragraph
@@ -23,12 +22,7 @@ from ..live import TICK_PERIOD, LiveTwin
 from ..scene import find_scene
 from ..scene.scene import load_scene, parse_overrides
 from ..twin import Twin
-from .bed import kernel_profile
-
-
-def _synced(twin: Twin) -> float:
-    wp.synchronize_device(twin.solver.device)
-    return time.perf_counter()
+from .bed import kernel_profile, synced
 
 
 def run(
@@ -45,13 +39,13 @@ def run(
     kernel's device time per step (over plain steps after the fast loop)."""
     twin = Twin(load_scene(scene, overrides), device=device)
     twin.step(1)  # compile
-    t0 = _synced(twin)
+    t0 = synced(twin.solver.device)
     twin.run(fill)
-    t1 = _synced(twin)
+    t1 = synced(twin.solver.device)
     sim0 = twin.time
     fast_span = max(window, 0.1)
     twin.run(fast_span)
-    t2 = _synced(twin)
+    t2 = synced(twin.solver.device)
     fast_rtf = (twin.time - sim0) / (t2 - t1)
     fast_steps = round((twin.time - sim0) / twin.dt)
     rebuilds = twin.state.rebuild_count
@@ -93,6 +87,17 @@ def run(
     }
 
 
+def add_overrides(parser: argparse.ArgumentParser) -> None:
+    """The benchmarks' ``--set KEY.PATH=VALUE`` option (``parse_overrides`` reads it)."""
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY.PATH=VALUE",
+        help="override a scene key (YAML value), e.g. solver.time_step_factor=0.2",
+    )
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
         prog="dem-twin bench live", description=first_paragraph(__doc__)
@@ -102,13 +107,7 @@ def main(argv=None) -> None:
     parser.add_argument("--wall", type=float, default=20.0, help="paced span [wall s]")
     parser.add_argument("--fill", type=float, default=3.0, help="fast fill first [simulated s]")
     parser.add_argument("--window", type=float, default=1.0, help="accumulation window [s]")
-    parser.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY.PATH=VALUE",
-        help="override a scene key (YAML value), e.g. solver.time_step_factor=0.2",
-    )
+    add_overrides(parser)
     parser.add_argument(
         "--profile", action="store_true", help="add each kernel's device time per step (CUDA only)"
     )

@@ -12,32 +12,27 @@ Prints one JSON line per run.
 
 import argparse
 import json
-import time
 
 import numpy as np
-import warp as wp
 
 from ..helptext import first_paragraph
 from ..scene import find_scene
 from ..scene.scene import load_scene, parse_overrides
 from ..worlds import Worlds
-
-
-def _synced(worlds: Worlds) -> float:
-    wp.synchronize_device(worlds.solver.device)
-    return time.perf_counter()
+from .bed import synced
+from .live import add_overrides
 
 
 def run(scene, copies: int, device: str, fill: float, span: float, overrides: dict) -> dict:
     """``copies`` worlds of ``scene``: fill them, then time ``span`` simulated seconds."""
     worlds = Worlds([load_scene(scene, overrides) for _ in range(copies)], device=device)
     worlds.step(1)  # compile
-    t0 = _synced(worlds)
+    t0 = synced(worlds.solver.device)
     worlds.run(fill)
-    t1 = _synced(worlds)
+    t1 = synced(worlds.solver.device)
     sim0 = worlds.time
     worlds.run(span)
-    t2 = _synced(worlds)
+    t2 = synced(worlds.solver.device)
     active = int(np.sum(worlds.state.particles.flags.numpy() == 1))
     steps = round((worlds.time - sim0) / worlds.dt)
     dev = worlds.solver.device
@@ -72,13 +67,7 @@ def main(argv=None) -> None:
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--fill", type=float, default=2.0, help="fast fill first [simulated s]")
     parser.add_argument("--span", type=float, default=0.5, help="timed span [simulated s]")
-    parser.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY.PATH=VALUE",
-        help="override a scene key (YAML value), e.g. solver.time_step_factor=0.2",
-    )
+    add_overrides(parser)
     args = parser.parse_args(argv)
     scene, overrides, alone = find_scene(args.scene), parse_overrides(args.set), None
     for copies in args.copies:

@@ -4,6 +4,7 @@ moving pose), its sensors, its anomaly counters with its control's speed limit, 
 graphs captured with them; and the check that the models of a batch of worlds can share one
 step."""
 
+import numpy as np
 import warp as wp
 
 from .anomalies import Anomalies
@@ -37,12 +38,10 @@ def check_worlds(models: list[Model]) -> None:
                 raise ValueError(f"world {k}: {name} differs from world 0's")
         for name in SHARED_SPEC:
             a, b = getattr(m.spec, name), getattr(first.spec, name)
-            if (tuple(a) if name == "gravity" else a) != (tuple(b) if name == "gravity" else b):
+            if not np.array_equal(a, b):
                 raise ValueError(f"world {k}: {name} {a} differs from world 0's {b}")
         if (m.grid is None) != (first.grid is None):
             raise ValueError(f"world {k}: worlds must all record sensors, or none")
-    if len(models) > 1 and first.moving_mesh:
-        raise ValueError("worlds with moving wall meshes are not supported")
 
 
 class Binding:

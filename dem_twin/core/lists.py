@@ -370,11 +370,10 @@ class ListBuilder:
         worlds = np.ones(k, bool) if worlds is None else np.asarray(worlds, bool)
         self._note_capacities(state)  # the history's own, before they change
         old = state.contacts
-        width, depth = int(m.max()), int(q.max())
+        width = max(int(m.max()), state.neighbour_capacity)
+        depth = max(int(q.max()), state.wall_candidate_capacity)
         wider = (width, depth) != (state.neighbour_capacity, state.wall_candidate_capacity)
         if wider:
-            width = max(width, state.neighbour_capacity)
-            depth = max(depth, state.wall_candidate_capacity)
             state.contacts = c = state.allocate_contacts(width, depth)
             for name in ENTRY_FIELDS:  # old entries become a prefix of the wider lists
                 src, dst = getattr(old, name), getattr(c, name)
@@ -399,10 +398,13 @@ class ListBuilder:
         return wider
 
     def _request(self, state: State, worlds) -> None:
-        flags = state.contacts.flags.numpy()
-        world_rows(flags)[worlds, FLAG_REBUILD] = 1
-        flags[FLAG_REBUILD] = int(np.any(world_rows(flags)[:, FLAG_REBUILD]))
-        state.contacts.flags.assign(flags)
+        """Set the rebuild requests of ``worlds`` (a mask) and the batch's, on the device (no
+        read back: a moving mesh asks every step)."""
+        flags = state.contacts.flags
+        for w in np.flatnonzero(worlds):
+            at = int(w + 1) * FLAG_COUNT + FLAG_REBUILD
+            flags[at : at + 1].fill_(1)
+        flags[FLAG_REBUILD : FLAG_REBUILD + 1].fill_(1)
 
     def request_rebuild(self, state: State, world: int | None = None) -> None:
         """Have the next step rebuild the lists of ``world`` (default every world), after

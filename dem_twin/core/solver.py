@@ -430,7 +430,7 @@ class Solver:
             buffers[0], buffers[1] = buffers[1], buffers[0]
 
     def _move_walls(self, b: Binding) -> None:
-        pose, control = b.state.wall_pose, b.controls[0]  # one world: check_worlds
+        pose, control = b.state.wall_pose, b.controls[0]  # one world (State)
         walls = pose.walls
         wp.launch(
             kp.move_triangles,

@@ -120,9 +120,9 @@ class State:
         self.held_steps = 0
         """Steps that held (and ran again once the host had acted; see ``FLAG_HOLD``)."""
         self.overflow_events = 0
+        """Builds that overflowed a contact list (grown since)."""
         self.world_overflow_events = [0] * self.worlds
         """Per world: the builds that overflowed its lists (grown since)."""
-        """Builds that overflowed a contact list (grown since)."""
         n = capacity
         self.x = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
         self.v = [self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)]
@@ -158,8 +158,8 @@ class State:
         self.outlet_number = self._zeros(self.worlds * (outlets + 1), int)
         self.wall_pose = WallPose(self.model) if self.model.moving_mesh else None
         """Moving meshes only: the walls' origins and triangles, moved by each step."""
-        geometry = [self.wall_pose.walls] if self.wall_pose is not None else []
-        geometry = geometry or [m.walls for m in self.models]
+        pose = self.wall_pose
+        geometry = [pose.walls] if pose is not None else [m.walls for m in self.models]
         self._geometry = wp.array(geometry, dtype=Walls, device=self.device)
 
     # ----------------------------------------------------------------------------- allocation
@@ -226,13 +226,18 @@ class State:
         return self.contacts.wall_candidate.shape[0]
 
     # ----------------------------------------------------------------------------- reading
+    def _slots_of(self, flag: int, world: int | None) -> np.ndarray:
+        """A mask of the slots whose flag is ``flag`` (in ``world``; default in any)."""
+        mask = self.particles.flags.numpy() == flag
+        if world is not None:
+            mine = np.zeros_like(mask)
+            mine[self.world_slots(world)] = True
+            mask &= mine
+        return mask
+
     def free_slots(self, world: int | None = None) -> np.ndarray:
         """Indices of unused particle slots (of ``world``; default of every world)."""
-        free = self.particles.flags.numpy() == 0
-        if world is not None:
-            free[: self.world_slots(world).start] = False
-            free[self.world_slots(world).stop :] = False
-        return np.flatnonzero(free)
+        return np.flatnonzero(self._slots_of(0, world))
 
     def world_outlet_mass(self, world: int = 0) -> np.ndarray:
         """The mass [kg] each outlet of ``world`` took, then the mass it lost."""
@@ -243,10 +248,7 @@ class State:
         """Host copies of the active particles' state (device coordinates), of ``world``
         (default of every world)."""
         p = self.particles
-        active = p.flags.numpy() == 1
-        if world is not None:
-            active[: self.world_slots(world).start] = False
-            active[self.world_slots(world).stop :] = False
+        active = self._slots_of(1, world)
         return {
             "position": self.x[0].numpy()[active].astype(np.float64),
             "velocity": self.v[0].numpy()[active].astype(np.float64),

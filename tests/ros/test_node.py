@@ -59,6 +59,21 @@ def start_node(domain: int, tmp_path, *params: str, remaps=()) -> subprocess.Pop
     )
 
 
+def output_until(process: subprocess.Popen, text: str, timeout: float = TIMEOUT) -> str:
+    """A node's output until a line holds ``text`` (or it ends, or ``timeout``), then the
+    rest after SIGINT."""
+    end = time.monotonic() + timeout
+    output = ""
+    while text not in output and time.monotonic() < end:
+        line = process.stdout.readline()
+        if not line:
+            break
+        output += line
+    process.send_signal(signal.SIGINT)
+    rest, _ = process.communicate(timeout=60)
+    return output + rest
+
+
 class Probe:
     """A node in this process that records everything the twin publishes."""
 

@@ -10,7 +10,7 @@ import dem_twin
 from dem_msgs.msg import TwinStatus
 
 from .test_msgs_roundtrip import next_domain_id
-from .test_node import TIMEOUT, Probe, start_node
+from .test_node import TIMEOUT, Probe, output_until, start_node
 
 DEMO = Path(dem_twin.__file__).parent.parent / "config" / "scenes" / "demo_transfer.yaml"
 
@@ -66,15 +66,6 @@ def test_a_file_that_is_not_a_checkpoint_fails_configure_naming_it(tmp_path):
     junk.write_bytes(b"\x00" * 64)
     domain = next_domain_id()
     process = start_node(domain, tmp_path, "realtime:=false", f"checkpoint:={junk}")
-    end = time.monotonic() + TIMEOUT
-    output = ""
-    while "configure failed" not in output and time.monotonic() < end:
-        line = process.stdout.readline()
-        if not line:
-            break
-        output += line
-    process.send_signal(signal.SIGINT)
-    rest, _ = process.communicate(timeout=60)
-    output += rest
+    output = output_until(process, "configure failed")
     assert f"configure failed: {junk}: not a dem_twin checkpoint" in output
     assert "Traceback" not in output

@@ -5,7 +5,6 @@ are the mean and the sample standard deviation of what the worlds themselves pub
 
 import copy
 import signal
-import time
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +13,7 @@ import yaml
 from dem_msgs.msg import ImpactEnergyGrid, SoundLevels
 
 from .test_msgs_roundtrip import next_domain_id
-from .test_node import Probe, start_node
+from .test_node import Probe, output_until, start_node
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "config" / "scenes" / "demo_transfer.yaml"
@@ -105,16 +104,7 @@ def test_worlds_with_checkpoints_fail_configure_saying_so(tmp_path):
         domain, tmp_path, "realtime:=false", f"worlds:=['{other}']",
         f"checkpoint_path:={tmp_path / 'run.ckpt'}",
     )  # fmt: skip
-    end = time.monotonic() + 60.0
-    output = ""
-    while "configure failed" not in output and time.monotonic() < end:
-        line = process.stdout.readline()
-        if not line:
-            break
-        output += line
-    process.send_signal(signal.SIGINT)
-    rest, _ = process.communicate(timeout=60)
-    output += rest
+    output = output_until(process, "configure failed")
     assert "configure failed: worlds: a batch of worlds is not checkpointed" in output
     assert "Traceback" not in output
 

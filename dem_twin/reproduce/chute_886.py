@@ -14,8 +14,11 @@ its cube, so at water's surface tension a parcel's cohesion against its weight (
 Bond number) would be 25 times too weak. The scene scales the surface tension by ``COARSE``^2,
 which keeps the Bond number of the real fines (the coarse-graining rule of the
 speed-against-error report, dem_twin/bench/speed_error.py); ``wet_6_unscaled`` divides it
-back to water's, to show what the scaling does. Every ``EVERY`` s it records the
-mass in the chute (``CHUTE``: inside the hood's plan, above the skirts' top) and the build-up
+back to water's, to show what the scaling does; ``wet_6_parcels_20`` runs 6 wt % as 20 mm
+parcels (2.5 times the fines, eight times as many, the tension 2.5^2 times the fines' 2 x
+water's, the same Bond number), to show what the parcels' size does to the figures (issue 24:
+what parcels cost). Every ``EVERY`` s it records the mass in the chute (``CHUTE``: inside the
+hood's plan, above the skirts' top) and the build-up
 (what in it moves slower than ``STILL``): its mass, the share on the rock box (``ROCK_BOX``)
 and its mass centroid. Figures: the held-up and build-up masses at the end and their growth
 over the steady span after ``--steady-after`` (a line fitted, as a share of the feed rate),
@@ -40,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from .hopper_1401 import late_outflow
-from .study import run_figures, run_record, seeded_scene, study_main
+from .study import run_figures, run_record, scaled_parcels, seeded_scene, study_main
 from .tables import anomaly_line, by_design, design_table, page_head
 
 SCENE = "config/scenes/chute_886.yaml"
@@ -48,13 +51,15 @@ COARSE = 5.0
 """Parcel size over the real fines' size: 40 mm parcels (chute_886.yaml) for 8 mm (seed
 Table 7)."""
 CASES = {
-    "wet_2": (2.0, True),
-    "wet_4": (4.0, True),
-    "wet_6": (6.0, True),
-    "wet_8": (8.0, True),
-    "wet_6_unscaled": (6.0, False),
+    "wet_2": (2.0, True, 1.0),
+    "wet_4": (4.0, True, 1.0),
+    "wet_6": (6.0, True, 1.0),
+    "wet_8": (8.0, True, 1.0),
+    "wet_6_unscaled": (6.0, False, 1.0),
+    "wet_6_parcels_20": (6.0, True, 0.5),
 }
-"""Case: (moisture [wt %], the scene's Bond-number scaling of the surface tension kept)."""
+"""Case: (moisture [wt %], the scene's Bond-number scaling of the surface tension kept, parcel
+size against the scene's 40 mm)."""
 CHUTE = ((-0.7, -0.7, -3.3), (1.4, 0.7, 0.6))
 """The chute's inside [m]: the hood's plan (x, y) above the skirts' top (z)."""
 ROCK_BOX = ((0.85, -0.7, -1.95), (1.4, 0.7, -1.0))
@@ -124,8 +129,8 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     from ..offline import run_offline
     from ..twin import Twin
 
-    moisture, scaled = CASES[case]
-    scene = seeded_scene(SCENE, seed, {"fines": moisture})
+    moisture, scaled, size = CASES[case]
+    scene = scaled_parcels(seeded_scene(SCENE, seed, {"fines": moisture}), size)
     tension = scene.liquid.surface_tension / (1.0 if scaled else COARSE**2)
     scene.liquid = replace(scene.liquid, surface_tension=tension)
     twin = Twin(scene, device=device)
@@ -142,6 +147,7 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
         "design": case,
         "moisture_wt_pct": moisture,
         "surface_tension_N_m": tension,
+        "parcel_scale": size,
         **run_record(seed, device, duration, steady_after, start),
         "feed_t_per_h": 3.6 * feed,
         "late_outflow_t_per_h": late_outflow(out / "flows.csv", duration - LATE),

@@ -82,6 +82,25 @@ def seeded_scene(path, seed: int, moisture: dict[str, float] | None = None):
     return scene
 
 
+def scaled_parcels(scene, scale: float):
+    """``scene`` with every feeder's parcels ``scale`` times their size, the particle capacity
+    divided by ``scale``^3 (as many more parcels for the same mass) and the liquid's surface
+    tension times ``scale``^2, which keeps the granular Bond number the scene's parcels hold
+    (a bridge's force grows with the radius, a parcel's weight with its cube)."""
+    from dataclasses import replace
+
+    def sized(d):
+        lengths = {k: getattr(d, k) * scale for k in ("minimum", "maximum", "mean", "std")}
+        return replace(d, **lengths, sizes=tuple(s * scale for s in d.sizes))
+
+    scene.feeders = [replace(f, sizes=sized(f.sizes)) for f in scene.feeders]
+    capacity = scene.solver.particle_capacity
+    if capacity is not None:
+        scene.solver = replace(scene.solver, particle_capacity=int(capacity / scale**3) + 1)
+    scene.liquid = replace(scene.liquid, surface_tension=scene.liquid.surface_tension * scale**2)
+    return scene
+
+
 def run_figures(run: dict, scene) -> dict:
     """A file sink summary's (``run_offline(...)["run"]``) figures every plant study reports:
     impact energy by wall and on the chute's own (mesh) walls, the peak patch, the wear hot

@@ -67,3 +67,24 @@ def test_contacts_centroid_is_the_count_weighted_cell_centre(tmp_path):
     np.savez(tmp_path / "empty.npz", lower=lower, cell_size=cell, pp_count=0 * count,
              pp_energy=energy * 0)  # fmt: skip
     assert contacts(tmp_path / "empty.npz")["count"] == 0
+
+
+def test_finer_parcels_keep_the_fines_bond_number():
+    """20 mm parcels (scaled_parcels at 0.5) for the scene's 40 mm: a parcel's bridge force at
+    contact, 2 pi R gamma cos(theta) (theta = 0; Willett et al. 2000), against its weight is
+    the same, and the scene holds the eight times as many parcels."""
+    from dem_twin.reproduce.study import scaled_parcels, seeded_scene
+
+    def bond(scene):
+        r = scene.feeders[0].sizes.mean / 2
+        weight = scene.feeders[0].density * 4 / 3 * np.pi * r**3 * 9.81
+        return 2 * np.pi * r * scene.liquid.surface_tension / weight
+
+    path = "config/scenes/chute_886.yaml"
+    coarse = seeded_scene(path, 1, {"fines": 6.0})
+    fine = scaled_parcels(seeded_scene(path, 1, {"fines": 6.0}), 0.5)
+    assert fine.feeders[0].sizes.mean == pytest.approx(0.02)
+    assert fine.feeders[0].sizes.maximum == pytest.approx(coarse.feeders[0].sizes.maximum / 2)
+    assert bond(fine) == pytest.approx(bond(coarse), rel=1e-12)
+    assert fine.solver.particle_capacity >= 8 * coarse.solver.particle_capacity
+    assert fine.feeders[0].mass_flow == coarse.feeders[0].mass_flow

@@ -192,3 +192,16 @@ def test_run_writes_a_checkpoint_that_a_second_run_continues(tmp_path):
     other = _run(_scene_file(tmp_path), "--duration", "0.01", "--resume", str(ck))
     assert other.returncode == 2
     assert f"{ck}: taken from another scene or model" in other.stderr
+
+
+def test_bench_worlds_runs_copies_as_worlds(capsys):
+    """``dem-twin bench worlds`` runs the scene alone, then as copies in one solver: every
+    world does the work of the scene alone (the same feed, bit for bit on the CPU, so the same
+    particles), and ``--profile`` adds each kernel's device time (empty on the CPU)."""
+    scene = "tests/ros/wet_plate.yaml"
+    args = ["bench", "worlds", scene, "--copies", "1", "2", "--fill", "0.02", "--span", "0.02"]
+    cli.main(args + ["--profile"])
+    alone, two = (json.loads(line) for line in capsys.readouterr().out.strip().splitlines()[-2:])
+    assert (alone["worlds"], two["worlds"]) == (1, 2)
+    assert two["particles_active"] == 2 * alone["particles_active"] > 0
+    assert two["throughput_gain_over_alone"] > 0 and "kernel_ms_per_step" in two

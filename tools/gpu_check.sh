@@ -28,7 +28,7 @@ live() {  # the 633 chute's live loop, each kernel's device time per step
 }
 worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one run each
     left 150 && timeout 150 python3 -m dem_twin.bench worlds ${SCENE:-config/scenes/chute_633.yaml} \
-        --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 "$@" \
+        --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 --profile "$@" \
         >> "$OUT/worlds.jsonl" 2>> "$OUT/worlds.err"
 }
 base_live() {  # the live loop with the previous code (BASE), for the ratio
@@ -41,6 +41,9 @@ bench() {
         --skin 0.6 "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
 [ -n "$WORLDS" ] && worlds
+# 8 and 64 worlds pick the fused step by size, whose wall path costs the 633 chute 2.3 times
+# the split step alone (2026-12-24, H200): the worlds split too, for the ratio.
+[ -n "$WORLDS" ] && WORLDS_COPIES="8 64" worlds --set solver.split_step=true
 [ -n "$WORLDS" ] && live && base_live
 bench -n 100000 --wall-triangles 100 10000 100000
 (time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-240} python3 -m pytest ${TESTS:-tests/core} \

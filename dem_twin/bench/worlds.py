@@ -7,7 +7,7 @@ seconds per wall second), particle-steps per second over all worlds, and the wor
 throughput over the scene alone measured in the same call. Every world runs the same feed, so
 each does the same work (the throughput measure); an ensemble's worlds differ.
 
-Prints one JSON line per run.
+Prints one JSON line per run; ``--profile`` adds each kernel's device time per step (CUDA).
 """
 
 import argparse
@@ -19,12 +19,15 @@ from ..helptext import first_paragraph
 from ..scene import find_scene
 from ..scene.scene import load_scene, parse_overrides
 from ..worlds import Worlds
-from .bed import synced
+from .bed import kernel_profile, synced
 from .live import add_overrides
 
 
-def run(scene, copies: int, device: str, fill: float, span: float, overrides: dict) -> dict:
-    """``copies`` worlds of ``scene``: fill them, then time ``span`` simulated seconds."""
+def run(
+    scene, copies: int, device: str, fill: float, span: float, overrides: dict, profile=False
+) -> dict:
+    """``copies`` worlds of ``scene``: fill them, then time ``span`` simulated seconds (and,
+    with ``profile``, each kernel's device time per step after it)."""
     worlds = Worlds([load_scene(scene, overrides) for _ in range(copies)], device=device)
     worlds.step(1)  # compile
     t0 = synced(worlds.solver.device)
@@ -36,6 +39,7 @@ def run(scene, copies: int, device: str, fill: float, span: float, overrides: di
     active = int(np.sum(worlds.state.particles.flags.numpy() == 1))
     steps = round((worlds.time - sim0) / worlds.dt)
     dev = worlds.solver.device
+    extra = {"kernel_ms_per_step": kernel_profile(worlds, 200)} if profile else {}
     return {
         "device": dev.name if dev.is_cuda else "cpu (1 thread)",
         "scene": worlds[0].scene.name,
@@ -53,6 +57,7 @@ def run(scene, copies: int, device: str, fill: float, span: float, overrides: di
         "ms_per_step": 1e3 * (t2 - t1) / steps,
         "split_step": worlds.solver.split_step,
         "graph": worlds.solver.uses_graphs,
+        **extra,
     }
 
 
@@ -67,11 +72,14 @@ def main(argv=None) -> None:
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--fill", type=float, default=2.0, help="fast fill first [simulated s]")
     parser.add_argument("--span", type=float, default=0.5, help="timed span [simulated s]")
+    parser.add_argument(
+        "--profile", action="store_true", help="add each kernel's device time per step (CUDA only)"
+    )
     add_overrides(parser)
     args = parser.parse_args(argv)
     scene, overrides, alone = find_scene(args.scene), parse_overrides(args.set), None
     for copies in args.copies:
-        result = run(scene, copies, args.device, args.fill, args.span, overrides)
+        result = run(scene, copies, args.device, args.fill, args.span, overrides, args.profile)
         if copies == 1:
             alone = result
         if alone is not None:

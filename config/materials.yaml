@@ -945,7 +945,7 @@ materials:
       tolerance_deg: 1.5
       resolved: false
       heaps: 8
-      heaps_built: 24
+      heaps_built: 48
       calibrated_for:
         rolling_model: constant_torque
         contact_model: hertz
@@ -955,7 +955,7 @@ materials:
         youngs_modulus: 5000000.0
       method: plate heaps (independent feeds), both flanks fitted over all azimuths
       particles: 2000
-      device: cpu
+      device: cpu, cuda
       trials:
       - level: 0.88
         tension_scale: 1.0
@@ -985,7 +985,7 @@ materials:
       - level: 0.94
         tension_scale: 1.0
         heaps: 8
-        mean_deg: 29.84
+        mean_deg: 29.83
         standard_error_deg: 0.87
         spread_deg: 2.45
         angles_deg:
@@ -1032,4 +1032,79 @@ materials:
         - 23
         - 24
         wall_s: 736.1
+      - level: 0.88
+        tension_scale: 2.0
+        heaps: 8
+        mean_deg: 29.69
+        standard_error_deg: 0.79
+        spread_deg: 2.24
+        angles_deg:
+        - 29.55
+        - 24.73
+        - 30.15
+        - 29.6
+        - 31.03
+        - 32.06
+        - 31.31
+        - 29.08
+        seeds:
+        - 25
+        - 26
+        - 27
+        - 28
+        - 29
+        - 30
+        - 31
+        - 32
+        wall_s: 50.4
+      - level: 0.94
+        tension_scale: 2.0
+        heaps: 8
+        mean_deg: 29.69
+        standard_error_deg: 0.46
+        spread_deg: 1.31
+        angles_deg:
+        - 30.79
+        - 27.97
+        - 30.78
+        - 30.22
+        - 28.82
+        - 28.19
+        - 31.48
+        - 29.28
+        seeds:
+        - 33
+        - 34
+        - 35
+        - 36
+        - 37
+        - 38
+        - 39
+        - 40
+        wall_s: 50.4
+      - level: 1.0
+        tension_scale: 2.0
+        heaps: 8
+        mean_deg: 31.16
+        standard_error_deg: 1.08
+        spread_deg: 3.06
+        angles_deg:
+        - 26.43
+        - 36.45
+        - 31.8
+        - 33.39
+        - 30.82
+        - 30.03
+        - 28.4
+        - 32.0
+        seeds:
+        - 41
+        - 42
+        - 43
+        - 44
+        - 45
+        - 46
+        - 47
+        - 48
+        wall_s: 50.4
       date: '2026-12-24'

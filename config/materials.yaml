@@ -931,21 +931,23 @@ materials:
       youngs_modulus: lime's 5e7 Pa / 10, the live preset of chute_633_live.yaml (speed-against-error
         report)
       wall: lime's plate (the stiffness knob scales the bulk material only)
+      surface_tension_scale: the calibration's (friction's whole range stood short of 32 deg
+        at this stiffness, at water's tension and at twice it)
       other: as lime
     friction: 0.9
     rolling_friction: 0.3
     wall_friction: 1.0
-    surface_tension_scale: 1.0
+    surface_tension_scale: 4.0
     calibration:
       target_angle_deg: 32.0
-      measured_angle_deg: 30.37
-      standard_error_deg: 0.49
-      heap_spread_deg: 1.38
-      interval95_deg: 1.15
+      measured_angle_deg: 32.13
+      standard_error_deg: 0.53
+      heap_spread_deg: 2.58
+      interval95_deg: 1.11
       tolerance_deg: 1.5
-      resolved: false
-      heaps: 8
-      heaps_built: 48
+      resolved: true
+      heaps: 24
+      heaps_built: 72
       calibrated_for:
         rolling_model: constant_torque
         contact_model: hertz
@@ -1107,4 +1109,61 @@ materials:
         - 47
         - 48
         wall_s: 50.4
+      - level: 1.0
+        tension_scale: 4.0
+        heaps: 24
+        mean_deg: 32.13
+        standard_error_deg: 0.53
+        spread_deg: 2.58
+        angles_deg:
+        - 33.66
+        - 31.23
+        - 34.89
+        - 35.99
+        - 33.83
+        - 32.11
+        - 27.62
+        - 31.15
+        - 33.35
+        - 30.95
+        - 34.01
+        - 31.93
+        - 33.13
+        - 29.75
+        - 32.12
+        - 25.51
+        - 29.43
+        - 32.83
+        - 31.87
+        - 37.06
+        - 31.9
+        - 29.73
+        - 34.97
+        - 32.13
+        seeds:
+        - 49
+        - 50
+        - 51
+        - 52
+        - 53
+        - 54
+        - 55
+        - 56
+        - 57
+        - 58
+        - 59
+        - 60
+        - 61
+        - 62
+        - 63
+        - 64
+        - 65
+        - 66
+        - 67
+        - 68
+        - 69
+        - 70
+        - 71
+        - 72
+        wall_s: 1486.0
       date: '2026-12-24'

@@ -92,9 +92,9 @@ def test_live_preset_is_the_reports_knobs_on_its_base():
     """chute_633_live.yaml is chute_633.yaml with the knobs of the live preset that the
     speed-against-error report picks (its rule: the fastest run within the live limits whose
     angle of repose neither moves by more than its error bar nor leaves its material's
-    calibration tolerance): if the report, the base or the
-    library lime changes, the preset says so here instead of drifting from what the report
-    measured."""
+    calibration tolerance), its lime calibrated again at that stiffness: if the report, the
+    base or the library changes, the preset says so here instead of drifting from what the
+    report measured."""
     import json
 
     from dem_twin.bench.speed_error_runs import apply_knobs, default_variants
@@ -111,3 +111,15 @@ def test_live_preset_is_the_reports_knobs_on_its_base():
     for a, b in zip(live.materials, expected.materials, strict=True):
         assert a.name == b.name and a.youngs_modulus == pytest.approx(b.youngs_modulus)
     assert len(live.walls) == len(expected.walls) and live.feeders == expected.feeders
+    # Its lime holds its angle at the preset's stiffness: a library entry calibrated (and
+    # resolved) under the preset's own settings, which the loader checks against the scene.
+    from dem_twin.scene.materials import library_entries
+
+    lime = next(m for m in live.materials if m.name == "lime")
+    entry = library_entries()["lime_live"]
+    held = entry["calibration"]
+    assert held["resolved"] and held["calibrated_for"]["youngs_modulus"] == lime.youngs_modulus
+    assert held["calibrated_for"]["time_step_factor"] == live.solver.time_step_factor
+    assert (
+        lime.friction == entry["friction"] and lime.rolling_friction == entry["rolling_friction"]
+    )

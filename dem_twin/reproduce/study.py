@@ -4,6 +4,7 @@ study's table over its runs."""
 
 import argparse
 import json
+import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -96,7 +97,7 @@ def scaled_parcels(scene, scale: float):
     scene.feeders = [replace(f, sizes=sized(f.sizes)) for f in scene.feeders]
     capacity = scene.solver.particle_capacity
     if capacity is not None:
-        scene.solver = replace(scene.solver, particle_capacity=int(capacity / scale**3) + 1)
+        scene.solver = replace(scene.solver, particle_capacity=math.ceil(capacity / scale**3))
     scene.liquid = replace(scene.liquid, surface_tension=scene.liquid.surface_tension * scale**2)
     return scene
 

@@ -88,3 +88,10 @@ def test_finer_parcels_keep_the_fines_bond_number():
     assert bond(fine) == pytest.approx(bond(coarse), rel=1e-12)
     assert fine.solver.particle_capacity >= 8 * coarse.solver.particle_capacity
     assert fine.feeders[0].mass_flow == coarse.feeders[0].mass_flow
+    # The study's other cases run the scene as shipped (their committed runs stay repeatable).
+    same = scaled_parcels(seeded_scene(path, 1, {"fines": 6.0}), 1.0)
+    assert (same.feeders, same.solver, same.liquid) == (
+        coarse.feeders,
+        coarse.solver,
+        coarse.liquid,
+    )

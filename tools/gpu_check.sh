@@ -41,8 +41,9 @@ bench() {
         --skin 0.6 "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
 }
 [ -n "$WORLDS" ] && worlds
-# 8 and 64 worlds pick the fused step by size, whose wall path costs the 633 chute 2.3 times
-# the split step alone (2026-12-24, H200): the worlds split too, for the ratio.
+# 8 and 64 worlds pick the fused step by size, which costs the 633 chute alone 2.3 times the
+# split step (2026-12-24, H200): the worlds split too (their ratio against the fused run
+# above by hand: these rows have no run alone of their own).
 [ -n "$WORLDS" ] && WORLDS_COPIES="8 64" worlds --set solver.split_step=true
 [ -n "$WORLDS" ] && live && base_live
 bench -n 100000 --wall-triangles 100 10000 100000

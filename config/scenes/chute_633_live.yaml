@@ -5,11 +5,11 @@
 # flow (2026-12-17), E / 10 with the library lime's friction gave: energy map 8.9 % (the
 # reference against itself with another seed: 7.7 %), sound 0.22 dB, mass flow 0.0 %; its
 # heaps stood at 29.91 +- 0.28 deg, and no friction level brought them to 32 at this
-# stiffness (BENCHMARKS.md, 2026-12-24). lime_live (config/materials.yaml) is lime
+# stiffness at water's tension or twice it (BENCHMARKS.md, 2026-12-24). lime_live (config/materials.yaml) is lime
 # calibrated at E / 10: the top of the friction range with four times water's surface
 # tension, 32.13 +- 0.53 deg over 24 heaps (resolved). The report's figures above are for
 # the library lime at E / 10; this preset's own run against the reference is still to make
-# (a GPU job). The preset before it, E / 10 with a time-step factor of 0.1 (4.5x fewer
+# (a GPU job). The preset before it, E / 10 with a time-step factor of 0.1 (5x fewer
 # steps), left lime's heaps at 29.0 +- 0.5 deg, wholly outside 32 +- 1.5, and the report's
 # repose column dropped it. For the live twin; design studies and wear figures of record
 # use chute_633.yaml.

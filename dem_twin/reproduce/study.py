@@ -85,9 +85,13 @@ def seeded_scene(path, seed: int, moisture: dict[str, float] | None = None):
 
 def scaled_parcels(scene, scale: float):
     """``scene`` with every feeder's parcels ``scale`` times their size, the particle capacity
-    divided by ``scale``^3 (as many more parcels for the same mass) and the liquid's surface
+    divided by ``scale``^3 (as many more parcels for the same mass), the liquid's surface
     tension times ``scale``^2, which keeps the granular Bond number the scene's parcels hold
-    (a bridge's force grows with the radius, a parcel's weight with its cube)."""
+    (a bridge's force grows with the radius, a parcel's weight with its cube), and the
+    particle-particle impact energy threshold times ``scale``^3 (a parcel's energy at the same
+    speed). Feeders only: a skin given in metres, explicit particles and the scene's source
+    dict (``scene.data``) stay as they were (the shipped plant scenes set none of the first
+    two)."""
     from dataclasses import replace
 
     def sized(d):
@@ -99,6 +103,8 @@ def scaled_parcels(scene, scale: float):
     if capacity is not None:
         scene.solver = replace(scene.solver, particle_capacity=math.ceil(capacity / scale**3))
     scene.liquid = replace(scene.liquid, surface_tension=scene.liquid.surface_tension * scale**2)
+    if scene.grid is not None:
+        scene.grid = replace(scene.grid, pp_threshold=scene.grid.pp_threshold * scale**3)
     return scene
 
 

@@ -72,7 +72,8 @@ def test_contacts_centroid_is_the_count_weighted_cell_centre(tmp_path):
 def test_finer_parcels_keep_the_fines_bond_number():
     """20 mm parcels (scaled_parcels at 0.5) for the scene's 40 mm: a parcel's bridge force at
     contact, 2 pi R gamma cos(theta) (theta = 0; Willett et al. 2000), against its weight is
-    the same, and the scene holds the eight times as many parcels."""
+    the same, the scene holds the eight times as many parcels, and a high-energy contact is
+    one of the same speed."""
     from dem_twin.reproduce.study import scaled_parcels, seeded_scene
 
     def bond(scene):
@@ -87,7 +88,8 @@ def test_finer_parcels_keep_the_fines_bond_number():
     assert fine.feeders[0].sizes.maximum == pytest.approx(coarse.feeders[0].sizes.maximum / 2)
     assert bond(fine) == pytest.approx(bond(coarse), rel=1e-12)
     assert fine.solver.particle_capacity >= 8 * coarse.solver.particle_capacity
-    assert fine.feeders[0].mass_flow == coarse.feeders[0].mass_flow
+    # A high-energy contact is the same speed's: the threshold follows the parcel's mass.
+    assert fine.grid.pp_threshold == pytest.approx(coarse.grid.pp_threshold / 8)
     # The study's other cases run the scene as shipped (their committed runs stay repeatable).
     same = scaled_parcels(seeded_scene(path, 1, {"fines": 6.0}), 1.0)
     assert (same.feeders, same.solver, same.liquid) == (

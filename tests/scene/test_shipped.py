@@ -123,3 +123,8 @@ def test_live_preset_is_the_reports_knobs_on_its_base():
     assert (
         lime.friction == entry["friction"] and lime.rolling_friction == entry["rolling_friction"]
     )
+    # ... run as calibrated, not waved through: no accept_uncalibrated, and the cohesion its
+    # heaps had (water's 0.0728 N/m times the entry's scale, at the entry's own size).
+    raw = scene_dict(ROOT / "config" / "scenes" / "chute_633_live.yaml")
+    assert "accept_uncalibrated" not in raw["materials"]["lime"]
+    assert live.liquid.surface_tension == pytest.approx(0.0728 * entry["surface_tension_scale"])

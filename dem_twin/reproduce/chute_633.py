@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .measures import flux_centroid, impact_ellipse, load_centroid
-from .study import run_figures, run_record, seeded_scene, study_main
+from .study import log_progress, run_figures, run_record, seeded_scene, study_main
 
 DESIGNS = {
     "as_built": "config/scenes/chute_633.yaml",
@@ -118,7 +118,15 @@ def run(design: str, seed: int, duration: float, steady_after: float, device: st
     sampler = Sampler(steady_after)
     start = time.perf_counter()
     summary = run_offline(
-        twin, path, duration, device, 0.1, out, steady_after, progress=None, on_part=sampler
+        twin,
+        path,
+        duration,
+        device,
+        0.1,
+        out,
+        steady_after,
+        progress=log_progress,
+        on_part=sampler,
     )
     result = {
         "design": design,

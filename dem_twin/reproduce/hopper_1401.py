@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..calibration.trials import Spread
-from .study import seeded_scene, study_main
+from .study import log_progress, seeded_scene, study_main
 
 DESIGNS = {"3d": "config/scenes/hopper_1401.yaml", "2d": "config/scenes/hopper_1401_2d.yaml"}
 WIDTH = {"3d": 1.0, "2d": 0.3}
@@ -90,7 +90,7 @@ def run(design: str, seed: int, duration: float, device: str, out: Path) -> dict
     hold = HoldUp()
     start = time.perf_counter()
     summary = run_offline(
-        twin, path, duration, device, EVERY, out, duration / 2, progress=None, on_part=hold
+        twin, path, duration, device, EVERY, out, duration / 2, progress=log_progress, on_part=hold
     )
     rows = hold.rows
     late = [r for r in rows if r["time_s"] >= duration / 2 - 1e-9]

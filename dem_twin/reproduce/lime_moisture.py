@@ -23,7 +23,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..calibration.trials import Spread
-from .study import run_record, seeded_scene, study_main
+from .study import log_progress, run_record, seeded_scene, study_main
 
 SCENE = "config/scenes/chute_633.yaml"
 CASES = {
@@ -47,7 +47,7 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     twin = Twin(scene, device=device)
     start = time.perf_counter()
     summary = run_offline(
-        twin, Path(SCENE), duration, device, 0.5, out, steady_after, progress=None
+        twin, Path(SCENE), duration, device, 0.5, out, steady_after, progress=log_progress
     )
     walls = summary["run"]["walls"]
     chute = [w.name for w in scene.walls if w.kind == "mesh"]

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .study import run_figures, run_record, scaled_parcels, seeded_scene, study_main
+from .study import log_progress, run_figures, run_record, scaled_parcels, seeded_scene, study_main
 from .tables import anomaly_line, by_design, design_table, page_head
 
 SCENES = {"as_built": "config/scenes/roll_feeder.yaml",
@@ -167,7 +167,15 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     sampler = Curtain(steady_after)
     start = time.perf_counter()
     summary = run_offline(
-        twin, path, duration, device, EVERY, out, steady_after, progress=None, on_part=sampler
+        twin,
+        path,
+        duration,
+        device,
+        EVERY,
+        out,
+        steady_after,
+        progress=log_progress,
+        on_part=sampler,
     )
     s = summary["run"]
     with np.load(out / "patches.npz") as f:

@@ -35,7 +35,7 @@ import numpy as np
 from ..core import acoustics
 from ..core.impact_noise import Plate
 from ..core.model import WallBody
-from .study import run_record, seeded_scene, study_main
+from .study import log_progress, run_record, seeded_scene, study_main
 
 SCENES = {
     "lime": "config/scenes/chute_633.yaml",
@@ -163,7 +163,7 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     twin = Twin(scene, device=device)
     start = time.perf_counter()
     summary = run_offline(twin, Path(CASES[case]), duration, device, 0.25, out, steady_after,
-                          progress=None)  # fmt: skip
+                          progress=log_progress)  # fmt: skip
     with np.load(out / "patches.npz") as patches:
         figures = sound_figures(scene, dict(patches))
     result = {

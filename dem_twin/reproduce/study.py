@@ -5,6 +5,7 @@ study's table over its runs."""
 import argparse
 import json
 import math
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -21,10 +22,12 @@ def study_main(
     run: Callable[..., dict],
     keys: tuple[str, ...],
     write_report: Callable[[list[dict]], str],
+    load: Callable[[Path], dict] | None = None,
 ) -> int:
     """Parse ``argv`` for the study ``module`` and do what it asks. ``options``: the run's
     numeric options, flag to (default, help), passed to ``run`` by name with ``case``,
-    ``seed``, ``device`` and ``out``; ``keys``: the figures a finished run prints."""
+    ``seed``, ``device`` and ``out``; ``keys``: the figures a finished run prints; ``load``:
+    a run folder's figures for the report (default: its figures.json)."""
     parser = argparse.ArgumentParser(prog=f"python -m {module}", description=first_paragraph(doc))
     sub = parser.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="one case with one feed seed")
@@ -45,9 +48,17 @@ def study_main(
         result = run(args.case, args.seed, device=args.device, out=out, **named)
         print(json.dumps({k: result[k] for k in ("seed", "wall_s", *keys)}))
         return 0
-    runs = [json.loads((Path(p) / "figures.json").read_text()) for p in args.runs]
+    load = load or (lambda folder: json.loads((folder / "figures.json").read_text()))
+    runs = [load(Path(p)) for p in args.runs]
     Path(args.out).write_text(write_report(runs))
     return 0
+
+
+def log_progress(line: str) -> None:
+    """A run's progress line (``run_offline``'s, one a part) to stderr: the run's log shows
+    how far a run got and at what pace, also when it is cut off; stdout ends with its
+    figures."""
+    print(line, file=sys.stderr, flush=True)
 
 
 def run_record(seed: int, device: str, duration: float, steady_after: float, start: float):

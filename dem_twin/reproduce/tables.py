@@ -5,7 +5,7 @@ whether it is larger than the seeds' spread)."""
 import math
 from collections.abc import Callable
 
-from ..calibration.trials import Spread
+from ..calibration.trials import Spread, t95
 
 
 def cell(spread: Spread) -> str:
@@ -22,13 +22,20 @@ NOT_RELATIVE = ("[dB]", "[s", "[m]", "[mm]")
 
 def against(option: Spread, base: Spread, relative: bool = True) -> str:
     """The change from ``base`` to ``option``, relative (where ``relative`` and the base is
-    positive), and whether the means differ by more than their 95 % interval (Welch; not judged
-    where either has a single seed)."""
+    positive), and whether the means differ by more than their 95 % interval (Welch). Where one
+    side has a single seed, that run is judged against the other's 95 % prediction interval
+    for one more run (``mean +- t95 s sqrt(1 + 1/n)``: the single run taken to scatter as the
+    other's seeds do); where both have one, not judged."""
     if any(math.isnan(v) for v in option.values + base.values):
         return "-"
     change = option.mean - base.mean
-    if min(option.count, base.count) < 2:
+    single, seeds = sorted((option, base), key=lambda s: s.count)
+    if seeds.count < 2:
         verdict = "one seed: no spread to judge it by"
+    elif single.count == 1:
+        reach = t95(seeds.count) * seeds.std * math.sqrt(1.0 + 1.0 / seeds.count)
+        wide = "larger than" if abs(change) > reach else "within"
+        verdict = f"{wide} the spread (one seed against {seeds.count})"
     elif option.differs_from(base):
         verdict = "larger than the spread"
     else:

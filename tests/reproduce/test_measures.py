@@ -99,14 +99,19 @@ def test_spread_differs_only_beyond_its_interval():
     assert a.differs_from(b) and not a.differs_from(c)
 
 
-def test_a_single_seed_is_not_judged_against_the_spread():
+def test_a_single_seed_is_judged_against_the_other_sides_prediction_interval():
     """Two seeds that differ by 10 standard errors are larger than the spread (Welch, t of 1
-    degree of freedom: 12.7); one seed has no spread, and the table says so instead of calling
-    any change within it."""
+    degree of freedom: 12.7). One seed against three is judged by the three's 95 % prediction
+    interval for one more run: s 0.1, t(2 dof) 4.303, sqrt(1 + 1/3), so +-0.497 (Hahn and
+    Meeker 1991, eq. 4.1); one seed against one has no spread, and the table says so."""
     from dem_twin.reproduce.tables import against
 
     base = Spread([10.0, 10.2])
     assert against(Spread([20.0, 20.2]), base).endswith("larger than the spread")
     assert against(Spread([10.1, 10.3]), base).endswith("within the spread")
-    assert against(Spread([20.0]), base).endswith("one seed: no spread to judge it by")
+    three = Spread([10.0, 10.1, 10.2])
+    assert against(Spread([10.6]), three).endswith("larger than the spread (one seed against 3)")
+    assert against(Spread([10.55]), three).endswith("within the spread (one seed against 3)")
+    assert against(three, Spread([9.65])).endswith("within the spread (one seed against 3)")
+    assert against(Spread([20.0]), Spread([10.0])).endswith("one seed: no spread to judge it by")
     assert against(base, Spread([20.0])).startswith("-9.9 (-50 %)")

@@ -9,10 +9,11 @@ that "reduces impact and allows a smoother transition".
 
 ``run CASE``: ``as_built`` (config/scenes/chute_1004.yaml) or ``insert``
 (chute_1004_insert.yaml, the same chute with a curved insert shaped around the as-built
-stream), one feed seed; ``as_built_parcels_20`` runs the as-built chute with 20 mm parcels
-(2.5 times the 8 mm fines against the scene's 3.75, 3.4 times as many, the surface tension
-scaled to keep the Bond number; ``study.scaled_parcels``), to show what the parcels' size does
-to the figures (issue 24: what parcels cost). After ``--steady-after`` s it samples every
+stream), one feed seed; ``as_built_parcels_20`` and ``insert_parcels_20`` run each design
+with 20 mm parcels (2.5 times the 8 mm fines against the scene's 3.75, 3.4 times as many, the
+surface tension scaled to keep the Bond number; ``study.scaled_parcels``), to show what the
+parcels' size does to the figures and to the designs' comparison (issue 24: what parcels
+cost). After ``--steady-after`` s it samples every
 particle each part (``EVERY`` s) and, for each particle that crosses the pulley's vertical
 plane (x = 0, where the belt ends), its time since the crossing (interpolated between the two
 parts either side) and its kinetic energy per kilogram (translational and rotational: parcels
@@ -35,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..calibration.trials import Spread
-from .study import run_figures, run_record, scaled_parcels, seeded_scene, study_main
+from .study import log_progress, run_figures, run_record, scaled_parcels, seeded_scene, study_main
 from .tables import anomaly_line, by_design, cell, design_table, page_head
 
 DESIGNS = {
@@ -43,7 +44,7 @@ DESIGNS = {
     "insert": "config/scenes/chute_1004_insert.yaml",
 }
 CASES = {design: (design, 1.0) for design in DESIGNS} | {
-    "as_built_parcels_20": ("as_built", 2 / 3)
+    f"{design}_parcels_20": (design, 2 / 3) for design in DESIGNS
 }
 """Case: (design, parcel size against the scene's 30 mm)."""
 EVERY = 0.05
@@ -160,7 +161,15 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     tracks = Tracks(steady_after)
     start = time.perf_counter()
     summary = run_offline(
-        twin, path, duration, device, EVERY, out, steady_after, progress=None, on_part=tracks
+        twin,
+        path,
+        duration,
+        device,
+        EVERY,
+        out,
+        steady_after,
+        progress=log_progress,
+        on_part=tracks,
     )
     curve = transit(tracks.parts)
     result = {

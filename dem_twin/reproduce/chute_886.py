@@ -18,11 +18,12 @@ back to water's, to show what the scaling does; ``wet_6_parcels_20`` runs 6 wt %
 parcels (2.5 times the fines, eight times as many, the tension 2.5^2 times the fines' 2 x
 water's, the same Bond number), to show what the parcels' size does to the figures (issue 24:
 what parcels cost). Every ``EVERY`` s it records the mass in the chute (``CHUTE``: inside the
-hood's plan, above the skirts' top) and the build-up
-(what in it moves slower than ``STILL``): its mass, the share on the rock box (``ROCK_BOX``)
-and its mass centroid. Figures: the held-up and build-up masses at the end and their growth
-over the steady span after ``--steady-after`` (a line fitted, as a share of the feed rate),
-the outflow against the feed over the last ``LATE`` s, the rock box's share of the build-up,
+hood's plan, above the skirts' top) and the build-up (what in it moves slower than
+``STILL``): its mass, the share on the rock box (``ROCK_BOX``) and its mass centroid, each
+part's row also in the run folder's series.jsonl as it comes. Figures: the held-up and
+build-up masses at the end and their growth over the steady span after ``--steady-after`` (a
+line fitted, as a share of the feed rate), the outflow against the feed over the last
+``LATE`` s, the rock box's share of the build-up,
 the impact energy by wall, and the high-energy particle-particle contacts (the scene's
 ``pp_energy_threshold``) from the run's grids: their rate, energy, centroid and height above
 the shelf. The run starts with an empty rock box, which first fills: at 400 t/h it takes
@@ -43,7 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from .hopper_1401 import late_outflow
-from .study import run_figures, run_record, scaled_parcels, seeded_scene, study_main
+from .study import log_progress, run_figures, run_record, scaled_parcels, seeded_scene, study_main
 from .tables import anomaly_line, by_design, design_table, page_head
 
 SCENE = "config/scenes/chute_886.yaml"
@@ -69,14 +70,18 @@ SHELF_Z = -1.9
 STILL = 0.1
 """Build-up: particles slower than this [m/s]."""
 EVERY, LATE = 0.25, 1.5
+TIMES = (2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 13.75)
+"""The held-up mass's times in the report [s] (13.75: the last part before the default end)."""
 
 
 class BuildUp:
     """The chute's contents after each part: held-up mass, build-up mass, its rock-box share
-    and centroid."""
+    and centroid; each row also appended to ``series`` (JSON lines) where given, so that a run
+    cut off before its end still leaves its filling curve."""
 
-    def __init__(self):
+    def __init__(self, series: Path | None = None):
         self.rows: list[dict] = []
+        self.series = series
 
     def __call__(self, twin) -> None:
         p = twin.particles()
@@ -91,6 +96,9 @@ class BuildUp:
              "rock_box_kg": float(m[box].sum()), "build_up_centre_m": centre,
              "fed_kg": float(twin.diagnostics()["inserted_mass"])}
         )  # fmt: skip
+        if self.series is not None:
+            with self.series.open("a") as f:
+                f.write(json.dumps(self.rows[-1]) + "\n")
 
 
 def contacts(grids: Path) -> dict:
@@ -134,10 +142,14 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     tension = scene.liquid.surface_tension / (1.0 if scaled else COARSE**2)
     scene.liquid = replace(scene.liquid, surface_tension=tension)
     twin = Twin(scene, device=device)
-    build = BuildUp()
+    what = {"design": case, "moisture_wt_pct": moisture, "surface_tension_N_m": tension,
+            "parcel_scale": size, "seed": seed, "device": device, "duration_s": duration,
+            "steady_after_s": steady_after}  # fmt: skip
+    (out / "run.json").write_text(json.dumps(what))  # what a run cut off was (load_run)
+    build = BuildUp(out / "series.jsonl")
     start = time.perf_counter()
     summary = run_offline(
-        twin, Path(SCENE), duration, device, EVERY, out, steady_after, progress=None,
+        twin, Path(SCENE), duration, device, EVERY, out, steady_after, progress=log_progress,
         on_part=build,
     )  # fmt: skip
     rows, s = build.rows, summary["run"]
@@ -167,6 +179,57 @@ def run(case: str, seed: int, duration: float, steady_after: float, device: str,
     return result
 
 
+def load_run(folder: Path) -> dict:
+    """A run folder's figures for the report: its figures.json, or for a run cut off before
+    its end (no figures.json) what it was (run.json) and its series so far, with
+    ``cut_off_s``, the time it reached."""
+    figures = folder / "figures.json"
+    if figures.exists():
+        return json.loads(figures.read_text())
+    lines = (folder / "series.jsonl").read_text().splitlines()
+    rows = [json.loads(line) for line in lines]
+    run = json.loads((folder / "run.json").read_text())
+    return {**run, "series": rows, "cut_off_s": rows[-1]["time_s"]}
+
+
+def _at(t: float, key: str):
+    """A run's ``key`` in its series at time ``t`` (NaN where the run did not reach it)."""
+
+    def get(r):
+        rows = [row[key] for row in r["series"] if abs(row["time_s"] - t) < 1e-3]
+        return rows[0] if rows else np.nan
+
+    return get
+
+
+def _growth_to(start: float, end: float, key: str):
+    """A run's growth of ``key`` from ``start`` to ``end`` [s], over its feed's."""
+
+    def get(r):
+        rows = [row for row in r["series"] if row["time_s"] <= end + 1e-3]
+        return _growth(rows, key, start) / max(_growth(rows, "fed_kg", start), 1e-9)
+
+    return get
+
+
+def time_table(by: dict[str, list[dict]], base: str, times=TIMES) -> list[str]:
+    """Held-up and build-up mass at ``times`` for each case over its seeds (against ``base``),
+    and their growth over the span every run's steady part reached; runs cut off count as far
+    as they got."""
+    runs = [r for rs in by.values() for r in rs]
+    start = max(r["steady_after_s"] for r in runs)
+    end = min(r["series"][-1]["time_s"] for r in runs)
+    rows = [(f"held at {t:g} s [kg]", _at(t, "held_kg")) for t in times]
+    rows += [(f"build-up at {t:g} s [kg]", _at(t, "build_up_kg")) for t in times]
+    span = f"{start:g}-{end:g} s"
+    rows += [
+        (f"held: growth / feed over {span}", _growth_to(start, end, "held_kg")),
+        (f"build-up: growth / feed over {span}", _growth_to(start, end, "build_up_kg")),
+    ]
+    head = ["", "Held-up mass against time (every run, those cut off as far as they got):", ""]
+    return head + design_table(by, tuple(rows), base)
+
+
 def _per_s(key: str):
     return lambda r: r["pp_contacts"][key] / (r["span_s"][1] - r["span_s"][0])
 
@@ -192,14 +255,28 @@ ROWS = (
 
 
 def write_report(runs: list[dict]) -> str:
-    """Every case over its seeds, against the 2 wt % case."""
-    by = by_design(runs, "wet_2")
-    by = {c: by[c] for c in CASES if c in by}
-    tension = "; ".join(f"{c} {rs[0]['surface_tension_N_m']:.3g} N/m" for c, rs in by.items())
+    """Every case over its seeds, against the 2 wt % case (or the first case of ``CASES`` that
+    ran); the held-up mass against time; runs cut off before their end (``load_run``) in that
+    table only."""
+
+    def grouped(rs):
+        by = by_design(rs, "wet_2")
+        return {c: by[c] for c in CASES if c in by}
+
+    done = [r for r in runs if "cut_off_s" not in r]
+    by, every = grouped(done), grouped(runs)
+    base = next(iter(every))  # 2 wt % where it ran, else the first case in CASES
+    tension = "; ".join(f"{c} {rs[0]['surface_tension_N_m']:.3g} N/m" for c, rs in every.items())
     note = f" Growth: a line fitted over that span. Surface tension: {tension}."
-    lines = page_head("886 rock box: held-up mass against moisture", runs, by, "wet_2", note)
-    lines += design_table(by, ROWS, "wet_2")
-    lines += ["", anomaly_line(runs)]
+    lines = page_head("886 rock box: held-up mass against moisture", done, by, base, note)
+    lines += design_table(by, ROWS, base)
+    lines += ["", anomaly_line(done)]
+    lines += time_table(every, base)
+    cut = [r for r in runs if "cut_off_s" in r]
+    if cut:
+        lines += ["", "Cut off before their end (in the time table only): " + "; ".join(
+            f"{r['design']} seed {r['seed']} on {r['device']} at {r['cut_off_s']:.4g} of "
+            f"{r['duration_s']:g} s" for r in cut) + "."]  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
@@ -209,7 +286,9 @@ def main(argv=None) -> int:
         "--steady-after": (9.0, "figures cover the time after this [s] (the box full)"),
     }
     keys = ("design", "build_up_kg_end", "build_up_growth_share_of_feed")
-    return study_main(argv, __spec__.name, __doc__, CASES, options, run, keys, write_report)
+    return study_main(
+        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, load_run
+    )
 
 
 if __name__ == "__main__":

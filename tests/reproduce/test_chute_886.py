@@ -2,6 +2,8 @@
 moves slower than STILL, the rock box's share of it is what lies in its box, and the
 high-energy contacts' centroid is the count-weighted mean of their cells' centres."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -17,7 +19,7 @@ FINES = {
 }
 
 
-def test_build_up_is_the_still_material_in_the_chute():
+def test_build_up_is_the_still_material_in_the_chute(tmp_path):
     # (position, velocity): in the chute or not, still or not, on the rock box or not.
     cases = [
         ((1.2, 0.0, -1.7), (0.0, 0.0, 0.0), "box"),  # retained on the shelf
@@ -34,9 +36,12 @@ def test_build_up_is_the_still_material_in_the_chute():
     twin = dem_twin.Twin(
         {"gravity": [0, 0, 0], "materials": {"fines": FINES}, "particles": parts}, device="cpu"
     )
-    build = BuildUp()
+    build = BuildUp(tmp_path / "series.jsonl")
+    build(twin)
     build(twin)
     row = build.rows[-1]
+    lines = (tmp_path / "series.jsonl").read_text().splitlines()
+    assert [json.loads(line) for line in lines] == build.rows  # each part's row, as it comes
     p = twin.particles()
     mass = {round(r, 4): m for r, m in zip(p["radius"], p["mass"], strict=True)}
     m = np.array([4000.0 * 4.0 / 3.0 * np.pi * r**3 for r in radii])
@@ -97,3 +102,36 @@ def test_finer_parcels_keep_the_fines_bond_number():
         coarse.solver,
         coarse.liquid,
     )
+
+
+def test_a_run_cut_off_counts_in_the_time_table_as_far_as_it_got(tmp_path):
+    """A run folder without figures.json (cut off by a device call's limit) is read from its
+    run.json and series.jsonl; the time table gives each case's mass at each time over its
+    seeds, leaves the cut-off run out where it did not get, and fits the growth over the span
+    every run reached: series growing at 10 and 20 kg/s against a feed of 100 kg/s give 0.1
+    and 0.2."""
+    from dem_twin.reproduce.chute_886 import load_run, time_table
+
+    def series(rate, end, offset=0.0):
+        times = np.arange(0.25, end + 1e-9, 0.25)
+        return [{"time_s": t, "held_kg": offset + rate * t, "build_up_kg": rate * t,
+                 "fed_kg": 100.0 * t} for t in times]  # fmt: skip
+
+    cut = tmp_path / "wet_6_parcels_20_seed1"
+    cut.mkdir()
+    what = {"design": "wet_6_parcels_20", "seed": 1, "device": "cuda", "duration_s": 14.0,
+            "steady_after_s": 8.75}  # fmt: skip
+    (cut / "run.json").write_text(json.dumps(what))
+    (cut / "series.jsonl").write_text("".join(json.dumps(r) + "\n" for r in series(20.0, 12.0)))
+    short = load_run(cut)
+    assert short["cut_off_s"] == pytest.approx(12.0) and len(short["series"]) == 48
+    full = [
+        {"design": "wet_6", "seed": s, "steady_after_s": 9.0, "series": series(10.0, 14.0, o)}
+        for s, o in ((1, 0.0), (2, 4.0))
+    ]
+    lines = time_table({"wet_6": full, "wet_6_parcels_20": [short]}, "wet_6")
+    row = {line.split(" | ")[0].lstrip("| "): line.split(" | ")[1:] for line in lines}
+    assert row["held at 2 s [kg]"][0].startswith("22 +- 2")  # 20 and 24 kg
+    assert row["held at 13.75 s [kg]"][1] == "-"  # the cut-off run never got there
+    assert row["held: growth / feed over 9-12 s"][0].startswith("0.1 +- ")
+    assert float(row["build-up: growth / feed over 9-12 s"][1]) == pytest.approx(0.2)

@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 DECADES = 3.0
@@ -61,6 +62,9 @@ def render_3d(patches: dict, values: np.ndarray, label: str, path: Path, title: 
         ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
         ax.set_box_aspect(np.maximum(hi - lo, 1e-3))
         ax.view_init(elev=elev, azim=azim)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # a few ticks, not one per half metre
+            axis.set_major_locator(MaxNLocator(5))
+        ax.tick_params(labelsize=8)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
@@ -122,15 +126,31 @@ def _plane_axes(centres: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, n
     return u, v
 
 
+def flattened(patches: dict, members: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pieces of the patches ``members`` (indices; one plate) projected onto the plate's
+    own plane (``_plane_axes``): triangles [F, 3, 2] [m] from the plate's lowest corner, and
+    each one's patch. The pieces are the walls cut to patch size for drawing, so they tile the
+    plate as its patches cover it, without the gaps that one square per patch centre leaves
+    where the patch grid meets a plate at an angle."""
+    centre, area = np.asarray(patches["centre"]), np.asarray(patches["area"])
+    u, v = _plane_axes(centre[members], area[members])
+    face_patch = np.asarray(patches["display_patch"], int)
+    mine = np.isin(face_patch, members)
+    corners = np.asarray(patches["display_vertices"])[np.asarray(patches["display_faces"])[mine]]
+    flat = np.stack([corners @ u, corners @ v], axis=-1)
+    if len(flat):
+        flat -= flat.reshape(-1, 2).min(axis=0)
+    return flat, face_patch[mine]
+
+
 def unwrapped(patches: dict, values: np.ndarray, label: str, wall_names: list[str],
               path: Path, title: str) -> list[str]:  # fmt: skip
-    """Each of the most loaded chute plates (``plates``) flattened onto its own plane, its
-    patches drawn as squares coloured by ``values`` (log scale, one range for all), with
+    """Each of the most loaded chute plates (``plates``) flattened onto its own plane
+    (``flattened``), its patches coloured by ``values`` (log scale, one range for all), with
     distances along the plate in metres. Returns the plates drawn."""
     wall = np.asarray(patches["wall"], int)
     chute = _chute_walls(patches)
     centre = np.asarray(patches["centre"])
-    area = np.asarray(patches["area"])
     regions, index = np.unique(plates(patches), return_inverse=True)
     load = np.bincount(index[chute], values[chute], minlength=len(regions))
     parts = [r for r in np.argsort(-load) if load[r] > 0][:MAJOR_PARTS]
@@ -150,18 +170,15 @@ def unwrapped(patches: dict, values: np.ndarray, label: str, wall_names: list[st
     cols = min(3, len(parts))
     rows = int(np.ceil(len(parts) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.2 * rows), squeeze=False)
-    size = float(patches["size"])
     for ax, r in zip(axes.ravel(), parts, strict=False):
-        sel = index == r
-        u, v = _plane_axes(centre[sel], area[sel])
-        xy = np.column_stack([centre[sel] @ u, centre[sel] @ v])
-        xy -= xy.min(axis=0)
-        half = 0.5 * size
-        squares = xy[:, None, :] + half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
-        lit = values[sel] > 0
-        ax.add_collection(PolyCollection(squares[~lit], facecolors="0.6", linewidths=0))
-        tiles = PolyCollection(squares[lit], array=values[sel][lit], cmap="inferno", norm=norm,
-                               linewidths=0)  # fmt: skip
+        pieces, owner = flattened(patches, np.flatnonzero(index == r))
+        lit = values[owner] > 0
+        # Not antialiased: the pieces are many small triangles, whose blended edges would
+        # show as a hatching of light seams.
+        ax.add_collection(PolyCollection(pieces[~lit], facecolors="0.6", linewidths=0,
+                                         antialiaseds=False))  # fmt: skip
+        tiles = PolyCollection(pieces[lit], array=values[owner][lit], cmap="inferno", norm=norm,
+                               linewidths=0, antialiaseds=False)  # fmt: skip
         ax.add_collection(tiles)
         ax.autoscale()
         ax.set_aspect("equal")

@@ -86,28 +86,32 @@ def run_offline(
     """
     reports = max(int(round(duration / report_every)), 1)
     sinks = _Sinks(twin, scene_path, duration / reports, device, out, steady_after, record, rrd)
-    return _run([sinks], duration, device, reports, progress, checkpoint, on_part)[0]
+    parts = None if on_part is None else [on_part]
+    return _run([sinks], duration, device, reports, progress, checkpoint, parts)[0]
 
 
 def run_worlds_offline(
     worlds, scene_paths, duration: float, device: str, report_every: float, outs, steady_after,
-    records,
+    records, progress: Callable[[str], None] | None = None,
+    on_parts: list[Callable[[object], None] | None] | None = None,
 ) -> list[dict]:  # fmt: skip
     """Run the worlds of ``worlds`` (a ``worlds.Worlds`` of the scenes at ``scene_paths``)
     together for ``duration`` simulated seconds, each world's parts into its own folder of
     ``outs`` and recording of ``records`` (None: none), as ``run_offline`` runs one twin;
-    returns each world's summary (one wall clock: the real-time factor is each world's)."""
+    returns each world's summary (one wall clock: the real-time factor is each world's).
+    ``progress``: one line a part, world 0's; ``on_parts``: one callable per world (or None),
+    called with the world's twin after each part."""
     reports = max(int(round(duration / report_every)), 1)
     sinks = [
         _Sinks(t, path, duration / reports, device, out, steady_after, record, None)
         for t, path, out, record in zip(worlds, scene_paths, outs, records, strict=True)
     ]
-    return _run(sinks, duration, device, reports, None, None, None)
+    return _run(sinks, duration, device, reports, progress, None, on_parts)
 
 
-def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_part):
+def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_parts):
     """The parts of an offline run of the twins of ``sinks`` (one twin, or the worlds of one
-    batch, which advance together)."""
+    batch, which advance together); ``on_parts``: one callable (or None) per sink."""
     twin = sinks[0].twin
     # The first step compiles (or loads) every kernel: timed apart, so the real-time factor
     # is the simulation's own. The parts end where they would without it.
@@ -123,8 +127,9 @@ def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, o
         d = [s.write(begin) for s in sinks][0]
         if checkpoint is not None:
             twin.save_checkpoint(checkpoint)
-        if on_part is not None:
-            on_part(twin)
+        for s, on_part in zip(sinks, on_parts or [None] * len(sinks), strict=True):
+            if on_part is not None:
+                on_part(s.twin)
         if progress is not None:
             outflow = sum(d["outlet_mass"].values())
             progress(

@@ -5,8 +5,12 @@
 # seeds, JOBS runs at a time, with the study's run options ARGS. Each run's figures.json is
 # kept in OUT/STUDY_runs/; the study's table is OUT/STUDY.md. On a GPU: DEVICE=cuda, and OUT
 # a folder under the device's $OUT.
+# WORLDS=1 (chute_1004, chute_886): each case's seeds as the worlds of one solver in one
+# process (one launch steps them all; on a GPU far cheaper than a process a seed), JOBS cases at
+# a time.
 # Usage (from the repository root):
-#   [DEVICE=cpu] [JOBS=2] [SEEDS="1 2 3"] [ARGS="--duration 12.4"] tools/reproduce.sh STUDY CASE...
+#   [DEVICE=cpu] [JOBS=2] [SEEDS="1 2 3"] [WORLDS=1] [ARGS="--duration 12.4"]
+#   tools/reproduce.sh STUDY CASE...
 # The 633 designs at the seed's scale (lime 500 t/h, 12.4 s, figures after 4 s):
 #   ARGS="--duration 12.4 --steady-after 4" tools/reproduce.sh chute_633 as_built option1 option2
 set -euo pipefail
@@ -22,6 +26,19 @@ OUT=${OUT:-docs/reports/seed}
 PY=${PY:-.venv/bin/python}
 export STUDY DEVICE ARGS RUNS PY OUT
 mkdir -p "$RUNS" "$OUT/${STUDY}_runs"
+if [ -n "${WORLDS:-}" ]; then
+    export SEEDS
+    printf '%s\n' "$@" | xargs -P "$JOBS" -I{} bash -c '
+        "$PY" -m "dem_twin.reproduce.$STUDY" run "$0" --seed $SEEDS --device "$DEVICE" $ARGS \
+            --out "$RUNS/$0_seed{seed}" > "$RUNS/$0_worlds.log" 2>&1
+        for seed in $SEEDS; do
+            mkdir -p "$OUT/${STUDY}_runs/$0_seed$seed"
+            cp "$RUNS/$0_seed$seed/figures.json" "$OUT/${STUDY}_runs/$0_seed$seed/"
+        done
+        tail -n 3 "$RUNS/$0_worlds.log"' {}
+    "$PY" -m "dem_twin.reproduce.$STUDY" report "$OUT/${STUDY}_runs"/*/ --out "$OUT/$STUDY.md"
+    exit
+fi
 for seed in $SEEDS; do
     for case in "$@"; do echo "$case $seed"; done
 done | xargs -P "$JOBS" -L 1 bash -c '

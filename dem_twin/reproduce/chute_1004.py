@@ -30,13 +30,20 @@ Geometry: meshes/chute_1004/chute_1004.md and chute_1004_insert.md.
 
 import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
 
 from ..calibration.trials import Spread
-from .study import log_progress, run_figures, run_record, scaled_parcels, seeded_scene, study_main
+from .study import (
+    Prepared,
+    run_figures,
+    run_prepared,
+    run_record,
+    scaled_parcels,
+    seeded_scene,
+    study_main,
+)
 from .tables import anomaly_line, by_design, cell, design_table, page_head
 
 DESIGNS = {
@@ -149,46 +156,38 @@ def curve_figures(curve: dict) -> dict:
     }
 
 
-def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
-    """One case with one feed seed (module docstring); returns the figures."""
-    from ..offline import run_offline
-    from ..twin import Twin
-
+def prepare(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
+    """One case with one feed seed (module docstring), ready to run alone or as a world."""
     design, size = CASES[case]
     path = Path(DESIGNS[design])
     scene = scaled_parcels(seeded_scene(path, seed), size)
-    twin = Twin(scene, device=device)
     tracks = Tracks(steady_after)
-    start = time.perf_counter()
-    summary = run_offline(
-        twin,
-        path,
-        duration,
-        device,
-        EVERY,
-        out,
-        steady_after,
-        progress=log_progress,
-        on_part=tracks,
-    )
-    curve = transit(tracks.parts)
-    result = {
-        "design": case,
-        "parcel_scale": size,
-        **run_record(seed, device, duration, steady_after, start),
-        "inserted_kg": summary["inserted_kg"],
-        **run_figures(summary["run"], scene),
-        "transit": curve_figures(curve),
-        "curve": {
-            "edges_s": curve["edges"].round(4).tolist(),
-            "mean_J_per_kg": [
-                None if math.isnan(v) else round(float(v), 4) for v in curve["mean_J_per_kg"]
-            ],
-            "mass_kg": curve["mass_kg"].round(3).tolist(),
-        },  # fmt: skip
-    }
-    (out / "figures.json").write_text(json.dumps(result, indent=2))
-    return result
+
+    def finish(summary: dict, start: float) -> dict:
+        curve = transit(tracks.parts)
+        result = {
+            "design": case,
+            "parcel_scale": size,
+            **run_record(seed, device, duration, steady_after, start),
+            "inserted_kg": summary["inserted_kg"],
+            **run_figures(summary["run"], scene),
+            "transit": curve_figures(curve),
+            "curve": {
+                "edges_s": curve["edges"].round(4).tolist(),
+                "mean_J_per_kg": [None if math.isnan(v) else round(float(v), 4)
+                                  for v in curve["mean_J_per_kg"]],
+                "mass_kg": curve["mass_kg"].round(3).tolist(),
+            },
+        }  # fmt: skip
+        (out / "figures.json").write_text(json.dumps(result, indent=2))
+        return result
+
+    return Prepared(scene, path, out, duration, steady_after, EVERY, tracks, finish)
+
+
+def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
+    """One case with one feed seed (module docstring); returns the figures."""
+    return run_prepared([prepare(case, seed, duration, steady_after, device, out)], device)[0]
 
 
 def _wall(name: str):
@@ -247,7 +246,9 @@ def main(argv=None) -> int:
         "--steady-after": (2.5, "figures and tracks cover the time after this [s]"),
     }
     keys = ("design", "transit")
-    return study_main(argv, __spec__.name, __doc__, CASES, options, run, keys, write_report)
+    return study_main(
+        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, prepare=prepare
+    )
 
 
 if __name__ == "__main__":

@@ -37,14 +37,21 @@ Geometry: meshes/chute_886/chute_886.md.
 """
 
 import json
-import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from .hopper_1401 import late_outflow
-from .study import log_progress, run_figures, run_record, scaled_parcels, seeded_scene, study_main
+from .study import (
+    Prepared,
+    run_figures,
+    run_prepared,
+    run_record,
+    scaled_parcels,
+    seeded_scene,
+    study_main,
+)
 from .tables import anomaly_line, by_design, design_table, page_head
 
 SCENE = "config/scenes/chute_886.yaml"
@@ -132,51 +139,48 @@ def _growth(rows: list[dict], key: str, after: float) -> float:
     return float(np.polyfit([r["time_s"] for r in late], [r[key] for r in late], 1)[0])
 
 
-def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
-    """One case with one feed seed (module docstring); returns its figures."""
-    from ..offline import run_offline
-    from ..twin import Twin
-
+def prepare(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
+    """One case with one feed seed (module docstring), ready to run alone or as a world."""
     moisture, scaled, size = CASES[case]
     scene = scaled_parcels(seeded_scene(SCENE, seed, {"fines": moisture}), size)
     tension = scene.liquid.surface_tension / (1.0 if scaled else COARSE**2)
     scene.liquid = replace(scene.liquid, surface_tension=tension)
-    twin = Twin(scene, device=device)
     what = {"design": case, "moisture_wt_pct": moisture, "surface_tension_N_m": tension,
             "parcel_scale": size, "seed": seed, "device": device, "duration_s": duration,
             "steady_after_s": steady_after}  # fmt: skip
     (out / "run.json").write_text(json.dumps(what))  # what a run cut off was (load_run)
     build = BuildUp(out / "series.jsonl")
-    start = time.perf_counter()
-    summary = run_offline(
-        twin, Path(SCENE), duration, device, EVERY, out, steady_after, progress=log_progress,
-        on_part=build,
-    )  # fmt: skip
-    rows, s = build.rows, summary["run"]
-    feed = _growth(rows, "fed_kg", steady_after)
-    end = rows[-1]
-    result = {
-        "design": case,
-        "moisture_wt_pct": moisture,
-        "surface_tension_N_m": tension,
-        "parcel_scale": size,
-        **run_record(seed, device, duration, steady_after, start),
-        "feed_t_per_h": 3.6 * feed,
-        "late_outflow_t_per_h": late_outflow(out / "flows.csv", duration - LATE),
-        "held_kg_end": end["held_kg"],
-        "held_growth_share_of_feed": _growth(rows, "held_kg", steady_after) / max(feed, 1e-9),
-        "build_up_kg_end": end["build_up_kg"],
-        "build_up_growth_share_of_feed": _growth(rows, "build_up_kg", steady_after)
-        / max(feed, 1e-9),
-        "rock_box_share_of_build_up": end["rock_box_kg"] / max(end["build_up_kg"], 1e-9),
-        "build_up_centre_m": end["build_up_centre_m"],
-        "pp_contacts": contacts(out / "grids.npz"),
-        "span_s": s["summary_span_s"],
-        **run_figures(s, scene),
-        "series": rows,
-    }
-    (out / "figures.json").write_text(json.dumps(result, indent=2))
-    return result
+
+    def finish(summary: dict, start: float) -> dict:
+        rows, s = build.rows, summary["run"]
+        feed = _growth(rows, "fed_kg", steady_after)
+        end = rows[-1]
+        result = {
+            **what,
+            **run_record(seed, device, duration, steady_after, start),
+            "feed_t_per_h": 3.6 * feed,
+            "late_outflow_t_per_h": late_outflow(out / "flows.csv", duration - LATE),
+            "held_kg_end": end["held_kg"],
+            "held_growth_share_of_feed": _growth(rows, "held_kg", steady_after) / max(feed, 1e-9),
+            "build_up_kg_end": end["build_up_kg"],
+            "build_up_growth_share_of_feed": _growth(rows, "build_up_kg", steady_after)
+            / max(feed, 1e-9),
+            "rock_box_share_of_build_up": end["rock_box_kg"] / max(end["build_up_kg"], 1e-9),
+            "build_up_centre_m": end["build_up_centre_m"],
+            "pp_contacts": contacts(out / "grids.npz"),
+            "span_s": s["summary_span_s"],
+            **run_figures(s, scene),
+            "series": rows,
+        }
+        (out / "figures.json").write_text(json.dumps(result, indent=2))
+        return result
+
+    return Prepared(scene, Path(SCENE), out, duration, steady_after, EVERY, build, finish)
+
+
+def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
+    """One case with one feed seed (module docstring); returns its figures."""
+    return run_prepared([prepare(case, seed, duration, steady_after, device, out)], device)[0]
 
 
 def load_run(folder: Path) -> dict:
@@ -287,7 +291,7 @@ def main(argv=None) -> int:
     }
     keys = ("design", "build_up_kg_end", "build_up_growth_share_of_feed")
     return study_main(
-        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, load_run
+        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, load_run, prepare
     )
 
 

@@ -8,6 +8,7 @@ import math
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..helptext import first_paragraph
@@ -23,35 +24,101 @@ def study_main(
     keys: tuple[str, ...],
     write_report: Callable[[list[dict]], str],
     load: Callable[[Path], dict] | None = None,
+    prepare: Callable[..., "Prepared"] | None = None,
 ) -> int:
     """Parse ``argv`` for the study ``module`` and do what it asks. ``options``: the run's
     numeric options, flag to (default, help), passed to ``run`` by name with ``case``,
     ``seed``, ``device`` and ``out``; ``keys``: the figures a finished run prints; ``load``:
-    a run folder's figures for the report (default: its figures.json)."""
+    a run folder's figures for the report (default: its figures.json); ``prepare``: takes
+    what ``run`` takes and returns the run ready to go (``Prepared``), for a study whose
+    seeds can run as the worlds of one solver (``--seed`` with several seeds)."""
     parser = argparse.ArgumentParser(prog=f"python -m {module}", description=first_paragraph(doc))
     sub = parser.add_subparsers(dest="command", required=True)
-    r = sub.add_parser("run", help="one case with one feed seed")
+    r = sub.add_parser("run", help="one case with one feed seed (or several, as worlds)")
     r.add_argument("case", choices=sorted(cases))
-    r.add_argument("--seed", type=int, default=1)
+    worlds = "; several run as the worlds of one solver" if prepare else ""
+    r.add_argument("--seed", type=int, nargs="+", default=[1], help=f"feed seed{worlds}")
     for flag, (default, text) in options.items():
         r.add_argument(flag, type=float, default=default, help=text)
     r.add_argument("--device", default="cpu")
-    r.add_argument("--out", required=True, help="the run's folder")
+    r.add_argument("--out", required=True, help="the run's folder ({seed} for several seeds)")
     rep = sub.add_parser("report", help="the cases over their seeds, as markdown")
     rep.add_argument("runs", nargs="+", help="run folders (each with figures.json)")
     rep.add_argument("--out", required=True, help="markdown file")
     args = parser.parse_args(argv)
     if args.command == "run":
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         named = {k: getattr(args, k) for k in (f.lstrip("-").replace("-", "_") for f in options)}
-        result = run(args.case, args.seed, device=args.device, out=out, **named)
-        print(json.dumps({k: result[k] for k in ("seed", "wall_s", *keys)}))
+        if len(args.seed) > 1 and prepare is None:
+            parser.error("this study runs one feed seed a process: give one --seed")
+        if len(args.seed) > 1 and "{seed}" not in args.out:
+            parser.error("--out must hold {seed} where several seeds run as worlds")
+        outs = [Path(args.out.format(seed=seed)) for seed in args.seed]
+        for out in outs:
+            out.mkdir(parents=True, exist_ok=True)
+        if len(args.seed) == 1:
+            results = [run(args.case, args.seed[0], device=args.device, out=outs[0], **named)]
+        else:
+            runs = [
+                prepare(args.case, seed, device=args.device, out=out, **named)
+                for seed, out in zip(args.seed, outs, strict=True)
+            ]
+            results = run_prepared(runs, args.device)
+        for result in results:
+            print(json.dumps({k: result[k] for k in ("seed", "wall_s", *keys)}))
         return 0
     load = load or (lambda folder: json.loads((folder / "figures.json").read_text()))
     runs = [load(Path(p)) for p in args.runs]
     Path(args.out).write_text(write_report(runs))
     return 0
+
+
+@dataclass
+class Prepared:
+    """One feed seed's run of a study, ready to go alone or as a world of a batch."""
+
+    scene: object
+    """The ``Scene`` to run."""
+    path: Path
+    """Its scene file (the recordings name it)."""
+    out: Path
+    """The run's folder."""
+    duration: float
+    steady_after: float
+    every: float
+    """Simulated seconds per part [s]."""
+    on_part: Callable[[object], None] | None
+    """Called with the run's twin after each part (the study's sampler)."""
+    finish: Callable[[dict, float], dict]
+    """From ``run_offline``'s summary and the wall clock's start (``time.perf_counter``):
+    the run's figures, written to its folder."""
+
+
+def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
+    """``runs`` as one twin (one run) or as the worlds of one solver (several: they share the
+    solver's options and time, as one case's feed seeds do; each world's figures equal its
+    run alone bit for bit on the CPU, and the wall time is the batch's); returns each run's
+    figures."""
+    from ..offline import run_offline, run_worlds_offline
+    from ..twin import Twin
+    from ..worlds import Worlds
+
+    first = runs[0]
+    if len(runs) == 1:
+        twin = Twin(first.scene, device=device)
+        start = time.perf_counter()
+        summaries = [
+            run_offline(twin, first.path, first.duration, device, first.every, first.out,
+                        first.steady_after, progress=log_progress, on_part=first.on_part)
+        ]  # fmt: skip
+    else:
+        worlds = Worlds([r.scene for r in runs], device)
+        start = time.perf_counter()
+        summaries = run_worlds_offline(
+            worlds, [r.path for r in runs], first.duration, device, first.every,
+            [r.out for r in runs], first.steady_after, [None] * len(runs),
+            progress=log_progress, on_parts=[r.on_part for r in runs],
+        )  # fmt: skip
+    return [r.finish(summary, start) for r, summary in zip(runs, summaries, strict=True)]
 
 
 def log_progress(line: str) -> None:

@@ -50,6 +50,12 @@ def by_design(runs: list[dict], base: str) -> dict[str, list[dict]]:
     return {d: [r for r in runs if r["design"] == d] for d in designs}
 
 
+def _number(value) -> float:
+    """A figure as a float, NaN where a run has none (None: a microphone that heard nothing,
+    a patch map with no impact)."""
+    return math.nan if value is None else float(value)
+
+
 def design_table(
     by: dict[str, list[dict]], rows: tuple[tuple[str, Callable[[dict], float]], ...], base: str
 ) -> list[str]:
@@ -59,7 +65,7 @@ def design_table(
     header = ["figure", *by, *(f"{d} against {base.replace('_', ' ')}" for d in others)]
     lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
     for name, get in rows:
-        spreads = {d: Spread([float(get(r)) for r in rs]) for d, rs in by.items()}
+        spreads = {d: Spread([_number(get(r)) for r in rs]) for d, rs in by.items()}
         cells = [cell(s) for s in spreads.values()]
         if base in spreads:
             relative = not any(unit in name for unit in NOT_RELATIVE)

@@ -115,3 +115,13 @@ def test_a_single_seed_is_judged_against_the_other_sides_prediction_interval():
     assert against(three, Spread([9.65])).endswith("within the spread (one seed against 3)")
     assert against(Spread([20.0]), Spread([10.0])).endswith("one seed: no spread to judge it by")
     assert against(base, Spread([20.0])).startswith("-9.9 (-50 %)")
+
+
+def test_a_figure_a_run_does_not_have_is_left_out_of_the_table():
+    """A microphone that heard nothing (None) is a dash, not a crash; the other seed's value
+    stands alone."""
+    from dem_twin.reproduce.tables import design_table
+
+    runs = {"as_built": [{"mic": None}, {"mic": 60.0}], "option": [{"mic": None}, {"mic": None}]}
+    lines = design_table(runs, (("mic [dB]", lambda r: r["mic"]),), "as_built")
+    assert lines[-1] == "| mic [dB] | 60 | - | - |"

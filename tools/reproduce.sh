@@ -26,16 +26,23 @@ OUT=${OUT:-docs/reports/seed}
 PY=${PY:-.venv/bin/python}
 export STUDY DEVICE ARGS RUNS PY OUT
 mkdir -p "$RUNS" "$OUT/${STUDY}_runs"
+keep() {  # a run's figures into its report folder: figures.json, or what a run cut off left
+    # (run.json and its series so far, which the 886 report reads); nothing where it left none
+    local files=() f
+    if [ -f "$1/figures.json" ]; then files=("$1/figures.json"); else
+        for f in run.json series.jsonl; do [ -f "$1/$f" ] && files+=("$1/$f"); done
+    fi
+    [ ${#files[@]} -gt 0 ] || { echo "$1: no figures" >&2; return 0; }
+    mkdir -p "$2" && cp "${files[@]}" "$2/"
+}
+export -f keep
 if [ -n "${WORLDS:-}" ]; then
     export SEEDS
     printf '%s\n' "$@" | xargs -P "$JOBS" -I{} bash -c '
         "$PY" -m "dem_twin.reproduce.$STUDY" run "$0" --seed $SEEDS --device "$DEVICE" $ARGS \
             --out "$RUNS/$0_seed{seed}" > "$RUNS/$0_worlds.log" 2>&1
-        for seed in $SEEDS; do
-            mkdir -p "$OUT/${STUDY}_runs/$0_seed$seed"
-            cp "$RUNS/$0_seed$seed/figures.json" "$OUT/${STUDY}_runs/$0_seed$seed/"
-        done
-        tail -n 3 "$RUNS/$0_worlds.log"' {}
+        for seed in $SEEDS; do keep "$RUNS/$0_seed$seed" "$OUT/${STUDY}_runs/$0_seed$seed"; done
+        grep "^{" "$RUNS/$0_worlds.log"' {}
     "$PY" -m "dem_twin.reproduce.$STUDY" report "$OUT/${STUDY}_runs"/*/ --out "$OUT/$STUDY.md"
     exit
 fi
@@ -45,7 +52,6 @@ done | xargs -P "$JOBS" -L 1 bash -c '
     run="$RUNS/$0_seed$1"
     "$PY" -m "dem_twin.reproduce.$STUDY" run "$0" --seed "$1" --device "$DEVICE" $ARGS \
         --out "$run" > "$run.log" 2>&1
-    mkdir -p "$OUT/${STUDY}_runs/$0_seed$1"
-    cp "$run/figures.json" "$OUT/${STUDY}_runs/$0_seed$1/"
+    keep "$run" "$OUT/${STUDY}_runs/$0_seed$1"
     tail -1 "$run.log"'
 "$PY" -m "dem_twin.reproduce.$STUDY" report "$OUT/${STUDY}_runs"/*/ --out "$OUT/$STUDY.md"

@@ -149,6 +149,8 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
             "parcel_scale": size, "seed": seed, "device": device, "duration_s": duration,
             "steady_after_s": steady_after}  # fmt: skip
     (out / "run.json").write_text(json.dumps(what))  # what a run cut off was (load_run)
+    (out / "figures.json").unlink(missing_ok=True)  # a rerun's folder: nothing of the last run
+    (out / "series.jsonl").write_text("")
     build = BuildUp(out / "series.jsonl")
 
     def finish(summary: dict, start: float) -> dict:
@@ -190,8 +192,18 @@ def load_run(folder: Path) -> dict:
     figures = folder / "figures.json"
     if figures.exists():
         return json.loads(figures.read_text())
-    lines = (folder / "series.jsonl").read_text().splitlines()
-    rows = [json.loads(line) for line in lines]
+    series = folder / "series.jsonl"
+    rows = []
+    for line in series.read_text().splitlines() if series.exists() else []:
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:  # the last line, half written as the run was killed
+            break
+    if not rows:
+        raise ValueError(
+            f"{folder}: no figures.json and no rows in series.jsonl: the run did not finish "
+            "its first part"
+        )
     run = json.loads((folder / "run.json").read_text())
     return {**run, "series": rows, "cut_off_s": rows[-1]["time_s"]}
 
@@ -210,7 +222,9 @@ def _growth_to(start: float, end: float, key: str):
     """A run's growth of ``key`` from ``start`` to ``end`` [s], over its feed's."""
 
     def get(r):
-        rows = [row for row in r["series"] if row["time_s"] <= end + 1e-3]
+        rows = [row for row in r["series"] if start - 1e-3 <= row["time_s"] <= end + 1e-3]
+        if len(rows) < 2:  # the run (or the span) ends before the steady part has two rows
+            return np.nan
         return _growth(rows, key, start) / max(_growth(rows, "fed_kg", start), 1e-9)
 
     return get
@@ -222,7 +236,10 @@ def time_table(by: dict[str, list[dict]], base: str, times=TIMES) -> list[str]:
     as they got."""
     runs = [r for rs in by.values() for r in rs]
     start = max(r["steady_after_s"] for r in runs)
-    end = min(r["series"][-1]["time_s"] for r in runs)
+    # The growth's span: to where every run that got into its steady part got (a run cut off
+    # before it has no growth, a dash).
+    ends = [r["series"][-1]["time_s"] for r in runs if r["series"][-1]["time_s"] > start]
+    end = min(ends, default=start)
     rows = [(f"held at {t:g} s [kg]", _at(t, "held_kg")) for t in times]
     rows += [(f"build-up at {t:g} s [kg]", _at(t, "build_up_kg")) for t in times]
     span = f"{start:g}-{end:g} s"
@@ -272,9 +289,13 @@ def write_report(runs: list[dict]) -> str:
     base = next(iter(every))  # 2 wt % where it ran, else the first case in CASES
     tension = "; ".join(f"{c} {rs[0]['surface_tension_N_m']:.3g} N/m" for c, rs in every.items())
     note = f" Growth: a line fitted over that span. Surface tension: {tension}."
-    lines = page_head("886 rock box: held-up mass against moisture", done, by, base, note)
-    lines += design_table(by, ROWS, base)
-    lines += ["", anomaly_line(done)]
+    title = "886 rock box: held-up mass against moisture"
+    if done:
+        lines = page_head(title, done, by, base, note)
+        lines += design_table(by, ROWS, base)
+        lines += ["", anomaly_line(done)]
+    else:
+        lines = [f"# {title}", "", "No run reached its end: the held-up mass only." + note]
     lines += time_table(every, base)
     cut = [r for r in runs if "cut_off_s" in r]
     if cut:

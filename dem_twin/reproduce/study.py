@@ -52,7 +52,9 @@ def study_main(
             parser.error("this study runs one feed seed a process: give one --seed")
         if len(args.seed) > 1 and "{seed}" not in args.out:
             parser.error("--out must hold {seed} where several seeds run as worlds")
-        outs = [Path(args.out.format(seed=seed)) for seed in args.seed]
+        if len(set(args.seed)) < len(args.seed):
+            parser.error(f"--seed {' '.join(map(str, args.seed))}: a seed given twice")
+        outs = [Path(args.out.replace("{seed}", str(seed))) for seed in args.seed]
         for out in outs:
             out.mkdir(parents=True, exist_ok=True)
         if len(args.seed) == 1:

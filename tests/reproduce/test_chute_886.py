@@ -135,3 +135,47 @@ def test_a_run_cut_off_counts_in_the_time_table_as_far_as_it_got(tmp_path):
     assert row["held at 13.75 s [kg]"][1] == "-"  # the cut-off run never got there
     assert row["held: growth / feed over 9-12 s"][0].startswith("0.1 +- ")
     assert float(row["build-up: growth / feed over 9-12 s"][1]) == pytest.approx(0.2)
+
+
+def test_a_run_cut_off_early_or_half_written_is_read_for_what_it_holds(tmp_path):
+    """A run killed mid-line keeps its whole rows; one cut off before its steady part has no
+    growth (a dash, not a zero that reads as no growth); one with no rows is a clear error;
+    a report of cut-off runs alone still gives the time table."""
+    from dem_twin.reproduce.chute_886 import load_run, time_table, write_report
+
+    def folder(name, end, tail=""):
+        d = tmp_path / name
+        d.mkdir()
+        what = {"design": name, "seed": 1, "device": "cpu", "duration_s": 14.0,
+                "steady_after_s": 9.0, "surface_tension_N_m": 3.64}  # fmt: skip
+        (d / "run.json").write_text(json.dumps(what))
+        rows = [{"time_s": t, "held_kg": 10.0 * t, "build_up_kg": 5.0 * t, "fed_kg": 100.0 * t,
+                 "rock_box_kg": 5.0 * t, "build_up_centre_m": [1.0, 0.0, -1.7]}
+                for t in np.arange(0.25, end + 1e-9, 0.25)]  # fmt: skip
+        (d / "series.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows) + tail)
+        return d
+
+    killed = load_run(folder("wet_6", 12.0, tail='{"time_s": 12.2'))
+    early = load_run(folder("wet_8", 5.0))
+    assert killed["cut_off_s"] == pytest.approx(12.0) and early["cut_off_s"] == pytest.approx(5.0)
+    lines = time_table({"wet_6": [killed], "wet_8": [early]}, "wet_6")
+    growth = next(line for line in lines if line.startswith("| held: growth"))
+    assert growth.split(" | ")[1:3] == ["0.1", "-"]  # 10 kg/s against 100: 0.1; none: a dash
+    report = write_report([killed, early])
+    assert "No run reached its end" in report and "wet_8 seed 1 on cpu at 5 of 14 s" in report
+    (tmp_path / "none").mkdir()
+    with pytest.raises(ValueError, match="did not finish its first part"):
+        load_run(tmp_path / "none")
+
+
+def test_a_rerun_into_a_folder_starts_from_nothing(tmp_path):
+    """The last run's figures and series in a run folder go when a run is prepared there, so
+    a rerun that is cut off cannot pass for the old one."""
+    from dem_twin.reproduce.chute_886 import prepare
+
+    (tmp_path / "figures.json").write_text("{}")
+    (tmp_path / "series.jsonl").write_text('{"time_s": 1.0}\n')
+    prepare("wet_6", 2, 14.0, 9.0, "cpu", tmp_path)
+    assert not (tmp_path / "figures.json").exists()
+    assert (tmp_path / "series.jsonl").read_text() == ""
+    assert json.loads((tmp_path / "run.json").read_text())["seed"] == 2

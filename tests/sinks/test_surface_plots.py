@@ -82,3 +82,15 @@ def test_unwrapped_draws_the_loaded_plates(tmp_path):
     drawn = unwrapped(patches, values, "W/m^2", ["back_wall"], tmp_path / "u.png", "test")
     assert drawn == ["back_wall at (0.5, 0.3, 0.0) m"]  # a wall of two plates: named by place
     assert (tmp_path / "u.png").stat().st_size > 0
+
+
+def test_one_plate_of_two_is_flattened_alone():
+    """Of the L's patches, those of the floor alone: their pieces cover the floor's 0.6 m^2
+    and no piece of the wall."""
+    patches = _patches(
+        np.concatenate([_rectangle(1.0, 0.6, np.eye(3)), _rectangle(1.0, 0.6, _rotation(-90, 0))])
+    )
+    floor = np.flatnonzero(np.abs(patches["normal"][:, 2]) > 0.9)
+    pieces, owner = flattened(patches, floor)
+    assert _area(pieces) == pytest.approx(0.6, rel=1e-9)
+    assert set(owner.tolist()) <= set(floor.tolist())

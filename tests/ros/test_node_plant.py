@@ -83,14 +83,24 @@ def test_wet_fines_holding_up_raise_the_hold_up_alarms(tmp_path):
         for bad in (math.nan, math.inf, -5.0, 1e9):  # a belt scale gone wrong
             scale.publish(Float32(data=bad))
             probe.spin_for(0.1)
-        probe.spin_until(lambda: probe.got["status"][-1].sim_time >= 2.0, timeout=120)
-        last = probe.got["diagnostics"][-1]
+        end = max(2.0, wet[-1].sim_time + 2.0)  # a wet batch landed and judged (below)
+        probe.spin_until(lambda: probe.got["status"][-1].sim_time >= end, timeout=120)
+        every = list(probe.got["diagnostics"])
     finally:
         _stop(process, probe)
     log = process.stdout.read()
-    assert _plant_entry(last, "hold-up").level == b"\x01", last
-    assert _plant_entry(last, "region plate").level == b"\x01"
-    assert _plant_entry(last, "outflow balance").level == b"\x02"
+
+    def raised(name, level):
+        # Raised at some window: the feeder drops its material in batches about 1.2 s apart
+        # and a window is judged only where its 0.8 s span holds one, so between batches a
+        # level falls back to OK ("not judged") after its hold; which window the run ends on
+        # is set by the processes' pace.
+        return any(getattr(_plant_entry(m, name), "level", None) == level for m in every)
+
+    assert raised("hold-up", b"\x01"), every[-1]
+    assert raised("region plate", b"\x01")
+    assert raised("outflow balance", b"\x02")
+    last = every[-1]
     # The bad readings were refused (logged), never compared: the twin runs on.
     assert "measured outflow nan rejected" in log and process.returncode == 0
     assert "no measured value (never)" in _plant_entry(last, "outflow").message

@@ -38,7 +38,6 @@ from ..calibration.trials import Spread
 from .study import (
     Prepared,
     run_figures,
-    run_prepared,
     run_record,
     scaled_parcels,
     seeded_scene,
@@ -185,11 +184,6 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
     return Prepared(scene, path, out, duration, steady_after, EVERY, tracks, finish)
 
 
-def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
-    """One case with one feed seed (module docstring); returns the figures."""
-    return run_prepared([prepare(case, seed, duration, steady_after, device, out)], device)[0]
-
-
 def _wall(name: str):
     return lambda r: r["wall_impact_energy_J"].get(name, math.nan)
 
@@ -247,7 +241,7 @@ def main(argv=None) -> int:
     }
     keys = ("design", "transit")
     return study_main(
-        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, prepare=prepare
+        argv, __spec__.name, __doc__, CASES, options, None, keys, write_report, prepare=prepare
     )
 
 

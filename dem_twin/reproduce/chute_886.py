@@ -46,7 +46,6 @@ from .hopper_1401 import late_outflow
 from .study import (
     Prepared,
     run_figures,
-    run_prepared,
     run_record,
     scaled_parcels,
     seeded_scene,
@@ -89,6 +88,8 @@ class BuildUp:
     def __init__(self, series: Path | None = None):
         self.rows: list[dict] = []
         self.series = series
+        if series is not None:
+            series.write_text("")  # a rerun's folder: none of the last run's rows
 
     def __call__(self, twin) -> None:
         p = twin.particles()
@@ -150,7 +151,6 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
             "steady_after_s": steady_after}  # fmt: skip
     (out / "run.json").write_text(json.dumps(what))  # what a run cut off was (load_run)
     (out / "figures.json").unlink(missing_ok=True)  # a rerun's folder: nothing of the last run
-    (out / "series.jsonl").write_text("")
     build = BuildUp(out / "series.jsonl")
 
     def finish(summary: dict, start: float) -> dict:
@@ -178,11 +178,6 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
         return result
 
     return Prepared(scene, Path(SCENE), out, duration, steady_after, EVERY, build, finish)
-
-
-def run(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
-    """One case with one feed seed (module docstring); returns its figures."""
-    return run_prepared([prepare(case, seed, duration, steady_after, device, out)], device)[0]
 
 
 def load_run(folder: Path) -> dict:
@@ -312,7 +307,7 @@ def main(argv=None) -> int:
     }
     keys = ("design", "build_up_kg_end", "build_up_growth_share_of_feed")
     return study_main(
-        argv, __spec__.name, __doc__, CASES, options, run, keys, write_report, load_run, prepare
+        argv, __spec__.name, __doc__, CASES, options, None, keys, write_report, load_run, prepare
     )
 
 

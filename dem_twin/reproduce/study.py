@@ -20,7 +20,7 @@ def study_main(
     doc: str,
     cases,
     options: dict[str, tuple[float, str]],
-    run: Callable[..., dict],
+    run: Callable[..., dict] | None,
     keys: tuple[str, ...],
     write_report: Callable[[list[dict]], str],
     load: Callable[[Path], dict] | None = None,
@@ -29,9 +29,9 @@ def study_main(
     """Parse ``argv`` for the study ``module`` and do what it asks. ``options``: the run's
     numeric options, flag to (default, help), passed to ``run`` by name with ``case``,
     ``seed``, ``device`` and ``out``; ``keys``: the figures a finished run prints; ``load``:
-    a run folder's figures for the report (default: its figures.json); ``prepare``: takes
-    what ``run`` takes and returns the run ready to go (``Prepared``), for a study whose
-    seeds can run as the worlds of one solver (``--seed`` with several seeds)."""
+    a run folder's figures for the report (default: its figures.json); ``prepare``: instead
+    of ``run`` (None), takes what it takes and returns the run ready to go (``Prepared``), for
+    a study whose seeds can run as the worlds of one solver (``--seed`` with several seeds)."""
     parser = argparse.ArgumentParser(prog=f"python -m {module}", description=first_paragraph(doc))
     sub = parser.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="one case with one feed seed (or several, as worlds)")
@@ -57,7 +57,7 @@ def study_main(
         outs = [Path(args.out.replace("{seed}", str(seed))) for seed in args.seed]
         for out in outs:
             out.mkdir(parents=True, exist_ok=True)
-        if len(args.seed) == 1:
+        if prepare is None:
             results = [run(args.case, args.seed[0], device=args.device, out=outs[0], **named)]
         else:
             runs = [

@@ -279,10 +279,14 @@ def test_an_input_that_stops_arriving_is_flagged_stale(twin):
         d = probe.got["diagnostics"]
         return _input_status(d[-1], "feed_rate")[key] if d else None
 
+    def entry():
+        return next(s for s in probe.got["diagnostics"][-1].status if s.name.endswith("feed_rate"))
+
     probe.send_until("feed_rate", 250.0, lambda: feed("value") == "250")
-    probe.spin_until(lambda: feed("level") == 1)  # WARN, half a second after the last value
-    entry = next(s for s in probe.got["diagnostics"][-1].status if s.name.endswith("feed_rate"))
-    assert entry.message.startswith("stale")
+    # The last test's repeated 900s may still be counted as a rejection (WARN) in a window
+    # after this value took; the stale warning is the one that comes and stays.
+    probe.spin_until(lambda: entry().message.startswith("stale"))  # half a second after
+    assert feed("level") == 1  # WARN
     assert float(feed("age_s")) > 0.5
     assert probe.got["status"][-1].feed_rate == pytest.approx(250.0)  # still in force
     request.parameters[0] = Parameter("input_timeout", value=5.0).to_parameter_msg()

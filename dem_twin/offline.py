@@ -7,6 +7,10 @@ import time
 from collections.abc import Callable
 
 
+class ResumeError(ValueError):
+    """A run asked to go on from a checkpoint that cannot: none, or one of another run."""
+
+
 class _Sinks:
     """Where one twin's parts go: the run folder's files, an MCAP and a rerun recording."""
 
@@ -42,6 +46,20 @@ class _Sinks:
             self.view.write({**frame, "particles": twin.particles()})
         return frame["diagnostics"]
 
+    def saved(self) -> dict:
+        """The files so far, for the run's checkpoint (``Twin.save_checkpoint``'s extra)."""
+        if self.files is None:
+            return {}
+        held, start = self.files.snapshot()
+        return {"files": held} | {f"files.{k}": v for k, v in start.items()}
+
+    def restore(self, extra: dict) -> None:
+        """Continue the files from a checkpoint's ``saved``."""
+        if self.files is not None:
+            prefix = "files."
+            start = {k[len(prefix) :]: v for k, v in extra.items() if k.startswith(prefix)}
+            self.files.restore(extra["host"]["files"], start)
+
     def close(self, summary: dict) -> dict:
         if self.files is not None:
             summary["run"] = self.files.close()
@@ -68,6 +86,7 @@ def run_offline(
     progress: Callable[[str], None] | None = print,
     checkpoint=None,
     on_part: Callable[[object], None] | None = None,
+    resume: bool = False,
 ) -> dict:
     """Run ``twin`` (loaded from ``scene_path``) for ``duration`` simulated seconds and return
     the run's summary (with the file sink's summary under ``run`` when ``out`` is given). The
@@ -82,12 +101,42 @@ def run_offline(
         progress: called with one line per part (None: quiet).
         checkpoint: write a checkpoint here after each part (``Twin.save_checkpoint``): a run
             that dies is continued from its last part with ``Twin(..., checkpoint=)``.
-        on_part: called with the twin after each part (a study sampling the particles).
+        on_part: called with the twin after each part (a study sampling the particles),
+            before the part's checkpoint.
+        resume: ``twin`` continues a checkpoint that a run of this duration and these parts
+            wrote (``Twin(..., checkpoint=)``): the run goes on to its end, the parts done
+            skipped and the files carried on from the checkpoint (what they held at it), as
+            if it had never stopped; ``wall_before_s`` in the summary is the wall time its
+            earlier pieces took. Without it, a twin from a checkpoint runs ``duration`` more.
     """
     reports = max(int(round(duration / report_every)), 1)
     sinks = _Sinks(twin, scene_path, duration / reports, device, out, steady_after, record, rrd)
     parts = None if on_part is None else [on_part]
-    return _run([sinks], duration, device, reports, progress, checkpoint, parts)[0]
+    plan = None
+    if resume:
+        plan = _resumed_plan(twin, twin.steps_for(duration), reports)
+        sinks.restore(twin.resumed_extra)
+    return _run([sinks], duration, device, reports, progress, checkpoint, parts, plan)[0]
+
+
+def _resumed_plan(twin, total: int, reports: int) -> dict:
+    """The plan (first step, steps, parts, wall so far) of the run whose checkpoint ``twin``
+    continues, checked against the run asked for."""
+    held = (twin.resumed_extra or {}).get("host") or {}
+    plan = held.get("run")
+    if plan is None:
+        raise ResumeError("resume: the twin did not start from a checkpoint of an offline run")
+    if (plan["total"], plan["reports"]) != (total, reports):
+        raise ResumeError(
+            f"resume: the checkpoint's run was {plan['total']} steps in {plan['reports']} parts, "
+            f"not {total} in {reports}: give its duration and parts"
+        )
+    if twin.state.step_count >= plan["first"] + total:
+        raise ResumeError(
+            f"resume: the checkpoint is at the run's end (t = {twin.time:.6g} s), nothing is "
+            "left to run (the run stopped while writing its files): run it again"
+        )
+    return plan
 
 
 def run_worlds_offline(
@@ -109,27 +158,39 @@ def run_worlds_offline(
     return _run(sinks, duration, device, reports, progress, None, on_parts)
 
 
-def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_parts):
+def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_parts,
+         plan: dict | None = None):  # fmt: skip
     """The parts of an offline run of the twins of ``sinks`` (one twin, or the worlds of one
-    batch, which advance together); ``on_parts``: one callable (or None) per sink."""
+    batch, which advance together); ``on_parts``: one callable (or None) per sink; ``plan``:
+    the run a checkpoint continues (``_resumed_plan``), its parts done skipped."""
     twin = sinks[0].twin
+    began = time.perf_counter()
+    total, first = twin.steps_for(duration), twin.state.step_count
+    wall_before = 0.0
+    if plan is not None:
+        first, wall_before = int(plan["first"]), float(plan["wall_s"])
+    ends = [first + total * (k + 1) // reports for k in range(reports)]
+    todo = [k for k, end in enumerate(ends) if end > twin.state.step_count]
     # The first step compiles (or loads) every kernel: timed apart, so the real-time factor
     # is the simulation's own. The parts end where they would without it.
-    total, first = twin.steps_for(duration), twin.state.step_count
     start = time.perf_counter()
-    twin.step(min(total, 1))
+    twin.step(min(ends[-1] - twin.state.step_count, 1))
     compile_s = time.perf_counter() - start
     start = time.perf_counter()
     simulated_from = twin.time
-    for k in range(reports):
+    for k in todo:
         begin = twin.time if k else first * twin.dt
-        twin.step(first + total * (k + 1) // reports - twin.state.step_count)
+        twin.step(ends[k] - twin.state.step_count)
         d = [s.write(begin) for s in sinks][0]
-        if checkpoint is not None:
-            twin.save_checkpoint(checkpoint)
         for s, on_part in zip(sinks, on_parts or [None] * len(sinks), strict=True):
             if on_part is not None:
                 on_part(s.twin)
+        if checkpoint is not None:
+            held = {"run": {"first": first, "total": total, "reports": reports,
+                            "wall_s": wall_before + time.perf_counter() - began}}  # fmt: skip
+            saved = sinks[0].saved()
+            held["files"] = saved.pop("files", None)
+            twin.save_checkpoint(checkpoint, {"host": held, **saved})
         if progress is not None:
             outflow = sum(d["outlet_mass"].values())
             progress(
@@ -159,6 +220,8 @@ def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, o
             "rebuilds": d["rebuilds"],
             "anomalies": d["anomalies"],
         }
+        if plan is not None:
+            summary["wall_before_s"] = wall_before
         if len(sinks) > 1:
             summary["worlds"] = len(sinks)
         summaries.append(s.close(summary))

@@ -56,6 +56,9 @@ class Twin(Outputs):
 
     def _attach(self, scene: Scene, built, solver: Solver, state: State, world: int, batch):
         self.scene = scene
+        self.resumed_extra: dict | None = None
+        """What the caller saved with the checkpoint this twin continues (``save_checkpoint``),
+        or None."""
         for wall in self.scene.walls:
             for line in wall.repairs:
                 log.warning("mesh repaired: %s", line)
@@ -272,13 +275,18 @@ class Twin(Outputs):
                 radii = np.concatenate([radii, rad])
 
     # ----------------------------------------------------------------------------- checkpoints
-    def save_checkpoint(self, path) -> None:
+    def save_checkpoint(self, path, extra: dict | None = None) -> None:
         """Write the run so far to ``path``: the device state, the live inputs, the feeders'
         planning, the anomalies so far and the outputs' running totals
         (``core.state.State.save``). A twin of the
         same scene started from it (``checkpoint=``) continues exactly as this one would: bit
-        for bit on the CPU. (A world of a batch is saved with its batch: ``Worlds``.)"""
+        for bit on the CPU. (A world of a batch is saved with its batch: ``Worlds``.)
+        ``extra``: what the caller keeps with the run (an offline run's files and clock),
+        JSON values under "host" and arrays under any other key, in the same file; a twin
+        started from it holds it as ``resumed_extra``."""
         self._alone("save_checkpoint")
+        extra = dict(extra or {})
+        caller = {f"caller.{name}": a for name, a in extra.items() if name != "host"}
         host = {
             "control": self.control.snapshot(),
             "feeders": {f.spec.name: f.snapshot() for f in self.feeders},
@@ -286,8 +294,10 @@ class Twin(Outputs):
             "faults": self.faults,
             "anomalies": self.anomalies.snapshot(),
             "outputs": self._output_marks(),
+            "caller": extra.get("host"),
         }
-        self.state.save(path, self.fingerprint, {"host": host, **self._output_totals()})
+        totals = self._output_totals()
+        self.state.save(path, self.fingerprint, {"host": host, **totals, **caller})
 
     def load_checkpoint(self, path) -> None:
         """Continue from a checkpoint of this scene (``save_checkpoint``).
@@ -310,6 +320,10 @@ class Twin(Outputs):
         self.faults = list(host["faults"])
         self.anomalies.restore(host["anomalies"])
         self._restore_outputs(host["outputs"], extra)
+        prefix = "caller."
+        self.resumed_extra = {"host": host.get("caller")} | {
+            name[len(prefix) :]: a for name, a in extra.items() if name.startswith(prefix)
+        }
         log.info("continuing from checkpoint %s at t=%.6g s", path, self.time)
 
     def _alone(self, what: str) -> None:

@@ -11,6 +11,8 @@
 # Usage (from the repository root):
 #   [DEVICE=cpu] [JOBS=2] [SEEDS="1 2 3"] [WORLDS=1] [ARGS="--duration 12.4"]
 #   tools/reproduce.sh STUDY CASE...
+# ARGS="--resume ..." (chute_886, not WORLDS): go on with the runs cut off in RUNS (a call's
+# limit, a session's end) from their last part's checkpoint, to the same figures.
 # The 633 designs at the seed's scale (lime 500 t/h, 12.4 s, figures after 4 s):
 #   ARGS="--duration 12.4 --steady-after 4" tools/reproduce.sh chute_633 as_built option1 option2
 set -euo pipefail
@@ -50,8 +52,9 @@ for seed in $SEEDS; do
     for case in "$@"; do echo "$case $seed"; done
 done | xargs -P "$JOBS" -L 1 bash -c '
     run="$RUNS/$0_seed$1"
+    echo "# $(date -u +%FT%TZ) on $DEVICE: $ARGS" >> "$run.log"  # a resumed run: appended
     "$PY" -m "dem_twin.reproduce.$STUDY" run "$0" --seed "$1" --device "$DEVICE" $ARGS \
-        --out "$run" > "$run.log" 2>&1
+        --out "$run" >> "$run.log" 2>&1
     keep "$run" "$OUT/${STUDY}_runs/$0_seed$1"
     tail -1 "$run.log"'
 "$PY" -m "dem_twin.reproduce.$STUDY" report "$OUT/${STUDY}_runs"/*/ --out "$OUT/$STUDY.md"

@@ -42,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..offline import ResumeError
 from .hopper_1401 import late_outflow
 from .study import (
     Prepared,
@@ -83,15 +84,22 @@ TIMES = (2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 13.75)
 class BuildUp:
     """The chute's contents after each part: held-up mass, build-up mass, its rock-box share
     and centroid; each row also appended to ``series`` (JSON lines) where given, so that a run
-    cut off before its end still leaves its filling curve."""
+    cut off before its end still leaves its filling curve. ``resume``: a run going on from its
+    checkpoint; the series' rows so far are kept, those of parts after the checkpoint (the
+    run stopped before it saved them) dropped when the run gets there again."""
 
-    def __init__(self, series: Path | None = None):
-        self.rows: list[dict] = []
+    def __init__(self, series: Path | None = None, resume: bool = False):
         self.series = series
-        if series is not None:
+        self.rows: list[dict] = series_rows(series) if resume and series is not None else []
+        if series is not None and not resume:
             series.write_text("")  # a rerun's folder: none of the last run's rows
 
     def __call__(self, twin) -> None:
+        again = [r for r in self.rows if r["time_s"] >= twin.time - 1e-9]
+        if again:  # parts the run had done past its checkpoint before it stopped
+            self.rows = self.rows[: len(self.rows) - len(again)]
+            if self.series is not None:
+                self.series.write_text("".join(json.dumps(r) + "\n" for r in self.rows))
         p = twin.particles()
         x, m = p["position"], p["mass"]
         inside = np.all((x >= CHUTE[0]) & (x <= CHUTE[1]), axis=1)
@@ -140,8 +148,12 @@ def _growth(rows: list[dict], key: str, after: float) -> float:
     return float(np.polyfit([r["time_s"] for r in late], [r[key] for r in late], 1)[0])
 
 
-def prepare(case: str, seed: int, duration: float, steady_after: float, device: str, out: Path):
-    """One case with one feed seed (module docstring), ready to run alone or as a world."""
+def prepare(
+    case: str, seed: int, duration: float, steady_after: float, device: str, out: Path,
+    resume: bool = False,
+):  # fmt: skip
+    """One case with one feed seed (module docstring), ready to run alone or as a world; alone
+    it keeps a checkpoint of its last part in its folder, which ``resume`` goes on from."""
     moisture, scaled, size = CASES[case]
     scene = scaled_parcels(seeded_scene(SCENE, seed, {"fines": moisture}), size)
     tension = scene.liquid.surface_tension / (1.0 if scaled else COARSE**2)
@@ -149,9 +161,11 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
     what = {"design": case, "moisture_wt_pct": moisture, "surface_tension_N_m": tension,
             "parcel_scale": size, "seed": seed, "device": device, "duration_s": duration,
             "steady_after_s": steady_after}  # fmt: skip
+    if resume:
+        what = _resumed(out / "run.json", what)
     (out / "run.json").write_text(json.dumps(what))  # what a run cut off was (load_run)
     (out / "figures.json").unlink(missing_ok=True)  # a rerun's folder: nothing of the last run
-    build = BuildUp(out / "series.jsonl")
+    build = BuildUp(out / "series.jsonl", resume)
 
     def finish(summary: dict, start: float) -> dict:
         rows, s = build.rows, summary["run"]
@@ -160,6 +174,7 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
         result = {
             **what,
             **run_record(seed, device, duration, steady_after, start),
+            "device": what["device"],  # a run resumed elsewhere: both devices
             "feed_t_per_h": 3.6 * feed,
             "late_outflow_t_per_h": late_outflow(out / "flows.csv", duration - LATE),
             "held_kg_end": end["held_kg"],
@@ -177,7 +192,22 @@ def prepare(case: str, seed: int, duration: float, steady_after: float, device: 
         (out / "figures.json").write_text(json.dumps(result, indent=2))
         return result
 
-    return Prepared(scene, Path(SCENE), out, duration, steady_after, EVERY, build, finish)
+    return Prepared(scene, Path(SCENE), out, duration, steady_after, EVERY, build, finish,
+                    out / "checkpoint.npz", resume)  # fmt: skip
+
+
+def _resumed(path: Path, what: dict) -> dict:
+    """``what`` a run going on from its checkpoint is, checked against what it began as
+    (``path``, its run.json): the same in everything but the device, where both are named."""
+    try:
+        began = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ResumeError(f"{path}: cannot tell what the run cut off was ({exc})") from None
+    for key, value in what.items():
+        if key != "device" and began.get(key) != value:
+            raise ResumeError(f"{path}: {key} {began.get(key)!r}, not {value!r}: another run")
+    devices = dict.fromkeys([*began["device"].split(", "), what["device"]])
+    return {**what, "device": ", ".join(devices)}
 
 
 def load_run(folder: Path) -> dict:
@@ -187,13 +217,7 @@ def load_run(folder: Path) -> dict:
     figures = folder / "figures.json"
     if figures.exists():
         return json.loads(figures.read_text())
-    series = folder / "series.jsonl"
-    rows = []
-    for line in series.read_text().splitlines() if series.exists() else []:
-        try:
-            rows.append(json.loads(line))
-        except json.JSONDecodeError:  # the last line, half written as the run was killed
-            break
+    rows = series_rows(folder / "series.jsonl")
     if not rows:
         raise ValueError(
             f"{folder}: no figures.json and no rows in series.jsonl: the run did not finish "
@@ -201,6 +225,18 @@ def load_run(folder: Path) -> dict:
         )
     run = json.loads((folder / "run.json").read_text())
     return {**run, "series": rows, "cut_off_s": rows[-1]["time_s"]}
+
+
+def series_rows(series: Path) -> list[dict]:
+    """A run's series.jsonl rows (none where it is missing), up to a last line half written
+    as the run was killed."""
+    rows = []
+    for line in series.read_text().splitlines() if series.exists() else []:
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:
+            break
+    return rows
 
 
 def _at(t: float, key: str):
@@ -307,8 +343,9 @@ def main(argv=None) -> int:
     }
     keys = ("design", "build_up_kg_end", "build_up_growth_share_of_feed")
     return study_main(
-        argv, __spec__.name, __doc__, CASES, options, None, keys, write_report, load_run, prepare
-    )
+        argv, __spec__.name, __doc__, CASES, options, None, keys, write_report, load_run, prepare,
+        resumable=True,
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..helptext import first_paragraph
+from ..offline import ResumeError
 
 
 def study_main(
@@ -25,13 +26,16 @@ def study_main(
     write_report: Callable[[list[dict]], str],
     load: Callable[[Path], dict] | None = None,
     prepare: Callable[..., "Prepared"] | None = None,
+    resumable: bool = False,
 ) -> int:
     """Parse ``argv`` for the study ``module`` and do what it asks. ``options``: the run's
     numeric options, flag to (default, help), passed to ``run`` by name with ``case``,
     ``seed``, ``device`` and ``out``; ``keys``: the figures a finished run prints; ``load``:
     a run folder's figures for the report (default: its figures.json); ``prepare``: instead
     of ``run`` (None), takes what it takes and returns the run ready to go (``Prepared``), for
-    a study whose seeds can run as the worlds of one solver (``--seed`` with several seeds)."""
+    a study whose seeds can run as the worlds of one solver (``--seed`` with several seeds);
+    ``resumable``: ``prepare`` takes ``resume`` and checkpoints its runs (``--resume`` goes on
+    with a run cut off)."""
     parser = argparse.ArgumentParser(prog=f"python -m {module}", description=first_paragraph(doc))
     sub = parser.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="one case with one feed seed (or several, as worlds)")
@@ -42,6 +46,12 @@ def study_main(
         r.add_argument(flag, type=float, default=default, help=text)
     r.add_argument("--device", default="cpu")
     r.add_argument("--out", required=True, help="the run's folder ({seed} for several seeds)")
+    if resumable:
+        r.add_argument(
+            "--resume",
+            action="store_true",
+            help="go on with the run cut off in --out from its last part (its checkpoint)",
+        )
     rep = sub.add_parser("report", help="the cases over their seeds, as markdown")
     rep.add_argument("runs", nargs="+", help="run folders (each with figures.json)")
     rep.add_argument("--out", required=True, help="markdown file")
@@ -54,17 +64,25 @@ def study_main(
             parser.error("--out must hold {seed} where several seeds run as worlds")
         if len(set(args.seed)) < len(args.seed):
             parser.error(f"--seed {' '.join(map(str, args.seed))}: a seed given twice")
+        if resumable:
+            if args.resume and len(args.seed) > 1:
+                parser.error("--resume: a run goes on alone (worlds keep no checkpoint)")
+            named["resume"] = args.resume
         outs = [Path(args.out.replace("{seed}", str(seed))) for seed in args.seed]
         for out in outs:
             out.mkdir(parents=True, exist_ok=True)
         if prepare is None:
             results = [run(args.case, args.seed[0], device=args.device, out=outs[0], **named)]
         else:
-            runs = [
-                prepare(args.case, seed, device=args.device, out=out, **named)
-                for seed, out in zip(args.seed, outs, strict=True)
-            ]
-            results = run_prepared(runs, args.device)
+            try:
+                runs = [
+                    prepare(args.case, seed, device=args.device, out=out, **named)
+                    for seed, out in zip(args.seed, outs, strict=True)
+                ]
+                results = run_prepared(runs, args.device)
+            except ResumeError as exc:
+                print(f"{parser.prog}: {exc}", file=sys.stderr)
+                return 2
         for result in results:
             print(json.dumps({k: result[k] for k in ("seed", "wall_s", *keys)}))
         return 0
@@ -93,6 +111,11 @@ class Prepared:
     finish: Callable[[dict, float], dict]
     """From ``run_offline``'s summary and the wall clock's start (``time.perf_counter``):
     the run's figures, written to its folder."""
+    checkpoint: Path | None = None
+    """Where a run alone keeps its last part (``Twin.save_checkpoint``), deleted once its
+    figures are written; None: no checkpoint."""
+    resume: bool = False
+    """Go on from ``checkpoint`` (a run cut off), to the run's end."""
 
 
 def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
@@ -101,17 +124,20 @@ def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
     run alone bit for bit on the CPU, and the wall time is the batch's); returns each run's
     figures."""
     from ..offline import run_offline, run_worlds_offline
-    from ..twin import Twin
     from ..worlds import Worlds
 
     first = runs[0]
     if len(runs) == 1:
-        twin = Twin(first.scene, device=device)
+        twin = _twin(first, device)
         start = time.perf_counter()
         summaries = [
             run_offline(twin, first.path, first.duration, device, first.every, first.out,
-                        first.steady_after, progress=log_progress, on_part=first.on_part)
+                        first.steady_after, progress=log_progress, on_part=first.on_part,
+                        checkpoint=first.checkpoint, resume=first.resume)
         ]  # fmt: skip
+        start -= summaries[0].get("wall_before_s", 0.0)  # a run resumed: its earlier pieces'
+    elif any(r.resume for r in runs):
+        raise ResumeError("a run goes on alone: worlds keep no checkpoint")
     else:
         worlds = Worlds([r.scene for r in runs], device)
         start = time.perf_counter()
@@ -120,7 +146,29 @@ def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
             [r.out for r in runs], first.steady_after, [None] * len(runs),
             progress=log_progress, on_parts=[r.on_part for r in runs],
         )  # fmt: skip
-    return [r.finish(summary, start) for r, summary in zip(runs, summaries, strict=True)]
+    results = [r.finish(summary, start) for r, summary in zip(runs, summaries, strict=True)]
+    for r in runs:
+        if r.checkpoint is not None:
+            r.checkpoint.unlink(missing_ok=True)  # the run's figures are out: nothing to resume
+    return results
+
+
+def _twin(run: Prepared, device: str):
+    """The twin of a run alone: new, or from its checkpoint where it resumes."""
+    from ..core.state import CheckpointError
+    from ..twin import Twin
+
+    if not run.resume:
+        if run.checkpoint is not None:
+            run.checkpoint.unlink(missing_ok=True)  # an earlier run's, cut off
+        return Twin(run.scene, device=device)
+    if run.checkpoint is None or not run.checkpoint.exists():
+        raise ResumeError(f"{run.out}: no checkpoint to go on from (the run ended, or never "
+                           "finished a part)")  # fmt: skip
+    try:
+        return Twin(run.scene, device=device, checkpoint=run.checkpoint)
+    except CheckpointError as exc:
+        raise ResumeError(f"{exc}: not this case and seed's run") from None
 
 
 def log_progress(line: str) -> None:

@@ -64,6 +64,21 @@ class FileSink:
                 },
             }
 
+    def snapshot(self) -> tuple[dict, dict[str, np.ndarray]]:
+        """What the sink holds so far, to continue a run from its checkpoint (``restore``):
+        its rows (JSON values) and the steady span's start (its totals as arrays)."""
+        rows = [{**r, "ke_profile": _listed(r["ke_profile"])} for r in self.rows]
+        start = None if self.start is None else {k: self.start[k] for k in ("time", "outlet_mass")}
+        cumulative = {} if self.start is None else self.start["cumulative"]
+        return {"rows": rows, "start": start}, dict(cumulative)
+
+    def restore(self, held: dict, cumulative: dict[str, np.ndarray]) -> None:
+        """Continue from a ``snapshot`` (a run continued from its checkpoint): the rows so far
+        and the span's start; the next frame written follows the last row."""
+        self.rows = [{**r, "ke_profile": _arrays(r["ke_profile"])} for r in held["rows"]]
+        start = held["start"]
+        self.start = None if start is None else {**start, "cumulative": dict(cumulative)}
+
     def _cumulative(self) -> dict[str, np.ndarray]:
         """Sensor totals over the summary's span (after ``steady_after``)."""
         cum = self.last["sensors"]["cumulative"]
@@ -328,3 +343,20 @@ def _means(names: list[str], levels: list[list[float]]) -> dict[str, float | Non
         mean = 10 * np.log10(np.mean(10 ** (np.array(levels, float).reshape(-1, len(names)) / 10),
                                      axis=0))  # fmt: skip
     return {n: (float(mean[k]) if np.isfinite(mean[k]) else None) for k, n in enumerate(names)}
+
+
+def _listed(profile: dict | None) -> dict | None:
+    """A kinetic energy profile's arrays as lists (JSON), NaN as None."""
+    if profile is None:
+        return None
+    return {k: [None if v != v else float(v) for v in np.asarray(a, float)]
+            for k, a in profile.items()}  # fmt: skip
+
+
+def _arrays(profile: dict | None) -> dict | None:
+    """``_listed``'s inverse."""
+    if profile is None:
+        return None
+    return {
+        k: np.array([np.nan if v is None else v for v in a], float) for k, a in profile.items()
+    }

@@ -238,14 +238,20 @@ def _mean_normals(index, normal, area, count) -> np.ndarray:
 
 
 def _merge_slivers(cell, wall, normal, area, dims, size) -> np.ndarray:
-    """For each group, the group it is merged into (itself unless it is a sliver)."""
+    """For each group, the group it is merged into: itself, unless it is a sliver with a
+    neighbour that is not (in the 27 cubes around, on its wall, its normal within 45 deg),
+    then the largest such. Slivers join whole patches only, never each other, so a patch
+    reaches at most one cube beyond its own (a chain of slivers along a plate's fold or edge,
+    each merged into the next, once made one patch over a metre long); a sliver with no whole
+    neighbour (a strip narrower than a patch) stays a patch of its own."""
     target = np.arange(len(cell))
     nx, ny, _ = dims
     where: dict[tuple[int, int], list[int]] = {}
     for g, (c, w) in enumerate(zip(cell.tolist(), wall.tolist(), strict=True)):
         where.setdefault((c, w), []).append(g)
-    small = np.nonzero(area < SLIVER * size * size * (1.0 - 1e-9))[0]  # ties stay
-    for g in small[np.argsort(area[small], kind="stable")]:
+    sliver = area < SLIVER * size * size * (1.0 - 1e-9)  # ties stay
+    small = np.nonzero(sliver)[0]
+    for g in small:
         c = int(cell[g])
         i, j, k = c % nx, (c // nx) % ny, c // (nx * ny)
         best, best_area = -1, 0.0
@@ -256,13 +262,11 @@ def _merge_slivers(cell, wall, normal, area, dims, size) -> np.ndarray:
                     if min(ii, jj, kk) < 0 or ii >= nx or jj >= ny or kk >= dims[2]:
                         continue
                     for h in where.get((ii + nx * (jj + ny * kk), int(wall[g])), ()):
-                        h = int(target[h])
                         similar = abs(float(normal[h] @ normal[g])) >= CLUSTER_COS
-                        if h != g and similar and area[h] > best_area:
+                        if not sliver[h] and similar and area[h] > best_area:
                             best, best_area = h, float(area[h])
-        if best >= 0 and best_area >= area[g]:
-            target[target == g] = best
-            area[best] += area[g]
+        if best >= 0:
+            target[g] = best
     return target
 
 

@@ -73,6 +73,42 @@ def test_plate_patches_have_the_exact_areas_at_any_tessellation():
     np.testing.assert_allclose(coarse.area.sum(), 0.6, rtol=1e-12)
 
 
+def test_a_strip_narrower_than_a_patch_is_cut_by_the_cubes_not_chained_into_one_patch():
+    """A 2 m strip 10 mm wide: every piece of it is a sliver (0.2 of a patch's area), with no
+    whole patch to join, so each cube's piece stays a patch of its own, of the area the cube
+    cuts (by hand); merged sliver into sliver, it became a few patches a metre long."""
+    mesh = _plate_mesh(False, lx=2.0, ly=0.01)
+    layout = build_layout(mesh.triangles, np.zeros(len(mesh.faces), int), SIZE)
+    origin = mesh.vertices.min(axis=0) - 0.5 * SIZE
+    expected = _rectangle_cut(0.01, 2.01, 0.02, 0.03, origin[0], origin[1], SIZE)
+    np.testing.assert_allclose(np.sort(layout.area), expected[expected > 0], rtol=1e-9)
+
+
+def test_no_patch_of_a_plant_scene_reaches_beyond_the_cubes_around_its_own():
+    """On the shipped roll feeder and 1004 chute, every piece of surface (its centroid) lies
+    within three patch sizes of its patch's centre: a patch is one cube's surface and the
+    slivers of the 26 around it (the bound: 1.5 times a cube's diagonal, 2.6 sizes, from a
+    centre inside the block's middle cube), never a chain of slivers along a plate's edge (up
+    to 26 sizes)."""
+    from pathlib import Path
+
+    import dem_twin
+    from dem_twin.build import build
+    from dem_twin.core.patches import surface_pieces
+    from dem_twin.scene import load_scene
+
+    scenes = Path(dem_twin.__file__).parent.parent / "config" / "scenes"
+    for scene in ("roll_feeder", "chute_1004"):
+        spec = build(load_scene(scenes / f"{scene}.yaml")).spec
+        size = spec.grid.patch_size
+        tris = np.asarray(spec.triangles, float).reshape(-1, 3, 3)
+        layout = build_layout(tris, spec.triangle_wall, size)
+        points, _, normals, tri = surface_pieces(tris, layout.origin, size)
+        patch = locate(layout, points, normals, np.asarray(spec.triangle_wall)[tri])
+        reach = np.linalg.norm(points - layout.centre[patch], axis=1)
+        assert reach.max() < 3 * size, scene
+
+
 def test_corner_of_two_plates_in_one_cube_is_two_patches():
     """Two plates meeting at 90 deg inside the same cubes: the patches of each plate keep
     their own normal, and a point is located on the plate its normal faces."""

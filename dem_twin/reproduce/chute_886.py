@@ -32,6 +32,10 @@ box of 1.4 x 0.5 m holding a 38 deg bed above its 150 mm lip takes about 580 kg,
 the stream, which reaches it at 1.5 s; so the defaults run 14 s and take the figures after
 9 s, the box full.
 
+A run alone keeps its last part in its folder's checkpoint.npz (deleted once its figures are
+out); ``run CASE --seed N --out DIR --resume`` goes on with a run cut off there (a device
+call's limit, a session's end) to the figures it would have given unstopped.
+
 ``report RUNS...``: each case over its seeds, as markdown.
 Geometry: meshes/chute_886/chute_886.md.
 """

@@ -46,12 +46,13 @@ class _Sinks:
             self.view.write({**frame, "particles": twin.particles()})
         return frame["diagnostics"]
 
-    def saved(self) -> dict:
-        """The files so far, for the run's checkpoint (``Twin.save_checkpoint``'s extra)."""
+    def saved(self) -> tuple[dict | None, dict]:
+        """The files so far, for the run's checkpoint: JSON values (None without files) and
+        arrays named ``files.*`` (``Twin.save_checkpoint``'s extra)."""
         if self.files is None:
-            return {}
+            return None, {}
         held, start = self.files.snapshot()
-        return {"files": held} | {f"files.{k}": v for k, v in start.items()}
+        return held, {f"files.{k}": v for k, v in start.items()}
 
     def restore(self, extra: dict) -> None:
         """Continue the files from a checkpoint's ``saved``."""
@@ -87,6 +88,7 @@ def run_offline(
     checkpoint=None,
     on_part: Callable[[object], None] | None = None,
     resume: bool = False,
+    checkpoint_every: float = 0.0,
 ) -> dict:
     """Run ``twin`` (loaded from ``scene_path``) for ``duration`` simulated seconds and return
     the run's summary (with the file sink's summary under ``run`` when ``out`` is given). The
@@ -108,6 +110,9 @@ def run_offline(
             skipped and the files carried on from the checkpoint (what they held at it), as
             if it had never stopped; ``wall_before_s`` in the summary is the wall time its
             earlier pieces took. Without it, a twin from a checkpoint runs ``duration`` more.
+        checkpoint_every: wall seconds at least between two checkpoints (0: after every part;
+            the last part's is always written): a checkpoint copies the whole state to the
+            host and to disk, hundreds of MB for a plant run.
     """
     reports = max(int(round(duration / report_every)), 1)
     sinks = _Sinks(twin, scene_path, duration / reports, device, out, steady_after, record, rrd)
@@ -116,7 +121,8 @@ def run_offline(
     if resume:
         plan = _resumed_plan(twin, twin.steps_for(duration), reports)
         sinks.restore(twin.resumed_extra)
-    return _run([sinks], duration, device, reports, progress, checkpoint, parts, plan)[0]
+    return _run([sinks], duration, device, reports, progress, checkpoint, parts, plan,
+                checkpoint_every)[0]  # fmt: skip
 
 
 def _resumed_plan(twin, total: int, reports: int) -> dict:
@@ -159,10 +165,12 @@ def run_worlds_offline(
 
 
 def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, on_parts,
-         plan: dict | None = None):  # fmt: skip
+         plan: dict | None = None, checkpoint_every: float = 0.0):  # fmt: skip
     """The parts of an offline run of the twins of ``sinks`` (one twin, or the worlds of one
     batch, which advance together); ``on_parts``: one callable (or None) per sink; ``plan``:
-    the run a checkpoint continues (``_resumed_plan``), its parts done skipped."""
+    the run a checkpoint continues (``_resumed_plan``), its parts done skipped;
+    ``checkpoint_every``: wall seconds at least between checkpoints (the last part's is
+    always written)."""
     twin = sinks[0].twin
     began = time.perf_counter()
     total, first = twin.steps_for(duration), twin.state.step_count
@@ -176,7 +184,7 @@ def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, o
     start = time.perf_counter()
     twin.step(min(ends[-1] - twin.state.step_count, 1))
     compile_s = time.perf_counter() - start
-    start = time.perf_counter()
+    start = saved_at = time.perf_counter()
     simulated_from = twin.time
     for k in todo:
         begin = twin.time if k else first * twin.dt
@@ -185,12 +193,13 @@ def _run(sinks: list[_Sinks], duration, device, reports, progress, checkpoint, o
         for s, on_part in zip(sinks, on_parts or [None] * len(sinks), strict=True):
             if on_part is not None:
                 on_part(s.twin)
-        if checkpoint is not None:
-            held = {"run": {"first": first, "total": total, "reports": reports,
-                            "wall_s": wall_before + time.perf_counter() - began}}  # fmt: skip
-            saved = sinks[0].saved()
-            held["files"] = saved.pop("files", None)
-            twin.save_checkpoint(checkpoint, {"host": held, **saved})
+        due = time.perf_counter() - saved_at >= checkpoint_every or k == todo[-1]
+        if checkpoint is not None and due:
+            files, arrays = sinks[0].saved()
+            run = {"first": first, "total": total, "reports": reports,
+                   "wall_s": wall_before + time.perf_counter() - began}  # fmt: skip
+            twin.save_checkpoint(checkpoint, {"host": {"run": run, "files": files}, **arrays})
+            saved_at = time.perf_counter()
         if progress is not None:
             outflow = sum(d["outlet_mass"].values())
             progress(

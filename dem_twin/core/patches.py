@@ -250,8 +250,7 @@ def _merge_slivers(cell, wall, normal, area, dims, size) -> np.ndarray:
     for g, (c, w) in enumerate(zip(cell.tolist(), wall.tolist(), strict=True)):
         where.setdefault((c, w), []).append(g)
     sliver = area < SLIVER * size * size * (1.0 - 1e-9)  # ties stay
-    small = np.nonzero(sliver)[0]
-    for g in small:
+    for g in np.nonzero(sliver)[0]:
         c = int(cell[g])
         i, j, k = c % nx, (c // nx) % ny, c // (nx * ny)
         best, best_area = -1, 0.0

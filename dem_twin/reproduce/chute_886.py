@@ -177,8 +177,7 @@ def prepare(
         end = rows[-1]
         result = {
             **what,
-            **run_record(seed, device, duration, steady_after, start),
-            "device": what["device"],  # a run resumed elsewhere: both devices
+            **run_record(seed, what["device"], duration, steady_after, start),
             "feed_t_per_h": 3.6 * feed,
             "late_outflow_t_per_h": late_outflow(out / "flows.csv", duration - LATE),
             "held_kg_end": end["held_kg"],

@@ -116,6 +116,9 @@ class Prepared:
     figures are written; None: no checkpoint."""
     resume: bool = False
     """Go on from ``checkpoint`` (a run cut off), to the run's end."""
+    checkpoint_every: float = 30.0
+    """Wall seconds at least between two checkpoints (``run_offline``): on a GPU a plant
+    study's part takes seconds and its checkpoint hundreds of MB."""
 
 
 def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
@@ -133,7 +136,8 @@ def run_prepared(runs: list[Prepared], device: str) -> list[dict]:
         summaries = [
             run_offline(twin, first.path, first.duration, device, first.every, first.out,
                         first.steady_after, progress=log_progress, on_part=first.on_part,
-                        checkpoint=first.checkpoint, resume=first.resume)
+                        checkpoint=first.checkpoint, resume=first.resume,
+                        checkpoint_every=first.checkpoint_every)
         ]  # fmt: skip
         start -= summaries[0].get("wall_before_s", 0.0)  # a run resumed: its earlier pieces'
     elif any(r.resume for r in runs):
@@ -163,8 +167,8 @@ def _twin(run: Prepared, device: str):
             run.checkpoint.unlink(missing_ok=True)  # an earlier run's, cut off
         return Twin(run.scene, device=device)
     if run.checkpoint is None or not run.checkpoint.exists():
-        raise ResumeError(f"{run.out}: no checkpoint to go on from (the run ended, or never "
-                           "finished a part)")  # fmt: skip
+        raise ResumeError(f"{run.out}: no checkpoint to go on from (the run ended, or "
+                           "stopped before its first)")  # fmt: skip
     try:
         return Twin(run.scene, device=device, checkpoint=run.checkpoint)
     except CheckpointError as exc:

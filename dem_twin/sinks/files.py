@@ -346,17 +346,10 @@ def _means(names: list[str], levels: list[list[float]]) -> dict[str, float | Non
 
 
 def _listed(profile: dict | None) -> dict | None:
-    """A kinetic energy profile's arrays as lists (JSON), NaN as None."""
-    if profile is None:
-        return None
-    return {k: [None if v != v else float(v) for v in np.asarray(a, float)]
-            for k, a in profile.items()}  # fmt: skip
+    """A kinetic energy profile's arrays as lists (JSON; NaN goes as NaN)."""
+    return None if profile is None else {k: np.asarray(a).tolist() for k, a in profile.items()}
 
 
 def _arrays(profile: dict | None) -> dict | None:
     """``_listed``'s inverse."""
-    if profile is None:
-        return None
-    return {
-        k: np.array([np.nan if v is None else v for v in a], float) for k, a in profile.items()
-    }
+    return None if profile is None else {k: np.asarray(a) for k, a in profile.items()}

@@ -24,7 +24,8 @@ class Killed(Exception):
 def _prepared(out: Path, seed: int = 1, resume: bool = False, kill_at=None, duration=DURATION):
     """The demo transfer with feed seed ``seed`` into ``out``, sampled by the 886 study's
     ``BuildUp`` (its series in ``out``); ``kill_at`` [s]: the run dies at the first part at or
-    after it, once the sampler has written that part's row but before its checkpoint."""
+    after it, once the sampler has written that part's row but before its checkpoint (one
+    after every part)."""
     scene = seeded_scene(DEMO, seed)
     out.mkdir(parents=True, exist_ok=True)
     build = BuildUp(out / "series.jsonl", resume)
@@ -40,7 +41,7 @@ def _prepared(out: Path, seed: int = 1, resume: bool = False, kill_at=None, dura
                 **run_figures(summary["run"], scene)}  # fmt: skip
 
     ck = out / "checkpoint.npz"
-    return Prepared(scene, DEMO, out, duration, STEADY, PART, sample, finish, ck, resume)
+    return Prepared(scene, DEMO, out, duration, STEADY, PART, sample, finish, ck, resume, 0.0)
 
 
 def _files(out: Path) -> dict:

@@ -18,7 +18,7 @@ import numpy as np
 from .core.capillary import CAPILLARY_MODELS, CAPILLARY_NONE, liquid_volume
 from .core.materials import build_pair_table
 from .core.model import Cylinder, ModelSpec, Plane, WallBody
-from .core.options import SolverOptions
+from .core.options import LAUNCH_SETTINGS, SolverOptions
 from .core.timestep import (
     TimeStepReport,
     UnstableTimeStepError,
@@ -90,6 +90,8 @@ def build(scene: Scene) -> Build:
         outlets=tuple((local(lo), local(hi)) for _, lo, hi in scene.outlets),
         split_step=cfg.split_step,
         graphs=cfg.graphs,
+        step_max_registers=cfg.step_max_registers,
+        step_block_dim=cfg.step_block_dim,
         crease_angle=cfg.crease_angle,
         overlap_limit=cfg.overlap_limit,
     )
@@ -104,7 +106,10 @@ def fingerprint(spec: ModelSpec, options: SolverOptions, capacity: int) -> str:
     h.update(np.ascontiguousarray(spec.triangle_wall, dtype=np.int64).tobytes())
     rest = dataclasses.asdict(spec)
     rest.pop("triangles"), rest.pop("triangle_wall")
-    plain = _plain({"spec": rest, "options": dataclasses.asdict(options), "capacity": capacity})
+    settings = dataclasses.asdict(options)
+    for name in LAUNCH_SETTINGS:  # how kernels launch, never what they compute
+        settings.pop(name)
+    plain = _plain({"spec": rest, "options": settings, "capacity": capacity})
     h.update(json.dumps(plain, sort_keys=True).encode())
     return h.hexdigest()
 

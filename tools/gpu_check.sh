@@ -11,6 +11,9 @@
 # 6. many worlds of the 633 chute against the chute alone (``bench worlds``), first of all
 #    when WORLDS=1 (the core tests on the GPU include the worlds' own).
 # NCU=1: only the step kernel of the live 633 chute under Nsight Compute (ncu_step.txt).
+# TUNE=1: only the step kernels' launch settings (registers per thread, threads per block;
+# SolverOptions.step_max_registers, step_block_dim) on the live 633 chute and the dense beds,
+# and their check on CUDA (the same run: tests and graph_check).
 # BASE: a folder holding the previous code's dem_twin package; the live loop then also runs
 # with it, in the same call, for the ratio (BENCHMARKS.md's rule).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run. BUDGET: seconds
@@ -25,7 +28,8 @@ left() {  # true while the budget has at least $1 seconds left
 }
 live() {  # the 633 chute's live loop, each kernel's device time per step
     left 60 && timeout 60 python3 -m dem_twin.bench live ${SCENE:-config/scenes/chute_633.yaml} \
-        --device cuda --fill 2 --wall 5 --profile "$@" >> "$OUT/live.jsonl" 2>> "$OUT/live.err"
+        --device cuda --fill 2 --wall ${LIVE_WALL:-5} --profile "$@" >> "$OUT/live.jsonl" \
+        2>> "$OUT/live.err"
 }
 worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one run each
     left 150 && timeout 150 python3 -m dem_twin.bench worlds ${SCENE:-config/scenes/chute_633.yaml} \
@@ -51,6 +55,28 @@ if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsigh
         --section MemoryWorkloadAnalysis --section InstructionStats --section SourceCounters \
         python3 -m dem_twin.bench live "${SCENE:-config/scenes/chute_633.yaml}" --device cuda \
         --fill 2 --wall 1 --set solver.graphs=false > "$OUT/ncu_step.txt" 2>&1
+    exit
+fi
+if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit
+    LIVE_WALL=2
+    for rb in ${TUNE_LIVE:-0:0 128:0 0:64 96:64}; do
+        regs=${rb%:*} block=${rb#*:} set=()
+        [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
+        [ "$block" != 0 ] && set+=(--set solver.step_block_dim=$block)
+        live "${set[@]}"
+    done
+    for n_rb in ${TUNE_BED:-100000:0:0 100000:128:0 100000:96:0 100000:64:0 1000000:0:0 \
+            1000000:96:0}; do
+        n=${n_rb%%:*} rb=${n_rb#*:} regs=${rb%:*} block=${rb#*:} set=()
+        [ "$regs" != 0 ] && set+=(--max-registers "$regs")
+        [ "$block" != 0 ] && set+=(--block-dim "$block")
+        bench -n "$n" --profile "${set[@]}"
+    done
+    left 120 && DEM_TWIN_TEST_DEVICE=cuda timeout 120 python3 -m pytest -q -p no:cacheprovider \
+        -o addopts="--import-mode=importlib" tests/core/test_split_step.py -k launch \
+        > "$OUT/cuda_tests.txt" 2>&1
+    left 60 && timeout 60 python3 tools/graph_check.py --device cuda --set \
+        solver.step_max_registers=64 solver.step_block_dim=64 > "$OUT/graph_check.txt" 2>&1
     exit
 fi
 [ -n "$WORLDS" ] && worlds

@@ -227,8 +227,11 @@ def run(
     lists: str = "auto",
     split: str = "off",
     wall_triangles: int = 10,
+    max_registers: int | None = None,
+    block_dim: int | None = None,
 ) -> dict:
-    """Settle a bed, then time ``steps`` steps and each phase separately."""
+    """Settle a bed, then time ``steps`` steps and each phase separately (``max_registers``
+    and ``block_dim``: the step kernels' launch settings, SolverOptions)."""
     wp.init()
     half = {"auto": None, "half": True, "full": False}[lists]
     bed = dense_bed(
@@ -240,6 +243,8 @@ def run(
         half_lists=half,
         split_step=split == "on",
         wall_triangles=wall_triangles,
+        step_max_registers=max_registers,
+        step_block_dim=block_dim,
     )
     solver, state = bed.solver, bed.state
     dev = solver.device
@@ -289,6 +294,8 @@ def run(
         "contacts_per_particle": float(contacts) / count,
         "half_lists": solver.half_lists,
         "split_step": solver.split_step,
+        "step_max_registers": max_registers,
+        "step_block_dim": block_dim,
         "device_array_bytes": solver.device_bytes(state),
         "bytes_per_particle": solver.device_bytes(state) / count,
         **extra,
@@ -335,6 +342,15 @@ def main(argv=None) -> None:
         "same particles against each mesh)",
     )
     parser.add_argument(
+        "--max-registers",
+        type=int,
+        default=None,
+        help="CUDA: registers per thread at most for the step kernels (SolverOptions)",
+    )
+    parser.add_argument(
+        "--block-dim", type=int, default=None, help="CUDA: threads per block of the step kernels"
+    )
+    parser.add_argument(
         "--profile",
         action="store_true",
         help="add each kernel's device time per step (CUDA activity timing, one rebuild)",
@@ -354,6 +370,8 @@ def main(argv=None) -> None:
             args.lists,
             args.split,
             walls,
+            args.max_registers,
+            args.block_dim,
         )
         print(json.dumps(result), flush=True)
 

@@ -83,6 +83,8 @@ def run(
         "tick_s": TICK_PERIOD,
         "graph": twin.solver.uses_graphs,
         "split_step": twin.solver.split_step,
+        "step_max_registers": twin.solver.options.step_max_registers,
+        "step_block_dim": twin.solver.options.step_block_dim,
         **extra,
     }
 

@@ -67,6 +67,7 @@ def make_step_kernel(
     sensing: bool = False,
     half: bool = False,
     split: bool = False,
+    max_registers: int | None = None,
 ) -> StepKernels:
     """The step kernels specialised to a scene's contact, rolling and capillary models, to
     whether it has walls and to whether it records impacts (no bridge, wall or sensor work
@@ -79,15 +80,18 @@ def make_step_kernel(
 
     ``split`` (full lists only) moves each pair entry and each wall candidate's closest point
     to a thread of its own (``pair_entries``, ``wall_entries``); the step kernel then sums
-    the entries in list order, so results are the same bit for bit as the fused step."""
+    the entries in list order, so results are the same bit for bit as the fused step.
+
+    ``max_registers`` caps the registers per thread of the pair and step kernels on CUDA
+    (``__maxnreg__``; ``SolverOptions.step_max_registers``); None: the compiler's choice."""
     if split and half:
         raise ValueError("the split step needs full lists")
     models = (normal_model, rolling_model, capillary_model, sensing)
     return StepKernels(
-        make_pairs_once(*models) if half else None,
-        make_pair_entries(*models) if split else None,
+        make_pairs_once(*models, max_registers) if half else None,
+        make_pair_entries(*models, max_registers) if split else None,
         wall_entries if split and has_walls else None,
-        _make_step(*models, has_walls, half, split),
+        _make_step(*models, has_walls, half, split, max_registers),
     )
 
 
@@ -100,6 +104,7 @@ def _make_step(
     has_walls: bool,
     half: bool,
     split: bool,
+    max_registers: int | None,
 ):
     """The step kernel: a particle's pair sums (gathered here, or from the pair kernel), its
     wall contacts, then its integration."""
@@ -108,7 +113,7 @@ def _make_step(
     pair_sum = make_pair_sum(*models, half)
     wall_contacts = make_wall_contacts(*models, split)
 
-    @wp.kernel(enable_backward=False, module="unique")
+    @wp.kernel(enable_backward=False, module="unique", cuda_max_registers=max_registers)
     def step(
         # Model:
         params: StepParams,

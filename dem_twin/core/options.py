@@ -52,6 +52,18 @@ class SolverOptions:
     and 64 worlds of the 633 chute (12k and 96k particles in all) 1.78 and 1.44 times faster
     (2026-12-25): what decides is a world's size, not the batch's. On the CPU it is much
     slower."""
+    step_max_registers: int | None = None
+    """CUDA: registers per thread at most for the step and pair kernels (``__maxnreg__``); fewer
+    let more warps share an SM (more occupancy, more spills to local memory). None: the
+    compiler's choice (255 on an H100: 8 warps an SM). A launch setting: the same run bit for
+    bit, so not part of a checkpoint's fingerprint. Ignored on the CPU."""
+    step_block_dim: int | None = None
+    """CUDA: threads per block of the step kernels (None: Warp's 256). Smaller blocks spread a
+    small scene's few busy warps over more SMs. A launch setting, as ``step_max_registers``."""
+
+
+LAUNCH_SETTINGS = ("step_max_registers", "step_block_dim")
+"""The options that change how kernels launch, never what they compute."""
 
 
 SPLIT_STEP_MAX_CAPACITY = 16_000

@@ -86,6 +86,11 @@ class Solver:
         self.world_capacity = capacity
         """Particle slots of each world."""
         capacity *= self.worlds
+        regs, block = options.step_max_registers, options.step_block_dim
+        if regs is not None and not 24 <= regs <= 255:
+            raise ValueError(f"step_max_registers {regs}: expected 24 to 255 (or None)")
+        if block is not None and not (32 <= block <= 1024 and block % 32 == 0):
+            raise ValueError(f"step_block_dim {block}: expected a multiple of 32 up to 1024")
         if options.bridge_reach > options.skin:
             raise ValueError(
                 f"skin {options.skin} m is shorter than the bridge rupture distance "
@@ -115,6 +120,7 @@ class Solver:
             model.grid is not None,
             self.half_lists,
             self.split_step,
+            options.step_max_registers,
         )
         self.params = StepParams()
         self.params.dt = options.dt
@@ -389,15 +395,17 @@ class Solver:
 
     def _launch_step(self, b: Binding) -> None:
         k, s, d = self._kernels, b.state, self.device
-        c, n = s.contacts, self.capacity
+        c, n, block = s.contacts, self.capacity, self.options.step_block_dim
         motion = [s.x[0], s.v[0], s.w[0], s.bridges[0]]
         common = [self.params, self._pairs, s.particles, *motion, c, b.sensors, b.anomalies]
         if k.pairs_once is not None:
-            wp.launch(k.pairs_once, dim=n, inputs=[*common, *self._pair_sums], device=d)
+            inputs = [*common, *self._pair_sums]
+            wp.launch(k.pairs_once, dim=n, inputs=inputs, device=d, block_dim=block)
         scratch = self._entry_scratch(s)
         if k.pair_entries is not None:
             dim = (c.neighbour.shape[0], n)
-            wp.launch(k.pair_entries, dim=dim, inputs=[*common, scratch], device=d)
+            inputs = [*common, scratch]
+            wp.launch(k.pair_entries, dim=dim, inputs=inputs, device=d, block_dim=block)
         if k.wall_entries is not None:
             wp.launch(
                 k.wall_entries,
@@ -425,6 +433,7 @@ class Solver:
                 scratch,
             ],
             device=d,
+            block_dim=block,
         )
         for buffers in (s.x, s.v, s.w, s.bridges):
             buffers[0], buffers[1] = buffers[1], buffers[0]

@@ -426,12 +426,18 @@ def make_pair_sum(
 
 
 @cache
-def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int, sensing: bool):
+def make_pairs_once(
+    normal_model: int,
+    rolling_model: int,
+    capillary_model: int,
+    sensing: bool,
+    max_registers: int | None = None,
+):
     """The half-list pair kernel, specialised as ``make_pair_contact``."""
     own_state = make_own_state(capillary_model)
     pair_sum = make_pair_sum(normal_model, rolling_model, capillary_model, sensing, True)
 
-    @wp.kernel(enable_backward=False, module="unique")
+    @wp.kernel(enable_backward=False, module="unique", cuda_max_registers=max_registers)
     def pairs_once(
         params: StepParams,
         world_pairs: wp.array(dtype=PairParams),
@@ -474,12 +480,18 @@ def make_pairs_once(normal_model: int, rolling_model: int, capillary_model: int,
 
 
 @cache
-def make_pair_entries(normal_model: int, rolling_model: int, capillary_model: int, sensing: bool):
+def make_pair_entries(
+    normal_model: int,
+    rolling_model: int,
+    capillary_model: int,
+    sensing: bool,
+    max_registers: int | None = None,
+):
     """The split step's pair kernel (full lists), specialised as ``make_pair_contact``."""
     own_state = make_own_state(capillary_model)
     pair_contact = make_pair_contact(normal_model, rolling_model, capillary_model, sensing, False)
 
-    @wp.kernel(enable_backward=False, module="unique")
+    @wp.kernel(enable_backward=False, module="unique", cuda_max_registers=max_registers)
     def pair_entries(
         params: StepParams,
         world_pairs: wp.array(dtype=PairParams),

@@ -72,6 +72,11 @@ class SolverConfig:
     solver's choice for the device and size (``SolverOptions.split_step``)."""
     graphs: bool = True
     """Replay steps as graphs where the step allows (``SolverOptions.graphs``)."""
+    step_max_registers: int | None = None
+    """CUDA: registers per thread at most for the step kernels (``SolverOptions``); None
+    (``auto``): the compiler's choice."""
+    step_block_dim: int | None = None
+    """CUDA: threads per block of the step kernels; None (``auto``): Warp's 256."""
     crease_angle: float = 20.0
     """[deg] Wall facets meeting at less than this are one smooth surface for contacts."""
     overlap_limit: float = 0.5
@@ -245,6 +250,16 @@ def _solver(sec: Section, wet: bool) -> SolverConfig:
         cfg.particle_capacity = sec.integer("particle_capacity", low=1)
     if sec.raw("split_step", "auto") != "auto":
         cfg.split_step = sec.boolean("split_step", False)
+    if sec.raw("step_max_registers", "auto") != "auto":
+        cfg.step_max_registers = sec.integer("step_max_registers", low=24)
+        if cfg.step_max_registers > 255:
+            raise sec.error("step_max_registers", f"expected at most 255 (a thread's "
+                            f"registers), got {cfg.step_max_registers}")  # fmt: skip
+    if sec.raw("step_block_dim", "auto") != "auto":
+        cfg.step_block_dim = sec.integer("step_block_dim", low=32)
+        if cfg.step_block_dim > 1024 or cfg.step_block_dim % 32 != 0:
+            raise sec.error("step_block_dim", f"expected a multiple of 32 up to 1024, got "
+                            f"{cfg.step_block_dim}")  # fmt: skip
     sec.finish()
     return cfg
 

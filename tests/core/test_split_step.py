@@ -16,9 +16,12 @@ from dem_twin.scene.scene import load_scene, parse_overrides
 from .helpers import DEVICE
 
 
-def _run(split: bool | None, half: bool | None = False, duration: float = 0.8) -> dict:
+def _run(
+    split: bool | None, half: bool | None = False, duration: float = 0.8, **launch
+) -> dict:
     """The 633 chute fed at 250 t/h for ``duration`` [s] with these ``SolverOptions`` (None:
-    the solver's default choice); its particles (by id), sensor window, bridges, rebuilds."""
+    the solver's default choice; ``launch``: launch settings); its particles (by id), sensor
+    window, bridges, rebuilds."""
     scene = load_scene(
         shipped_scene("chute_633.yaml"),
         parse_overrides(["solver.particle_capacity=1200"]),
@@ -26,7 +29,7 @@ def _run(split: bool | None, half: bool | None = False, duration: float = 0.8) -
     twin = dem_twin.Twin(scene, device=DEVICE)
     twin.set_feed_rate(250.0)
     s = twin.solver  # the same scene, on the lists and step asked for
-    options = dataclasses.replace(s.options, half_lists=half, split_step=split)
+    options = dataclasses.replace(s.options, half_lists=half, split_step=split, **launch)
     twin.solver = Solver(s.model, s.capacity, options)
     assert split is None or twin.solver.split_step == split
     twin.run(duration)
@@ -79,3 +82,29 @@ def test_split_step_by_default_only_for_small_scenes_on_cuda():
     if not on_cuda:  # half lists by default: asked for alone, the split step is refused
         with pytest.raises(ValueError, match="full lists"):
             Solver(s.model, s.capacity, dataclasses.replace(s.options, split_step=True))
+
+
+def test_launch_settings_leave_the_run_unchanged():
+    """Capping the step kernels' registers (more spills) and shrinking their blocks changes
+    how they launch, not what a thread computes: the split step's particles bit for bit, and
+    its sensor sums (float atomics, summed in the threads' order on CUDA) to float32 rounding.
+    On the CPU both settings are ignored, so there this checks only that they are accepted."""
+    plain = _run(True, duration=0.4)
+    tuned = _run(True, duration=0.4, step_max_registers=64, step_block_dim=64)
+    assert len(plain["id"]) > 150 and plain["impact_energy"].sum() > 0
+    for key in ("id", "position", "velocity", "angular_velocity", "bridges", "rebuilds"):
+        assert np.array_equal(plain[key], tuned[key]), key
+    for key in ("impact_energy", "tri_impact_energy"):
+        np.testing.assert_allclose(tuned[key], plain[key], rtol=1e-5, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [({"step_max_registers": 16}, "step_max_registers 16"),
+     ({"step_block_dim": 100}, "step_block_dim 100")],
+)  # fmt: skip
+def test_bad_launch_settings_are_refused(setting, message):
+    twin = dem_twin.Twin(load_scene(shipped_scene("chute_633.yaml")), device=DEVICE)
+    s = twin.solver
+    with pytest.raises(ValueError, match=message):
+        Solver(s.model, s.capacity, dataclasses.replace(s.options, **setting))

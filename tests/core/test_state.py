@@ -155,3 +155,25 @@ def test_checkpoint_of_another_scene_is_refused(tmp_path):
     with pytest.raises(CheckpointError, match="old.ckpt: checkpoint version 99"):
         wet.load_checkpoint(old)
     assert wet.time == pytest.approx(0.01, abs=wet.dt)
+
+
+def test_a_checkpoint_resumes_under_other_launch_settings(tmp_path):
+    """Launch settings (registers per thread, block size) change how the step kernels launch,
+    not a run's numbers: a checkpoint taken under them resumes without them (a study cut off
+    on one GPU setting goes on under another), while a setting that changes the run (the sort
+    interval) makes it another scene's."""
+    from dem_twin.scene.scene import load_scene, parse_overrides
+
+    def twin(*settings):
+        scene = load_scene(WET_PLATE, parse_overrides([f"solver.{s}" for s in settings]))
+        return dem_twin.Twin(scene, device=DEVICE)
+
+    tuned = twin("step_max_registers=96", "step_block_dim=64")
+    tuned.run(0.01)
+    path = tmp_path / "tuned.ckpt"
+    tuned.save_checkpoint(path)
+    plain = twin()
+    plain.load_checkpoint(path)
+    assert plain.time == pytest.approx(tuned.time)
+    with pytest.raises(CheckpointError, match="tuned.ckpt: taken from another scene"):
+        twin("sort_interval=7").load_checkpoint(path)

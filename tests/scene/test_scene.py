@@ -39,6 +39,14 @@ def _with(**changes):
             r"solver.tangential_damping: expected true or false",
         ),
         (
+            _with(solver={"step_block_dim": 48}),
+            r"solver.step_block_dim: expected a multiple of 32 up to 1024, got 48",
+        ),
+        (
+            _with(solver={"step_max_registers": 300}),
+            r"solver.step_max_registers: expected at most 255",
+        ),
+        (
             _with(solver={"tangential_model": "coulomb"}),
             r"solver.tangential_model: expected one of",
         ),

@@ -16,9 +16,7 @@ from dem_twin.scene.scene import load_scene, parse_overrides
 from .helpers import DEVICE
 
 
-def _run(
-    split: bool | None, half: bool | None = False, duration: float = 0.8, **launch
-) -> dict:
+def _run(split: bool | None, half: bool | None = False, duration: float = 0.8, **launch) -> dict:
     """The 633 chute fed at 250 t/h for ``duration`` [s] with these ``SolverOptions`` (None:
     the solver's default choice; ``launch``: launch settings); its particles (by id), sensor
     window, bridges, rebuilds."""

@@ -168,6 +168,32 @@ def test_a_run_cut_off_early_or_half_written_is_read_for_what_it_holds(tmp_path)
         load_run(tmp_path / "none")
 
 
+def test_a_variant_is_reported_against_the_case_it_varies(tmp_path):
+    """The 20 mm parcels at 6 wt % differ from the 6 wt % case in their size alone: the report
+    sets them against it (held 30 against 20 kg/s: +50 % at 2 s), not against the 2 wt % base
+    of the moisture table (where 30 against 10 kg/s would mix the size with the moisture)."""
+    from dem_twin.reproduce.chute_886 import load_run, write_report
+
+    def folder(name, rate):
+        d = tmp_path / name
+        d.mkdir()
+        what = {"design": name, "seed": 1, "device": "cpu", "duration_s": 14.0,
+                "steady_after_s": 9.0, "surface_tension_N_m": 3.64}  # fmt: skip
+        (d / "run.json").write_text(json.dumps(what))
+        rows = [{"time_s": t, "held_kg": rate * t, "build_up_kg": rate * t, "fed_kg": 100.0 * t}
+                for t in np.arange(0.25, 10.0 + 1e-9, 0.25)]  # fmt: skip
+        (d / "series.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+        return load_run(d)
+
+    report = write_report([folder("wet_2", 10.0), folder("wet_6", 20.0),
+                           folder("wet_6_parcels_20", 30.0)])  # fmt: skip
+    moisture, variants = report.split("The variants' held-up mass")
+    assert "wet_6 against wet 2" in moisture and "parcels" not in moisture.split("|", 1)[1]
+    row = next(line for line in variants.splitlines() if line.startswith("| held at 2 s"))
+    assert row.split(" | ")[1:3] == ["40", "60"]
+    assert row.split(" | ")[3].startswith("+20 (+50 %)")
+
+
 def test_a_rerun_into_a_folder_starts_from_nothing(tmp_path):
     """The last run's figures and series in a run folder go when a run is prepared there, so
     a rerun that is cut off cannot pass for the old one."""

@@ -48,13 +48,23 @@ bench() {
 if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsight Compute
     # (issue 27: where its one thread's chain of work stalls), in steady flow, then stop. The
     # steps launch plainly (solver.graphs=false): ncu cannot profile the kernels of the step
-    # graphs (2026-12-25, H100); not yet run so.
+    # graphs (2026-12-25, H100; the sections' figures: BENCHMARKS.md, sixteenth session).
+    # The kernels are compiled with line information (wp.config.lineinfo, #line directives to
+    # the Python source), and the report's source page (stall samples by line) is written as
+    # CSV beside it (ncu_source.csv: where the chain stalls; not yet run).
     timeout "${NCU_TIMEOUT:-300}" ncu --target-processes all -k regex:_make_step \
         -s "${NCU_SKIP:-40000}" -c 1 --section SpeedOfLight --section LaunchStats \
         --section Occupancy --section WarpStateStats --section SchedulerStats \
         --section MemoryWorkloadAnalysis --section InstructionStats --section SourceCounters \
-        python3 -m dem_twin.bench live "${SCENE:-config/scenes/chute_633.yaml}" --device cuda \
-        --fill 2 --wall 1 --set solver.graphs=false > "$OUT/ncu_step.txt" 2>&1
+        --import-source yes -o "$OUT/ncu_step" -f python3 -c "import runpy, sys, warp
+warp.config.lineinfo = True
+sys.argv = ['dem_twin.bench', *sys.argv[1:]]
+runpy.run_module('dem_twin.bench', run_name='__main__')" live \
+        "${SCENE:-config/scenes/chute_633.yaml}" --device cuda --fill 2 --wall 1 \
+        --set solver.graphs=false > "$OUT/ncu_run.txt" 2>&1
+    ncu -i "$OUT/ncu_step.ncu-rep" > "$OUT/ncu_step.txt" 2>&1
+    ncu -i "$OUT/ncu_step.ncu-rep" --page source --csv --print-source cuda \
+        > "$OUT/ncu_source.csv" 2>&1
     exit
 fi
 if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit

@@ -13,7 +13,7 @@
 # NCU=1: only the step kernel of the live 633 chute under Nsight Compute (ncu_step.txt).
 # TUNE=1: only the step kernels' launch settings (registers per thread, threads per block;
 # SolverOptions.step_max_registers, step_block_dim) on the live 633 chute and the dense beds,
-# and their check on CUDA (the same run: tests and graph_check).
+# after their check on CUDA (tests/core/test_split_step.py -k launch).
 # BASE: a folder holding the previous code's dem_twin package; the live loop then also runs
 # with it, in the same call, for the ratio (BENCHMARKS.md's rule).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run. BUDGET: seconds
@@ -68,8 +68,17 @@ runpy.run_module('dem_twin.bench', run_name='__main__')" live \
     exit
 fi
 if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit
+    # First the check that they leave the run unchanged (the split step's particles bit for bit
+    # under a cap of 64 registers and blocks of 64); graph_check.py prints how far the demo's
+    # particles drift apart under them (on CUDA informative only: float atomics' order).
+    left 120 && DEM_TWIN_TEST_DEVICE=cuda timeout 120 python3 -m pytest -q -p no:cacheprovider \
+        -o addopts="--import-mode=importlib" tests/core/test_split_step.py -k launch \
+        > "$OUT/cuda_tests.txt" 2>&1
+    left 60 && timeout 60 python3 tools/graph_check.py --device cuda --set \
+        solver.step_max_registers=64 solver.step_block_dim=64 > "$OUT/graph_check.txt" 2>&1
     LIVE_WALL=2
     for rb in ${TUNE_LIVE:-0:0 128:0 0:64 96:64}; do
+        case $rb in *:*) ;; *) echo "TUNE_LIVE: $rb is not REGS:BLOCK" >&2; exit 2 ;; esac
         regs=${rb%:*} block=${rb#*:} set=()
         [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
         [ "$block" != 0 ] && set+=(--set solver.step_block_dim=$block)
@@ -77,16 +86,12 @@ if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), the
     done
     for n_rb in ${TUNE_BED:-100000:0:0 100000:128:0 100000:96:0 100000:64:0 1000000:0:0 \
             1000000:96:0}; do
+        case $n_rb in *:*:*) ;; *) echo "TUNE_BED: $n_rb is not N:REGS:BLOCK" >&2; exit 2 ;; esac
         n=${n_rb%%:*} rb=${n_rb#*:} regs=${rb%:*} block=${rb#*:} set=()
         [ "$regs" != 0 ] && set+=(--max-registers "$regs")
         [ "$block" != 0 ] && set+=(--block-dim "$block")
         bench -n "$n" --profile "${set[@]}"
     done
-    left 120 && DEM_TWIN_TEST_DEVICE=cuda timeout 120 python3 -m pytest -q -p no:cacheprovider \
-        -o addopts="--import-mode=importlib" tests/core/test_split_step.py -k launch \
-        > "$OUT/cuda_tests.txt" 2>&1
-    left 60 && timeout 60 python3 tools/graph_check.py --device cuda --set \
-        solver.step_max_registers=64 solver.step_block_dim=64 > "$OUT/graph_check.txt" 2>&1
     exit
 fi
 [ -n "$WORLDS" ] && worlds

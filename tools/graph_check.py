@@ -41,7 +41,7 @@ def main() -> int:
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--duration", type=float, default=0.3)
     parser.add_argument("--scene", default=SCENE, help="scene file (default: the demo's)")
-    parser.add_argument("--set", nargs="*", default=[], help="the plain run's launch settings")
+    parser.add_argument("--set", nargs="*", default=[], help="the plain run's KEY.PATH=VALUE")
     args = parser.parse_args()
     graphs = run(args.device, args.duration, True, args.scene)
     plain = run(args.device, args.duration, False, args.scene, args.set)

@@ -55,11 +55,14 @@ class SolverOptions:
     step_max_registers: int | None = None
     """CUDA: registers per thread at most for the step and pair kernels (``__maxnreg__``); fewer
     let more warps share an SM (more occupancy, more spills to local memory). None: the
-    compiler's choice (255 on an H100: 8 warps an SM). A launch setting: the same run bit for
-    bit, so not part of a checkpoint's fingerprint. Ignored on the CPU."""
+    compiler's choice (255 on an H100: 8 warps an SM). A launch setting: what a thread computes
+    does not change (ignored on the CPU; the same particles bit for bit on CUDA is what
+    ``TUNE=1 tools/gpu_check.sh`` checks, not yet run), so not part of a checkpoint's
+    fingerprint."""
     step_block_dim: int | None = None
-    """CUDA: threads per block of the step kernels (None: Warp's 256). Smaller blocks spread a
-    small scene's few busy warps over more SMs. A launch setting, as ``step_max_registers``."""
+    """CUDA: threads per block of the step kernels (pair and wall entries, the step; None:
+    Warp's 256). Smaller blocks spread a small scene's few busy warps over more SMs. A launch
+    setting, as ``step_max_registers``."""
 
 
 LAUNCH_SETTINGS = ("step_max_registers", "step_block_dim")

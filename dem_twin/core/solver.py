@@ -412,6 +412,7 @@ class Solver:
                 dim=(c.wall_candidate.shape[0], n),
                 inputs=[s.particles, b.walls, s.x[0], c, scratch],
                 device=d,
+                block_dim=block,
             )
         wp.launch(
             k.step,

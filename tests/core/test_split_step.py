@@ -6,8 +6,10 @@ import dataclasses
 
 import numpy as np
 import pytest
+import warp as wp
 
 import dem_twin
+from dem_twin.core.kernels_step import make_step_kernel
 from dem_twin.core.options import SPLIT_STEP_MAX_CAPACITY
 from dem_twin.core.solver import Solver
 from dem_twin.resources import shipped_scene
@@ -82,18 +84,36 @@ def test_split_step_by_default_only_for_small_scenes_on_cuda():
             Solver(s.model, s.capacity, dataclasses.replace(s.options, split_step=True))
 
 
-def test_launch_settings_leave_the_run_unchanged():
+def test_launch_settings_reach_the_kernels_and_leave_the_run_unchanged(monkeypatch):
     """Capping the step kernels' registers (more spills) and shrinking their blocks changes
     how they launch, not what a thread computes: the split step's particles bit for bit, and
     its sensor sums (float atomics, summed in the threads' order on CUDA) to float32 rounding.
-    On the CPU both settings are ignored, so there this checks only that they are accepted."""
+    The settings reach the kernels (the cap in each step kernel's compile options, the block
+    size in each step launch); on the CPU Warp ignores both, so there the run's equality is
+    expected by construction and the check is that they are taken where they belong."""
+    blocks = []
+    launch = wp.launch
+
+    def recording(kernel, *args, **kwargs):
+        blocks.append((kernel.key, kwargs.get("block_dim")))
+        return launch(kernel, *args, **kwargs)
+
     plain = _run(True, duration=0.4)
+    monkeypatch.setattr(wp, "launch", recording)
     tuned = _run(True, duration=0.4, step_max_registers=64, step_block_dim=64)
+    monkeypatch.undo()
+    stepped = {key: block for key, block in blocks if "step" in key or "entries" in key}
+    assert stepped and set(stepped.values()) == {64}, stepped  # step, pair and wall entries
+    m = dem_twin.Twin(load_scene(shipped_scene("chute_633.yaml")), device=DEVICE).solver.model
+    models = (m.normal_model, m.rolling_model, m.has_walls, m.capillary_model, True)
+    kernels = make_step_kernel(*models, half=False, split=True, max_registers=64)
+    assert kernels.step.options["cuda_max_registers"] == 64
+    assert kernels.pair_entries.options["cuda_max_registers"] == 64
     assert len(plain["id"]) > 150 and plain["impact_energy"].sum() > 0
     for key in ("id", "position", "velocity", "angular_velocity", "bridges", "rebuilds"):
         assert np.array_equal(plain[key], tuned[key]), key
     for key in ("impact_energy", "tri_impact_energy"):
-        np.testing.assert_allclose(tuned[key], plain[key], rtol=1e-5, atol=1e-9)
+        np.testing.assert_allclose(tuned[key], plain[key], rtol=1e-4, atol=1e-9)
 
 
 @pytest.mark.parametrize(

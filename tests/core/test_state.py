@@ -169,6 +169,8 @@ def test_a_checkpoint_resumes_under_other_launch_settings(tmp_path):
         return dem_twin.Twin(scene, device=DEVICE)
 
     tuned = twin("step_max_registers=96", "step_block_dim=64")
+    options = tuned.solver.options  # the scene's keys reach the solver
+    assert (options.step_max_registers, options.step_block_dim) == (96, 64)
     tuned.run(0.01)
     path = tmp_path / "tuned.ckpt"
     tuned.save_checkpoint(path)

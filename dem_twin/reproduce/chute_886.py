@@ -313,45 +313,51 @@ VARIANT_BASE = "wet_6"
 """The case the variants (another parcel size, the tension unscaled) differ from alone."""
 
 
+def _split(by: dict[str, list[dict]]) -> tuple[dict, dict]:
+    """The moisture cases, and the variants after the case they vary (where it ran)."""
+    plain = {c: rs for c, rs in by.items() if CASES[c][1:] == (True, 1.0)}
+    varied = {c: rs for c, rs in by.items() if c not in plain}
+    if varied and VARIANT_BASE in plain:
+        varied = {VARIANT_BASE: plain[VARIANT_BASE], **varied}
+    return plain, varied
+
+
 def write_report(runs: list[dict]) -> str:
     """Every moisture case over its seeds, against the 2 wt % case (or the first of ``CASES``
-    that ran), then the variants against ``VARIANT_BASE`` (what one change alone does: a
-    variant against another moisture would mix two); the held-up mass against time likewise;
-    runs cut off before their end (``load_run``) in the time tables only."""
+    that ran), then the variants against ``VARIANT_BASE`` alone (what one change does: a
+    variant against another moisture, or against another variant, would mix two; where
+    ``VARIANT_BASE`` did not run, the variants stand without a comparison); the held-up mass
+    against time likewise; runs cut off before their end (``load_run``) in the time tables
+    only."""
 
     def grouped(rs):
         by = by_design(rs, "wet_2")
         return {c: by[c] for c in CASES if c in by}
-
-    def split(by):  # the moisture cases, and the variants with the case they vary
-        plain = {c: rs for c, rs in by.items() if CASES[c][1:] == (True, 1.0)}
-        varied = {c: rs for c, rs in by.items() if c not in plain}
-        if varied and VARIANT_BASE in plain:
-            varied = {VARIANT_BASE: plain[VARIANT_BASE], **varied}
-        return (plain, varied) if plain else (varied, {})
 
     done = [r for r in runs if "cut_off_s" not in r]
     by, every = grouped(done), grouped(runs)
     tension = "; ".join(f"{c} {rs[0]['surface_tension_N_m']:.3g} N/m" for c, rs in every.items())
     note = f" Growth: a line fitted over that span. Surface tension: {tension}."
     title = "886 rock box: held-up mass against moisture"
-    (plain, varied), (plain_all, varied_all) = split(by), split(every)
+    (plain, varied), (plain_all, varied_all) = _split(by), _split(every)
     if done:
-        lines = page_head(title, done, by, next(iter(plain)), note)
-        lines += design_table(plain, ROWS, next(iter(plain)))
+        lines = page_head(title, done, by, next(iter(plain), VARIANT_BASE), note)
+        if plain:
+            lines += design_table(plain, ROWS, next(iter(plain)))
         if varied:
             lines += ["", "The variants, each against the case it varies:", ""]
-            lines += design_table(varied, ROWS, next(iter(varied)))
+            lines += design_table(varied, ROWS, VARIANT_BASE)
         lines += ["", anomaly_line(done)]
     else:
         lines = [f"# {title}", "", "No run reached its end: the held-up mass only." + note]
-    lines += time_table(plain_all, next(iter(plain_all)))
+    if plain_all:
+        lines += time_table(plain_all, next(iter(plain_all)))
     if varied_all:
         lines += ["", "The variants' held-up mass against time, each against the case it varies:"]
-        lines += time_table(varied_all, next(iter(varied_all)))[2:]
+        lines += time_table(varied_all, VARIANT_BASE)[2:]
     cut = [r for r in runs if "cut_off_s" in r]
     if cut:
-        lines += ["", "Cut off before their end (in the time table only): " + "; ".join(
+        lines += ["", "Cut off before their end (in the time tables only): " + "; ".join(
             f"{r['design']} seed {r['seed']} on {r['device']} at {r['cut_off_s']:.4g} of "
             f"{r['duration_s']:g} s" for r in cut) + "."]  # fmt: skip
     return "\n".join(lines) + "\n"

@@ -25,8 +25,10 @@ def against(option: Spread, base: Spread, relative: bool = True) -> str:
     positive), and whether the means differ by more than their 95 % interval (Welch). Where one
     side has a single seed, that run is judged against the other's 95 % prediction interval
     for one more run (``mean +- t95 s sqrt(1 + 1/n)``: the single run taken to scatter as the
-    other's seeds do); where both have one, not judged."""
-    if any(math.isnan(v) for v in option.values + base.values):
+    other's seeds do); where both have one, not judged. NaN values (a run cut off before the
+    figure, a microphone that heard nothing) are left out, as ``cell`` leaves them out."""
+    option, base = (Spread([v for v in s.values if not math.isnan(v)]) for s in (option, base))
+    if option.count == 0 or base.count == 0:
         return "-"
     change = option.mean - base.mean
     single, seeds = sorted((option, base), key=lambda s: s.count)

@@ -194,6 +194,27 @@ def test_a_variant_is_reported_against_the_case_it_varies(tmp_path):
     assert row.split(" | ")[3].startswith("+20 (+50 %)")
 
 
+def test_finished_variants_stand_against_the_case_they_vary():
+    """The committed runs: the finished 20 mm run against the three 40 mm runs at 6 wt %, its
+    build-up at the end against their mean (worked out here from the figures); without the
+    6 wt % case, the variants stand alone, set against neither the 2 wt % base nor each other."""
+    from pathlib import Path
+
+    from dem_twin.reproduce.chute_886 import load_run, write_report
+
+    runs = Path(dem_twin.__file__).parent.parent / "docs" / "reports" / "seed" / "chute_886_runs"
+    forty = [load_run(runs / f"wet_6_seed{s}") for s in (1, 2, 3)]
+    twenty, dry = load_run(runs / "wet_6_parcels_20_seed3"), load_run(runs / "wet_2_seed1")
+    variants = write_report([dry, *forty, twenty]).split("each against the case it varies:")[1]
+    row = next(line for line in variants.splitlines() if line.startswith("| build-up (slower"))
+    mean = np.mean([r["build_up_kg_end"] for r in forty])
+    change = twenty["build_up_kg_end"] - mean
+    assert row.split(" | ")[3].startswith(f"{change:+.3g} ({100 * change / mean:+.0f} %)")
+    unscaled = {**twenty, "design": "wet_6_unscaled"}
+    alone = write_report([dry, twenty, unscaled])
+    assert "wet_6_parcels_20 against" not in alone and "against wet 6 unscaled" not in alone
+
+
 def test_a_rerun_into_a_folder_starts_from_nothing(tmp_path):
     """The last run's figures and series in a run folder go when a run is prepared there, so
     a rerun that is cut off cannot pass for the old one."""

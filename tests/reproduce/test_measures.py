@@ -125,3 +125,17 @@ def test_a_figure_a_run_does_not_have_is_left_out_of_the_table():
     runs = {"as_built": [{"mic": None}, {"mic": 60.0}], "option": [{"mic": None}, {"mic": None}]}
     lines = design_table(runs, (("mic [dB]", lambda r: r["mic"]),), "as_built")
     assert lines[-1] == "| mic [dB] | 60 | - | - |"
+
+
+def test_a_run_cut_off_before_a_figure_is_left_out_of_its_comparison():
+    """The seeds that reached a figure are compared as the cell shows them: a third run cut off
+    before it (NaN) leaves two against three (10.0 and 10.2 against 20.0, 20.1 and 20.2: Welch,
+    t of 1 degree of freedom, larger than the spread), not a dash."""
+    import math
+
+    from dem_twin.reproduce.tables import against
+
+    three = Spread([20.0, 20.1, 20.2])
+    assert against(Spread([10.0, 10.2, math.nan]), three) == against(Spread([10.0, 10.2]), three)
+    assert against(Spread([10.0, 10.2, math.nan]), three).endswith("larger than the spread")
+    assert against(Spread([math.nan]), three) == "-"

@@ -252,12 +252,16 @@ def _at(t: float, key: str):
     return get
 
 
+GROWTH_SPAN = 2.0
+"""Shortest steady span [s] a growth is fitted over."""
+
+
 def _growth_to(start: float, end: float, key: str):
     """A run's growth of ``key`` from ``start`` to ``end`` [s], over its feed's."""
 
     def get(r):
         rows = [row for row in r["series"] if start - 1e-3 <= row["time_s"] <= end + 1e-3]
-        if len(rows) < 2:  # the run (or the span) ends before the steady part has two rows
+        if len(rows) < 2 or r["series"][-1]["time_s"] < end - 1e-3:  # cut off before the end
             return np.nan
         return _growth(rows, key, start) / max(_growth(rows, "fed_kg", start), 1e-9)
 
@@ -270,10 +274,10 @@ def time_table(by: dict[str, list[dict]], base: str, times=TIMES) -> list[str]:
     as they got."""
     runs = [r for rs in by.values() for r in rs]
     start = max(r["steady_after_s"] for r in runs)
-    # The growth's span: to where every run that got into its steady part got (a run cut off
-    # before it has no growth, a dash).
-    ends = [r["series"][-1]["time_s"] for r in runs if r["series"][-1]["time_s"] > start]
-    end = min(ends, default=start)
+    # The growth's span: to where every run that got GROWTH_SPAN s into its steady part got (a
+    # run cut off before that end has no growth, a dash: a shorter span would fit noise).
+    ends = [r["series"][-1]["time_s"] for r in runs]
+    end = min((e for e in ends if e >= start + GROWTH_SPAN - 1e-3), default=start)
     rows = [(f"held at {t:g} s [kg]", _at(t, "held_kg")) for t in times]
     rows += [(f"build-up at {t:g} s [kg]", _at(t, "build_up_kg")) for t in times]
     span = f"{start:g}-{end:g} s"

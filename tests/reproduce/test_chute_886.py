@@ -129,8 +129,11 @@ def test_a_run_cut_off_counts_in_the_time_table_as_far_as_it_got(tmp_path):
         {"design": "wet_6", "seed": s, "steady_after_s": 9.0, "series": series(10.0, 14.0, o)}
         for s, o in ((1, 0.0), (2, 4.0))
     ]
-    lines = time_table({"wet_6": full, "wet_6_parcels_20": [short]}, "wet_6")
+    brief = {**short, "seed": 2, "series": series(30.0, 9.5), "cut_off_s": 9.5}  # 0.5 s in
+    lines = time_table({"wet_6": full, "wet_6_parcels_20": [short, brief]}, "wet_6")
     row = {line.split(" | ")[0].lstrip("| "): line.split(" | ")[1:] for line in lines}
+    # A run cut off 0.5 s into its steady part sets no span and has no growth: 0.2 is seed 1's.
+    assert "held: growth / feed over 9-12 s" in row
     assert row["held at 2 s [kg]"][0].startswith("22 +- 2")  # 20 and 24 kg
     assert row["held at 13.75 s [kg]"][1] == "-"  # the cut-off run never got there
     assert row["held: growth / feed over 9-12 s"][0].startswith("0.1 +- ")

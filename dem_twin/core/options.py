@@ -69,6 +69,19 @@ LAUNCH_SETTINGS = ("step_max_registers", "step_block_dim")
 """The options that change how kernels launch, never what they compute."""
 
 
+def launch_setting_errors(max_registers: int | None, block_dim: int | None) -> dict[str, str]:
+    """What is wrong with the launch settings, by option name (empty: nothing; None is the
+    default of each)."""
+    errors = {}
+    if max_registers is not None and not 24 <= max_registers <= 255:
+        errors["step_max_registers"] = (
+            f"expected at most 255 and at least 24 (a thread's registers), got {max_registers}"
+        )
+    if block_dim is not None and not (32 <= block_dim <= 1024 and block_dim % 32 == 0):
+        errors["step_block_dim"] = f"expected a multiple of 32 up to 1024, got {block_dim}"
+    return errors
+
+
 SPLIT_STEP_MAX_CAPACITY = 16_000
 """Largest capacity a world that gets the split step by default on CUDA: twice the measured 8,000
 slots where it pays (the crossover, between that and 100k where it loses, is not measured)."""

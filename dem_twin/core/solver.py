@@ -29,7 +29,7 @@ from .control import Control
 from .kernels_step import make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
-from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions
+from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors
 from .state import State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
@@ -86,11 +86,10 @@ class Solver:
         self.world_capacity = capacity
         """Particle slots of each world."""
         capacity *= self.worlds
-        regs, block = options.step_max_registers, options.step_block_dim
-        if regs is not None and not 24 <= regs <= 255:
-            raise ValueError(f"step_max_registers {regs}: expected 24 to 255 (or None)")
-        if block is not None and not (32 <= block <= 1024 and block % 32 == 0):
-            raise ValueError(f"step_block_dim {block}: expected a multiple of 32 up to 1024")
+        for key, error in launch_setting_errors(
+            options.step_max_registers, options.step_block_dim
+        ).items():
+            raise ValueError(f"{key} {getattr(options, key)}: {error}")
         if options.bridge_reach > options.skin:
             raise ValueError(
                 f"skin {options.skin} m is shorter than the bridge rupture distance "

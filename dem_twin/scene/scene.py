@@ -15,6 +15,7 @@ import numpy as np
 
 from ..core.feeders import FeederSpec
 from ..core.materials import Material, PairOverride
+from ..core.options import launch_setting_errors
 from ..core.sensors import GridSpec
 from .feeders import TONNES_PER_HOUR, read_feeder, read_particles
 from .files import bundle, merge, parse_overrides, read_scene_file, scene_dict
@@ -251,15 +252,11 @@ def _solver(sec: Section, wet: bool) -> SolverConfig:
     if sec.raw("split_step", "auto") != "auto":
         cfg.split_step = sec.boolean("split_step", False)
     if sec.raw("step_max_registers", "auto") != "auto":
-        cfg.step_max_registers = sec.integer("step_max_registers", low=24)
-        if cfg.step_max_registers > 255:
-            raise sec.error("step_max_registers", f"expected at most 255 (a thread's "
-                            f"registers), got {cfg.step_max_registers}")  # fmt: skip
+        cfg.step_max_registers = sec.integer("step_max_registers")
     if sec.raw("step_block_dim", "auto") != "auto":
-        cfg.step_block_dim = sec.integer("step_block_dim", low=32)
-        if cfg.step_block_dim > 1024 or cfg.step_block_dim % 32 != 0:
-            raise sec.error("step_block_dim", f"expected a multiple of 32 up to 1024, got "
-                            f"{cfg.step_block_dim}")  # fmt: skip
+        cfg.step_block_dim = sec.integer("step_block_dim")
+    for key, error in launch_setting_errors(cfg.step_max_registers, cfg.step_block_dim).items():
+        raise sec.error(key, error)
     sec.finish()
     return cfg
 

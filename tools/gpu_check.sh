@@ -16,8 +16,8 @@
 # chute, 64 worlds of it and the dense beds, after their check on CUDA
 # (tests/core/test_split_step.py -k "launch or wall_kernel"); TUNE_PARTS picks the parts
 # (check live worlds bed).
-# BASE: a folder holding the previous code's dem_twin package; the live loop then also runs
-# with it, in the same call, for the ratio (BENCHMARKS.md's rule).
+# BASE: a folder holding the previous code's dem_twin package; the live loop (and with TUNE=1
+# each entry) then also runs with it, in the same call, for the ratio (BENCHMARKS.md's rule).
 # Results go to $OUT (default ./gpu_out). QUICK=1: without the entry-major run. BUDGET: seconds
 # after which the remaining parts are skipped (default 540, inside one device call's 600).
 set -x
@@ -30,13 +30,13 @@ left() {  # true while the budget has at least $1 seconds left
 }
 live() {  # the 633 chute's live loop, each kernel's device time per step
     left 60 && timeout 60 python3 -m dem_twin.bench live ${SCENE:-config/scenes/chute_633.yaml} \
-        --device cuda --fill 2 --wall ${LIVE_WALL:-5} --profile "$@" >> "$OUT/live.jsonl" \
+        --device cuda --fill 2 --wall ${LIVE_WALL:-5} --profile "$@" >> "$OUT/live$SUFFIX.jsonl" \
         2>> "$OUT/live.err"
 }
 worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one run each
     left 150 && timeout 150 python3 -m dem_twin.bench worlds ${SCENE:-config/scenes/chute_633.yaml} \
         --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 --profile "$@" \
-        >> "$OUT/worlds.jsonl" 2>> "$OUT/worlds.err"
+        >> "$OUT/worlds$SUFFIX.jsonl" 2>> "$OUT/worlds.err"
 }
 base_live() {  # the live loop with the previous code (BASE), for the ratio
     [ -n "$BASE" ] && left 60 && PYTHONPATH="$BASE:$PYTHONPATH" timeout 60 python3 -m dem_twin.bench \
@@ -45,7 +45,7 @@ base_live() {  # the live loop with the previous code (BASE), for the ratio
 }
 bench() {
     left 80 && timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 \
-        --skin 0.6 "$@" >> "$OUT/bench.jsonl" 2>> "$OUT/bench.err"
+        --skin 0.6 "$@" >> "$OUT/bench$SUFFIX.jsonl" 2>> "$OUT/bench.err"
 }
 if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsight Compute
     # (issue 27: where its one thread's chain of work stalls), in steady flow, then stop. The
@@ -55,11 +55,13 @@ if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsigh
     # the Python source), and the report's source page is written as CSV beside it: by Python
     # line (ncu_source.csv; on 2026-12-25 it held the lines without their stall samples) and by
     # SASS instruction (ncu_sass.csv), the report itself for the GUI's source view.
+    # NCU_SAMPLING: ncu's --sampling-interval (0: a sample every 2^5 cycles, the most).
     timeout "${NCU_TIMEOUT:-300}" ncu --target-processes all -k regex:_make_step \
         -s "${NCU_SKIP:-40000}" -c 1 --section SpeedOfLight --section LaunchStats \
         --section Occupancy --section WarpStateStats --section SchedulerStats \
         --section MemoryWorkloadAnalysis --section InstructionStats --section SourceCounters \
-        --import-source yes -o "$OUT/ncu_step" -f python3 -c "import runpy, sys, warp
+        --sampling-interval "${NCU_SAMPLING:-auto}" --import-source yes -o "$OUT/ncu_step" -f \
+        python3 -c "import runpy, sys, warp
 warp.config.lineinfo = True
 sys.argv = ['dem_twin.bench', *sys.argv[1:]]
 runpy.run_module('dem_twin.bench', run_name='__main__')" live \
@@ -70,8 +72,17 @@ runpy.run_module('dem_twin.bench', run_name='__main__')" live \
         > "$OUT/ncu_source.csv" 2>&1
     ncu -i "$OUT/ncu_step.ncu-rep" --page source --csv --print-source sass \
         > "$OUT/ncu_sass.csv" 2>&1
+    ncu -i "$OUT/ncu_step.ncu-rep" --page source --csv --print-source cuda,sass \
+        > "$OUT/ncu_cuda_sass.csv" 2>&1
+    # the step kernel's generated CUDA source, to read the SASS against
+    find "$(python3 -c 'import warp; warp.init(); print(warp.config.kernel_cache_dir)' 2>/dev/null | tail -1)" ~/.cache/warp \
+        -name '*_make_step*.cu' 2>/dev/null | head -4 | tar czf "$OUT/step_cu.tar.gz" -T -
     exit
 fi
+and_base() {  # "$@", then, with BASE, the same with the previous code (into *_base.jsonl)
+    "$@"
+    [ -n "$BASE" ] && PYTHONPATH="$BASE:$PYTHONPATH" SUFFIX=_base "$@"
+}
 if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit
     # TUNE_PARTS, in this order: check (that they leave the run unchanged: the split step's
     # particles bit for bit under a cap of 64 registers and blocks of 64, and with the wall
@@ -98,7 +109,7 @@ if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), the
         [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
         [ "$block" != 0 ] && set+=(--set solver.step_block_dim=$block)
         [ "$wall" = w ] && set+=(--set solver.wall_kernel=true)
-        live "${set[@]}"
+        and_base live "${set[@]}"
     done
     [[ $parts == *" worlds "* ]] && for rw in ${TUNE_WORLDS:-0 0:w 128}; do
         IFS=: read -r regs wall <<< "$rw"
@@ -107,7 +118,7 @@ if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), the
         set=()
         [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
         [ "$wall" = w ] && set+=(--set solver.wall_kernel=true)
-        WORLDS_COPIES=64 worlds "${set[@]}"
+        WORLDS_COPIES=64 and_base worlds "${set[@]}"
     done
     [[ $parts == *" bed "* ]] && for n_rb in ${TUNE_BED:-100000:0:0 100000:0:0:w 100000:128:0 \
             100000:96:0 100000:96:0:w 1000000:0:0 1000000:0:0:w 1000000:96:0}; do
@@ -118,7 +129,7 @@ if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), the
         [ "$regs" != 0 ] && set+=(--max-registers "$regs")
         [ "$block" != 0 ] && set+=(--block-dim "$block")
         [ "$wall" = w ] && set+=(--wall-kernel)
-        bench -n "$n" --profile "${set[@]}"
+        and_base bench -n "$n" --profile "${set[@]}"
     done
     exit
 fi

@@ -248,9 +248,9 @@ def make_wall_step(
 ):
     """The wall kernel (``SolverOptions.wall_kernel``): particle i's wall contacts, as the step
     kernel resolves them (``wall_contacts``: history and sensors written in place), their
-    sums left in ``scratch.wall_*`` for the step kernel to add. A particle held, inactive or
-    with no wall candidate leaves them untouched (the step kernel reads them only where it has
-    candidates)."""
+    sums left in ``scratch.wall_*`` for the step kernel to add. Thread t takes the t-th
+    particle ``list_wall_particles`` listed (active, with wall candidates); the others leave
+    the sums untouched (the step kernel reads them only where a particle has candidates)."""
     own_state = make_own_state(capillary_model)
     wall_contacts = make_wall_contacts(
         normal_model, rolling_model, capillary_model, sensing, split
@@ -271,11 +271,10 @@ def make_wall_step(
         world_anomalies: wp.array(dtype=Anomalies),
         scratch: EntryScratch,
     ):
-        i = wp.tid()
-        if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
+        t = wp.tid()
+        if t >= scratch.wall_particle_count[0]:
             return
-        if contacts.wall_candidate_count[i] == 0:
-            return
+        i = scratch.wall_particles[t]
         world = i // contacts.world_capacity
         x, v, w, r, m, inertia, mat, share_i = own_state(
             particles, x_in, v_in, w_in, bridges_in, i
@@ -290,3 +289,18 @@ def make_wall_step(
         scratch.wall_bridges[i] = bridges
 
     return wall_step
+
+
+@wp.kernel(enable_backward=False, module="unique")
+def list_wall_particles(particles: Particles, contacts: Contacts, scratch: EntryScratch):
+    """The wall kernel's particles (``scratch.wall_particles``, counted from a zeroed
+    ``wall_particle_count``): those active with wall candidates, the step not held. In index
+    order on the CPU; in any order on CUDA, where each of the wall kernel's threads writes only
+    its particle's own history and sums (the sensors' float atomics sum in any order there
+    anyway). Most particles of a bed have no wall near: listed, they leave the wall kernel's
+    warps to those that do, rather than one busy lane in a warp of idle ones."""
+    i = wp.tid()
+    if contacts.flags[FLAG_HOLD] != 0 or particles.flags[i] != PARTICLE_ACTIVE:
+        return
+    if contacts.wall_candidate_count[i] != 0:
+        scratch.wall_particles[wp.atomic_add(scratch.wall_particle_count, 0, 1)] = i

@@ -26,7 +26,7 @@ from . import kernels_particles as kp
 from .binding import Binding, check_worlds
 from .contact_laws import RESTING_STEPS
 from .control import Control
-from .kernels_step import make_step_kernel
+from .kernels_step import list_wall_particles, make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
 from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors
@@ -240,6 +240,7 @@ class Solver:
             n = self.capacity if self.wall_kernel else 1
             e.wall_force, e.wall_torque = self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)
             e.wall_ratio, e.wall_bridges = self._zeros(n, float), self._zeros(n, int)
+            e.wall_particles, e.wall_particle_count = self._zeros(n, int), self._zeros(1, int)
         return e
 
     # ----------------------------------------------------------------------------- particles
@@ -388,7 +389,8 @@ class Solver:
         """Bytes of device memory ``state`` and this solver's scratch for it hold."""
         scratch = self._entry_scratch(state)
         fields = ("force", "torque", "ratio", "point", "normal", "distance", "body",
-                  "wall_force", "wall_torque", "wall_ratio", "wall_bridges")  # fmt: skip
+                  "wall_force", "wall_torque", "wall_ratio", "wall_bridges", "wall_particles",
+                  "wall_particle_count")  # fmt: skip
         own = [*self._pair_sums, *self._density, *(getattr(scratch, f) for f in fields)]
         return state.device_bytes() + self.lists.device_bytes() + array_bytes(own)
 
@@ -406,14 +408,11 @@ class Solver:
             inputs = [*common, scratch]
             wp.launch(k.pair_entries, dim=dim, inputs=inputs, device=d, block_dim=block)
         if k.wall_entries is not None:
-            wp.launch(
-                k.wall_entries,
-                dim=(c.wall_candidate.shape[0], n),
-                inputs=[s.particles, b.walls, s.x[0], c, scratch],
-                device=d,
-                block_dim=block,
-            )
-        if k.walls is not None:
+            dim, inputs = (c.wall_candidate.shape[0], n), [s.particles, b.walls, s.x[0], c]
+            wp.launch(k.wall_entries, dim, [*inputs, scratch], device=d, block_dim=block)
+        if k.walls is not None:  # over the particles it lists (those with wall candidates)
+            scratch.wall_particle_count.zero_()
+            wp.launch(list_wall_particles, dim=n, inputs=[s.particles, c, scratch], device=d)
             inputs = [self.params, self._pairs, s.particles, b.walls, *motion, c, b.sensors]
             inputs += [b.anomalies, scratch]
             wp.launch(k.walls, dim=n, inputs=inputs, device=d, block_dim=block)

@@ -242,6 +242,12 @@ class EntryScratch:
     """Their largest overlap over the radius."""
     wall_bridges: wp.array(dtype=int)
     """Their liquid bridges."""
+    wall_particles: wp.array(dtype=int)
+    """The wall kernel's particles this step, in its first ``wall_particle_count[0]`` rows:
+    those active with wall candidates (``list_wall_particles``), so that its warps hold only
+    particles with wall work."""
+    wall_particle_count: wp.array(dtype=int)
+    """How many particles ``wall_particles`` lists, shape [1]."""
 
 
 @wp.struct

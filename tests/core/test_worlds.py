@@ -115,9 +115,17 @@ def _differ(a: np.ndarray, b: np.ndarray) -> bool:
     return not np.allclose(a, b, rtol=1e-5, atol=1e-9 * max(float(np.abs(a).max()), 1e-30))
 
 
-@pytest.mark.parametrize("use_graph", [True, False], ids=["graphs", "plain"])
-def test_each_world_of_a_batch_is_its_run_alone(use_graph):
+@pytest.mark.parametrize(
+    ("use_graph", "wall_kernel"),
+    [(True, None), (False, None), (True, True)],
+    ids=["graphs", "plain", "wall kernel"],
+)
+def test_each_world_of_a_batch_is_its_run_alone(use_graph, wall_kernel):
+    """Also with the wall kernel, whose list of particles with wall candidates spans the
+    worlds."""
     models, options, feeds = _setup()
+    options = dataclasses.replace(options, wall_kernel=wall_kernel)
+    assert Solver(models, 600, options).wall_kernel == bool(wall_kernel)
     speeds = (2.5, 1.8)
     alone = [_run([models[k]], options, [feeds[k]], [speeds[k]])[0][0] for k in range(2)]
     together, state = _run(models, options, feeds, speeds, use_graph)

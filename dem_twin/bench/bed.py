@@ -168,10 +168,10 @@ def dense_bed(
 
 
 def launch_report(solver: Solver) -> dict:
-    """The step kernels' launch settings a run had (``LAUNCH_SETTINGS``), the wall kernel as
-    the solver resolved it (not the option's None)."""
+    """The step kernels' launch settings a run had (``LAUNCH_SETTINGS``), the wall kernel and
+    the block size as the solver resolved them (not the options' None)."""
     settings = {name: getattr(solver.options, name) for name in LAUNCH_SETTINGS}
-    return {**settings, "wall_kernel": solver.wall_kernel}
+    return {**settings, "wall_kernel": solver.wall_kernel, "step_block_dim": solver.step_block_dim}
 
 
 def synced(device) -> float:

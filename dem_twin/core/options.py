@@ -71,9 +71,10 @@ class SolverOptions:
     slower. How the step's work is laid out over kernels, as the launch settings, so not part
     of a checkpoint's fingerprint."""
     step_block_dim: int | None = None
-    """CUDA: threads per block of the step kernels (pair and wall entries, the step; None:
-    Warp's 256). Smaller blocks spread a small scene's few busy warps over more SMs. A launch
-    setting, as ``step_max_registers``."""
+    """CUDA: threads per block of the step kernels (pair and wall entries, the wall kernel,
+    the step). Smaller blocks spread a small scene's few busy warps over more SMs. None:
+    ``SMALL_GRID_BLOCK_DIM`` where the slots fill fewer blocks of 256 than the card has SMs
+    (``step_block_dim``), else Warp's 256. A launch setting, as ``step_max_registers``."""
 
 
 LAUNCH_SETTINGS = ("step_max_registers", "step_block_dim", "wall_kernel")
@@ -92,6 +93,23 @@ def launch_setting_errors(max_registers: int | None, block_dim: int | None) -> d
     if block_dim is not None and not (32 <= block_dim <= 1024 and block_dim % 32 == 0):
         errors["step_block_dim"] = f"expected a multiple of 32 up to 1024, got {block_dim}"
     return errors
+
+
+SMALL_GRID_BLOCK_DIM = 64
+"""Threads per block of a small scene's step kernels by default: on an H100 the live 633 chute
+(8,192 slots, 32 blocks of 256 on 132 SMs) stepped in 0.146 ms with blocks of 64 against
+0.172 with 256, 1.18 times faster (BENCHMARKS.md, 2026-12-25, eighteenth session); a scene
+whose slots fill every SM with blocks of 256 was not measured with smaller ones, and keeps
+256."""
+
+
+def step_block_dim(option: int | None, device, capacity: int) -> int | None:
+    """The step kernels' threads per block for ``capacity`` slots (of all worlds) on
+    ``device``: the option where it gives one, else ``SMALL_GRID_BLOCK_DIM`` on CUDA where the
+    slots fill fewer blocks of 256 than the card has SMs, else None (Warp's 256)."""
+    if option is None and device.is_cuda and capacity < 256 * device.sm_count:
+        return SMALL_GRID_BLOCK_DIM
+    return option
 
 
 SPLIT_STEP_MAX_CAPACITY = 16_000

@@ -29,7 +29,7 @@ from .control import Control
 from .kernels_step import list_wall_particles, make_step_kernel
 from .lists import ListBuilder, overflow
 from .model import Model
-from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors
+from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors, step_block_dim
 from .state import State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
@@ -123,6 +123,8 @@ class Solver:
             bool(apart),
         )
         self.wall_kernel = self._kernels.walls is not None  # (``SolverOptions.wall_kernel``)
+        self.step_block_dim = step_block_dim(o.step_block_dim, self.device, capacity)
+        """Threads per block of the step kernels (``SolverOptions.step_block_dim``)."""
         self.params = StepParams()
         self.params.dt = options.dt
         self.params.gravity = wp.vec3(*model.spec.gravity)
@@ -158,9 +160,7 @@ class Solver:
         self._density = [
             wp.array(m.material_density, dtype=float, device=self.device) for m in self.models
         ]
-        self._pairs = wp.array(
-            [m.pairs for m in self.models], dtype=PairParams, device=self.device
-        )
+        self._pairs = wp.array([m.pairs for m in self.models], PairParams, device=self.device)
         """Per world: the material pairs' contact parameters."""
         self._outlet_lower, self._outlet_upper = self._outlet_boxes()
         self._bindings: dict[tuple, Binding] = {}
@@ -396,7 +396,7 @@ class Solver:
 
     def _launch_step(self, b: Binding) -> None:
         k, s, d = self._kernels, b.state, self.device
-        c, n, block = s.contacts, self.capacity, self.options.step_block_dim
+        c, n, block = s.contacts, self.capacity, self.step_block_dim
         motion = [s.x[0], s.v[0], s.w[0], s.bridges[0]]
         common = [self.params, self._pairs, s.particles, *motion, c, b.sensors, b.anomalies]
         if k.pairs_once is not None:

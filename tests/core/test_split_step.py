@@ -164,6 +164,22 @@ def test_wall_kernel_by_default_only_with_the_fused_step_on_cuda():
     assert asked.wall_kernel and not refused.wall_kernel
 
 
+def test_small_scenes_launch_smaller_blocks_on_cuda():
+    """By default (``step_block_dim`` None) a scene whose slots fill fewer blocks of 256 than
+    the card has SMs launches its step kernels in blocks of 64 (the live chute: 1.18 times
+    faster on an H100, BENCHMARKS.md); a larger one, and any on the CPU, Warp's 256; a block
+    size asked for is taken."""
+    on_cuda = DEVICE.startswith("cuda")
+    twin = dem_twin.Twin(load_scene(shipped_scene("chute_633.yaml")), device=DEVICE)
+    s = twin.solver
+    assert s.options.step_block_dim is None
+    filled = 256 * (s.device.sm_count if on_cuda else 1)
+    small, large = Solver(s.model, filled - 1, s.options), Solver(s.model, filled, s.options)
+    assert (small.step_block_dim, large.step_block_dim) == (64 if on_cuda else None, None)
+    asked = Solver(s.model, filled - 1, dataclasses.replace(s.options, step_block_dim=128))
+    assert asked.step_block_dim == 128
+
+
 @pytest.mark.parametrize(
     ("setting", "message"),
     [({"step_max_registers": 16}, "step_max_registers 16"),

@@ -99,36 +99,41 @@ if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), the
         left 60 && timeout 60 python3 tools/graph_check.py --device cuda --set \
             solver.step_max_registers=64 solver.step_block_dim=64 > "$OUT/graph_check.txt" 2>&1
     fi
-    # An entry's last field "w": the wall kernel too (solver.wall_kernel).
+    # An entry's last field "w": the wall kernel on, "n": off (solver.wall_kernel; none: the
+    # default, which the previous code's bed bench, before 2026-12-25's eighteenth session,
+    # ran as off).
     LIVE_WALL=2
     [[ $parts == *" live "* ]] && for rb in ${TUNE_LIVE:-0:0 0:0:w 128:0 0:64 0:64:w 96:64}; do
         IFS=: read -r regs block wall <<< "$rb"
-        [[ $rb =~ ^[0-9]+:[0-9]+(:w)?$ ]] ||
-            { echo "TUNE_LIVE: $rb is not REGS:BLOCK[:w]" >&2; exit 2; }
+        [[ $rb =~ ^[0-9]+:[0-9]+(:[wn])?$ ]] ||
+            { echo "TUNE_LIVE: $rb is not REGS:BLOCK[:w|:n]" >&2; exit 2; }
         set=()
         [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
         [ "$block" != 0 ] && set+=(--set solver.step_block_dim=$block)
         [ "$wall" = w ] && set+=(--set solver.wall_kernel=true)
+        [ "$wall" = n ] && set+=(--set solver.wall_kernel=false)
         and_base live "${set[@]}"
     done
     [[ $parts == *" worlds "* ]] && for rw in ${TUNE_WORLDS:-0 0:w 128}; do
         IFS=: read -r regs wall <<< "$rw"
-        [[ $rw =~ ^[0-9]+(:w)?$ ]] ||
-            { echo "TUNE_WORLDS: $rw is not REGS[:w]" >&2; exit 2; }
+        [[ $rw =~ ^[0-9]+(:[wn])?$ ]] ||
+            { echo "TUNE_WORLDS: $rw is not REGS[:w|:n]" >&2; exit 2; }
         set=()
         [ "$regs" != 0 ] && set+=(--set solver.step_max_registers=$regs)
         [ "$wall" = w ] && set+=(--set solver.wall_kernel=true)
+        [ "$wall" = n ] && set+=(--set solver.wall_kernel=false)
         WORLDS_COPIES=64 and_base worlds "${set[@]}"
     done
     [[ $parts == *" bed "* ]] && for n_rb in ${TUNE_BED:-100000:0:0 100000:0:0:w 100000:128:0 \
             100000:96:0 100000:96:0:w 1000000:0:0 1000000:0:0:w 1000000:96:0}; do
         IFS=: read -r n regs block wall <<< "$n_rb"
-        [[ $n_rb =~ ^[0-9]+:[0-9]+:[0-9]+(:w)?$ ]] ||
-            { echo "TUNE_BED: $n_rb is not N:REGS:BLOCK[:w]" >&2; exit 2; }
+        [[ $n_rb =~ ^[0-9]+:[0-9]+:[0-9]+(:[wn])?$ ]] ||
+            { echo "TUNE_BED: $n_rb is not N:REGS:BLOCK[:w|:n]" >&2; exit 2; }
         set=()
         [ "$regs" != 0 ] && set+=(--max-registers "$regs")
         [ "$block" != 0 ] && set+=(--block-dim "$block")
         [ "$wall" = w ] && set+=(--wall-kernel)
+        [ "$wall" = n ] && set+=(--wall-kernel off)
         and_base bench -n "$n" --profile "${set[@]}"
     done
     exit

@@ -357,8 +357,12 @@ def main(argv=None) -> None:
     )
     parser.add_argument(
         "--wall-kernel",
-        action="store_true",
-        help="wall contacts in a kernel of their own (SolverOptions.wall_kernel)",
+        nargs="?",
+        const="on",
+        default="auto",
+        choices=["auto", "on", "off"],
+        help="wall contacts in a kernel of their own (SolverOptions.wall_kernel; alone: on); "
+        "auto: the solver's default (on CUDA with the fused step)",
     )
     parser.add_argument(
         "--profile",
@@ -383,7 +387,7 @@ def main(argv=None) -> None:
             {
                 "step_max_registers": args.max_registers,
                 "step_block_dim": args.block_dim,
-                "wall_kernel": args.wall_kernel,
+                "wall_kernel": {"auto": None, "on": True, "off": False}[args.wall_kernel],
             },
         )
         print(json.dumps(result), flush=True)

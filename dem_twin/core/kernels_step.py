@@ -30,10 +30,12 @@ from .step_pairs import (
     make_pairs_once,
     split_sums,
 )
+from .step_sensing import wall_sensing
 from .step_walls import make_wall_contacts, wall_entries
 from .types import (
     FLAG_HELD_STEPS,
     FLAG_HOLD,
+    MAX_WALL_CONTACTS,
     PARTICLE_ACTIVE,
     Contacts,
     EntryScratch,
@@ -57,6 +59,8 @@ class StepKernels(NamedTuple):
     walls: object
     """The wall kernel: each particle's wall contacts, one thread per particle (dim:
     capacity)."""
+    wall_sensing: object
+    """The wall kernel with sensors: what its contacts record (dim: capacity)."""
     step: object
     """Walls, sums and integration, one thread per particle (dim: capacity)."""
 
@@ -102,6 +106,7 @@ def make_step_kernel(
         make_pair_entries(*models, max_registers) if split else None,
         wall_entries if split and has_walls else None,
         make_wall_step(*models, split, max_registers) if apart else None,
+        wall_sensing if apart and sensing else None,
         _make_step(*models, has_walls, half, split, max_registers, apart),
     )
 
@@ -253,7 +258,7 @@ def make_wall_step(
     the sums untouched (the step kernel reads them only where a particle has candidates)."""
     own_state = make_own_state(capillary_model)
     wall_contacts = make_wall_contacts(
-        normal_model, rolling_model, capillary_model, sensing, split
+        normal_model, rolling_model, capillary_model, sensing, split, sense_apart=True
     )
 
     @wp.kernel(enable_backward=False, module="unique", cuda_max_registers=max_registers)
@@ -304,3 +309,37 @@ def list_wall_particles(particles: Particles, contacts: Contacts, scratch: Entry
         return
     if contacts.wall_candidate_count[i] != 0:
         scratch.wall_particles[wp.atomic_add(scratch.wall_particle_count, 0, 1)] = i
+
+
+def step_scratch(
+    old: "EntryScratch | None", state, split: bool, walls_apart: bool, sensing: bool
+) -> EntryScratch:
+    """The step kernels' scratch for ``state``'s lists (``old`` where it fits them): the
+    split step's entries ([M, N] and [Q, N]), the wall kernel's sums and particle list ([N]),
+    and its touching contacts for ``wall_sensing`` ([MAX_WALL_CONTACTS, N] with sensors);
+    [1, 1] or [1] where the step has no such kernel."""
+    m, q = (state.neighbour_capacity, state.wall_candidate_capacity) if split else (1, 1)
+    if old is not None and old.force.shape[0] == m and old.point.shape[0] == q:
+        return old
+    n = state.capacity if walls_apart else 1
+    k, kn = (MAX_WALL_CONTACTS, n) if walls_apart and sensing else (1, 1)
+    e = EntryScratch()
+    e.force, e.torque = state.entries(m, wp.vec3), state.entries(m, wp.vec3)
+    e.ratio = state.entries(m, float)
+    e.point, e.normal = state.entries(q, wp.vec3), state.entries(q, wp.vec3)
+    e.distance, e.body = state.entries(q, float), state.entries(q, int)
+    device = state.device
+    e.wall_force, e.wall_torque = wp.zeros(n, wp.vec3, device), wp.zeros(n, wp.vec3, device)
+    e.wall_ratio, e.wall_bridges = wp.zeros(n, float, device), wp.zeros(n, int, device)
+    e.wall_particles, e.wall_particle_count = wp.zeros(n, int, device), wp.zeros(1, int, device)
+    for name in ("point", "velocity", "normal", "wall_velocity", "force"):
+        setattr(e, f"sense_{name}", wp.zeros((k, kn), wp.vec3, device))
+    e.sense_element, e.sense_wall = wp.zeros((k, kn), int, device), wp.zeros((k, kn), int, device)
+    e.sense_count = wp.zeros(kn, int, device)
+    return e
+
+
+def scratch_arrays(e: EntryScratch) -> list:
+    """The arrays of a step scratch (for its device bytes; ``wp.struct`` keeps the class's
+    annotations, as ``functools.update_wrapper`` does)."""
+    return [getattr(e, name) for name in EntryScratch.__annotations__]

@@ -398,22 +398,22 @@ def patch_index(g: PatchGrid, p: wp.vec3, n: wp.vec3, wall: int):
     if best >= 0:
         return best
     nearest = float(1.0e30)  # no entry here: the nearest patch centre around this cube
-    for dk in range(-1, 2):
-        for dj in range(-1, 2):
-            for di in range(-1, 2):
-                jx = ix + di
-                jy = iy + dj
-                jz = iz + dk
-                if jx >= 0 and jy >= 0 and jz >= 0 and jx < g.nx and jy < g.ny and jz < g.nz:
-                    c = _find_cell(g, jx + g.nx * (jy + g.ny * jz))
-                    if c >= 0:
-                        for e in range(g.cell_start[c], g.cell_start[c + 1]):
-                            if g.entry_wall[e] == wall:
-                                q = g.entry_patch[e]
-                                dist = wp.length(g.centre[q] - p)
-                                if dist < nearest:
-                                    nearest = dist
-                                    best = q
+    # One loop over the 27 cubes (x fastest), longer than Warp unrolls: nested loops of three
+    # were unrolled into 27 inlined searches, which held the sensing kernel's registers.
+    for j in range(27):
+        jx = ix + j % 3 - 1
+        jy = iy + (j // 3) % 3 - 1
+        jz = iz + j // 9 - 1
+        if jx >= 0 and jy >= 0 and jz >= 0 and jx < g.nx and jy < g.ny and jz < g.nz:
+            c = _find_cell(g, jx + g.nx * (jy + g.ny * jz))
+            if c >= 0:
+                for e in range(g.cell_start[c], g.cell_start[c + 1]):
+                    if g.entry_wall[e] == wall:
+                        q = g.entry_patch[e]
+                        dist = wp.length(g.centre[q] - p)
+                        if dist < nearest:
+                            nearest = dist
+                            best = q
     return best
 
 

@@ -28,7 +28,7 @@ import warp as wp
 
 from . import impact_noise, sound_bands
 from . import patches as patch_grid
-from .patches import PatchGrid, PatchLayout, make_patch_grid, patch_index
+from .patches import PatchGrid, PatchLayout, make_patch_grid
 
 HERTZ_TAU = wp.constant(impact_noise.HERTZ_TAU)
 LN10 = wp.constant(float(np.log(10.0)))
@@ -167,7 +167,11 @@ def record_wall_impact(
     r: float,
     mat: int,
     pair: int,
+    q: int,
 ):
+    """An impact at p on wall element ``element`` (patch q, -1 for none) of wall body
+    ``wall``: its energy on the wall's, the grid's, the triangle's and the patch's channels,
+    with the triangle's and patch's erosion and the sound model's terms."""
     v_n = wp.dot(v_rel, n)
     if v_n >= 0.0:
         return
@@ -187,7 +191,6 @@ def record_wall_impact(
         wp.atomic_add(sensors.tri_impact_count, element, 1)
         erosion = 0.5 * m * speed * speed * finnie(alpha)
         wp.atomic_add(sensors.tri_erosion, element, erosion)
-        q = patch_index(sensors.patches, p, n, wall)
         if q >= 0:
             wp.atomic_add(sensors.patches.impact_energy, q, energy)
             wp.atomic_add(sensors.patches.impact_count, q, 1)
@@ -209,7 +212,10 @@ def record_wall_shear(
     v_rel: wp.vec3,
     n: wp.vec3,
     dt: float,
+    q: int,
 ):
+    """A touching wall contact's shear work over the step dt on the wall's, the grid's, the
+    triangle's and the patch's (q, -1 for none) channels."""
     f_t = f - n * wp.dot(f, n)
     v_t = v_rel - n * wp.dot(v_rel, n)
     work = -wp.dot(f_t, v_t) * dt
@@ -221,7 +227,6 @@ def record_wall_shear(
         wp.atomic_add(sensors.shear_work, k, work)
     if element < triangles:
         wp.atomic_add(sensors.tri_shear_work, element, work)
-        q = patch_index(sensors.patches, p, n, wall)
         if q >= 0:
             wp.atomic_add(sensors.patches.shear_work, q, work)
 

@@ -26,7 +26,7 @@ from . import kernels_particles as kp
 from .binding import Binding, check_worlds
 from .contact_laws import RESTING_STEPS
 from .control import Control
-from .kernels_step import list_wall_particles, make_step_kernel
+from .kernels_step import list_wall_particles, make_step_kernel, scratch_arrays, step_scratch
 from .lists import ListBuilder, overflow
 from .model import Model
 from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors, step_block_dim
@@ -227,21 +227,10 @@ class Solver:
         return b
 
     def _entry_scratch(self, state: State) -> EntryScratch:
-        """Per-entry results of the split step, shaped for ``state``'s lists."""
-        m, q = state.neighbour_capacity, state.wall_candidate_capacity
-        mm, qq = (m, q) if self.split_step else (1, 1)
-        e = self._scratch
-        if e is None or e.force.shape[0] != mm or e.point.shape[0] != qq:
-            e = self._scratch = EntryScratch()
-            e.force, e.torque = state.entries(mm, wp.vec3), state.entries(mm, wp.vec3)
-            e.ratio = state.entries(mm, float)
-            e.point, e.normal = state.entries(qq, wp.vec3), state.entries(qq, wp.vec3)
-            e.distance, e.body = state.entries(qq, float), state.entries(qq, int)
-            n = self.capacity if self.wall_kernel else 1
-            e.wall_force, e.wall_torque = self._zeros(n, wp.vec3), self._zeros(n, wp.vec3)
-            e.wall_ratio, e.wall_bridges = self._zeros(n, float), self._zeros(n, int)
-            e.wall_particles, e.wall_particle_count = self._zeros(n, int), self._zeros(1, int)
-        return e
+        """The step kernels' scratch (``step_scratch``), shaped for ``state``'s lists."""
+        apart, sensing = self.wall_kernel, self.model.grid is not None
+        self._scratch = step_scratch(self._scratch, state, self.split_step, apart, sensing)
+        return self._scratch
 
     # ----------------------------------------------------------------------------- particles
     def add_particles(
@@ -388,10 +377,7 @@ class Solver:
     def device_bytes(self, state: State) -> int:
         """Bytes of device memory ``state`` and this solver's scratch for it hold."""
         scratch = self._entry_scratch(state)
-        fields = ("force", "torque", "ratio", "point", "normal", "distance", "body",
-                  "wall_force", "wall_torque", "wall_ratio", "wall_bridges", "wall_particles",
-                  "wall_particle_count")  # fmt: skip
-        own = [*self._pair_sums, *self._density, *(getattr(scratch, f) for f in fields)]
+        own = [*self._pair_sums, *self._density, *scratch_arrays(scratch)]
         return state.device_bytes() + self.lists.device_bytes() + array_bytes(own)
 
     def _launch_step(self, b: Binding) -> None:
@@ -416,6 +402,10 @@ class Solver:
             inputs = [self.params, self._pairs, s.particles, b.walls, *motion, c, b.sensors]
             inputs += [b.anomalies, scratch]
             wp.launch(k.walls, dim=n, inputs=inputs, device=d, block_dim=block)
+        if k.wall_sensing is not None:  # what the wall kernel kept of its contacts
+            inputs = [self.params.dt, self._pairs, s.particles, b.walls, self.world_capacity]
+            inputs += [b.sensors, b.anomalies, scratch]
+            wp.launch(k.wall_sensing, dim=n, inputs=inputs, device=d, block_dim=block)
         wp.launch(
             k.step,
             dim=n,

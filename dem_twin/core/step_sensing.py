@@ -16,7 +16,9 @@ its patch grid, on every call (BENCHMARKS.md).
 import warp as wp
 
 from .anomalies import IMPLAUSIBLE_IMPACT, SUM_IMPLAUSIBLE, Anomalies, record_anomaly
+from .patches import patch_index
 from .sensors import Sensors, record_pair_impact, record_wall_impact, record_wall_shear
+from .types import EntryScratch, PairParams, Particles, Walls
 
 
 @wp.func
@@ -74,12 +76,78 @@ def sense_wall_contact(
     dt [s]. v_rel [m/s] is the particle's velocity relative to the wall surface, n the normal
     towards the particle; r [m], mat and pair the particle's radius, material and material
     pair with the wall (for the sound model's terms)."""
+    q = int(-1)  # the patch, looked up once for the impact and the shear
+    if element < triangle_count:
+        q = patch_index(sensors.patches, p, n, wall)
     if fresh == 1:
         v_n = wp.dot(v_rel, n)
         if -v_n > anomalies.speed_limit[0] + wp.length(v_wall):
             implausible_impact(anomalies, p, wall, m, v_n, particle_id)
         else:
             record_wall_impact(
-                sensors, p, element, triangle_count, wall, m, v_rel, n, r, mat, pair
+                sensors, p, element, triangle_count, wall, m, v_rel, n, r, mat, pair, q
             )
-    record_wall_shear(sensors, p, element, triangle_count, wall, f, v_rel, n, dt)
+    record_wall_shear(sensors, p, element, triangle_count, wall, f, v_rel, n, dt, q)
+
+
+@wp.func(inline=True)
+def keep_wall_contact(
+    scratch: EntryScratch,
+    k: int,
+    i: int,
+    p: wp.vec3,
+    element: int,
+    wall: int,
+    v_rel: wp.vec3,
+    n: wp.vec3,
+    v_wall: wp.vec3,
+    f: wp.vec3,
+    fresh: int,
+):
+    """The wall kernel: particle i's k-th touching wall contact, kept for ``wall_sensing``
+    (what ``sense_wall_contact`` takes that the particle does not give)."""
+    scratch.sense_point[k, i] = p
+    scratch.sense_velocity[k, i] = v_rel
+    scratch.sense_normal[k, i] = n
+    scratch.sense_wall_velocity[k, i] = v_wall
+    scratch.sense_force[k, i] = f
+    scratch.sense_element[k, i] = element
+    scratch.sense_wall[k, i] = wall * 2 + fresh
+
+
+@wp.kernel(enable_backward=False, module="unique")
+def wall_sensing(
+    dt: float,
+    world_pairs: wp.array(dtype=PairParams),
+    particles: Particles,
+    world_walls: wp.array(dtype=Walls),
+    world_capacity: int,
+    world_sensors: wp.array(dtype=Sensors),
+    world_anomalies: wp.array(dtype=Anomalies),
+    scratch: EntryScratch,
+):
+    """After the wall kernel: the touching wall contacts it kept of the t-th particle it ran
+    (``scratch.wall_particles``), recorded as ``sense_wall_contact`` records them in the step
+    kernel, in the same order (on the CPU the sensors' sums then come out the same bit for
+    bit)."""
+    t = wp.tid()
+    if t >= scratch.wall_particle_count[0]:
+        return
+    i = scratch.wall_particles[t]
+    world = i // world_capacity
+    pairs = world_pairs[world]
+    walls = world_walls[world]
+    sensors = world_sensors[world]
+    anomalies = world_anomalies[world]
+    m = particles.mass[i]
+    r = particles.radius[i]
+    mat = particles.material[i]
+    for k in range(scratch.sense_count[i]):
+        wall = scratch.sense_wall[k, i] >> 1
+        sense_wall_contact(
+            sensors, anomalies, scratch.sense_point[k, i], scratch.sense_element[k, i],
+            walls.triangle_count, wall, m, scratch.sense_velocity[k, i],
+            scratch.sense_normal[k, i], scratch.sense_wall_velocity[k, i],
+            scratch.sense_force[k, i], dt, scratch.sense_wall[k, i] & 1, particles.id[i], r,
+            mat, mat * pairs.material_count + walls.material[wall],
+        )  # fmt: skip

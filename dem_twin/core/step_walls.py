@@ -27,7 +27,10 @@ The split step computes each candidate's closest point in a thread of its own
 (``wall_entries``); pass 1 then reads it instead of computing it. With the wall kernel
 (``SolverOptions.wall_kernel``) the five passes run in a kernel of their own (``kernels_step``),
 one thread per particle before the step kernel, which adds the sums it left: the step kernel
-then carries neither their registers nor their local memory.
+then carries neither their registers nor their local memory. There the touching contacts are
+kept for a sensing kernel of their own (``step_sensing.wall_sensing``), which records them in
+the same order: on sm_90 the sensors' code inlined into pass 5 had taken the wall kernel to 255
+registers and 1.2 kB of spills, without it 223 and none (``tools/kernel_resources.py``).
 
 The passes split out of ``wall_contacts`` are inlined into it, as it is into the step kernel: on
 the CPU a kernel copies every struct it passes by value to a call that is not inlined, at its
@@ -46,7 +49,7 @@ from .geometry import candidate_element
 from .kernels_neighbors import free_wall_slot
 from .sensors import Sensors
 from .step_pairs import rolling_coefficient
-from .step_sensing import sense_wall_contact
+from .step_sensing import keep_wall_contact, sense_wall_contact
 from .types import (
     FLAG_HOLD,
     MAX_WALL_CONTACTS,
@@ -241,10 +244,18 @@ def fresh_contacts(
 
 @cache
 def make_wall_contacts(
-    normal_model: int, rolling_model: int, capillary_model: int, sensing: bool, split: bool
+    normal_model: int,
+    rolling_model: int,
+    capillary_model: int,
+    sensing: bool,
+    split: bool,
+    sense_apart: bool = False,
 ):
     """``wall_contacts``: all wall contacts of one particle, specialised to the contact,
-    rolling and capillary models, to whether impacts are recorded and to the split."""
+    rolling and capillary models, to whether impacts are recorded and to the split.
+    ``sense_apart`` (the wall kernel): the touching contacts are kept in ``scratch.sense_*``
+    for ``wall_sensing`` to record, in the same order, instead of recorded here (the sensors'
+    code then weighs on neither kernel's registers with the other's)."""
     contact = make_contact(normal_model, rolling_model)
     capillary = make_capillary(capillary_model)
     wet = capillary_model != CAPILLARY_NONE
@@ -486,6 +497,7 @@ def make_wall_contacts(
         bridges = int(0)
         nearest = float(1.0e30)
         touched = int(-1)
+        kept_touching = int(0)
         for c in range(nc):
             if keep[c] == 1:
                 n = wp.vec3(nx[c], ny[c], nz[c])
@@ -526,7 +538,13 @@ def make_wall_contacts(
                     if dist[c] < nearest:
                         nearest = dist[c]
                         touched = wb
-                    if wp.static(sensing):
+                    if wp.static(sensing and sense_apart):
+                        keep_wall_contact(
+                            scratch, kept_touching, i, p, element[c], wb, v_rel, n, v_wall, f,
+                            fresh[c],
+                        )  # fmt: skip
+                        kept_touching += 1
+                    elif wp.static(sensing):
                         sense_wall_contact(
                             sensors, anomalies, p, element[c], walls.triangle_count, wb, m,
                             v_rel, n, v_wall, f, params.dt, fresh[c], particle_id, r, mat,
@@ -545,6 +563,8 @@ def make_wall_contacts(
                 free_wall_slot(contacts, h, i)
         if touched >= 0 and contacts.last_wall[i] != touched:
             contacts.last_wall[i] = touched
+        if wp.static(sensing and sense_apart):
+            scratch.sense_count[i] = kept_touching
         return force, torque, max_ratio, bridges
 
     return wall_contacts

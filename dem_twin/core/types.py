@@ -248,6 +248,24 @@ class EntryScratch:
     particles with wall work."""
     wall_particle_count: wp.array(dtype=int)
     """How many particles ``wall_particles`` lists, shape [1]."""
+    sense_point: wp.array2d(dtype=wp.vec3)
+    """The wall kernel with sensors: particle i's k-th touching wall contact (in the order the
+    wall passes resolve them), kept for ``wall_sensing``: its point [m]. Shape
+    [MAX_WALL_CONTACTS, N] ([1, 1] otherwise), as the other ``sense_*``."""
+    sense_velocity: wp.array2d(dtype=wp.vec3)
+    """The particle's velocity relative to the wall surface there [m/s]."""
+    sense_normal: wp.array2d(dtype=wp.vec3)
+    """The contact normal, towards the particle."""
+    sense_wall_velocity: wp.array2d(dtype=wp.vec3)
+    """The wall surface's own velocity there [m/s]."""
+    sense_force: wp.array2d(dtype=wp.vec3)
+    """The contact force on the particle [N]."""
+    sense_element: wp.array2d(dtype=int)
+    """The wall element (a triangle, or past the triangles an edge or vertex)."""
+    sense_wall: wp.array2d(dtype=int)
+    """Its wall body times 2, plus 1 for an impact (the contact's onset)."""
+    sense_count: wp.array(dtype=int)
+    """How many touching wall contacts particle i kept, shape [N] ([1] otherwise)."""
 
 
 @wp.struct

@@ -22,6 +22,11 @@
 # after which the remaining parts are skipped (default 540, inside one device call's 600).
 set -x
 OUT=${OUT:-gpu_out}
+# The benches run as "python3 -P -m": without -P, "-m" puts the working directory (this
+# checkout) first on sys.path, ahead of PYTHONPATH, so a run "with BASE" ran this checkout's
+# code (found 2026-12-25, eighteenth session: its two runs gave the same kernels). PYTHONPATH
+# then decides: BASE first for the previous code, this checkout otherwise.
+export PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$PWD"
 BUDGET=${BUDGET:-540}
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/gpu.txt"
@@ -29,23 +34,24 @@ left() {  # true while the budget has at least $1 seconds left
     [ $((BUDGET - SECONDS)) -ge "$1" ] || { echo "skipped (budget): $*" >> "$OUT/skipped.txt"; false; }
 }
 live() {  # the 633 chute's live loop, each kernel's device time per step
-    left 60 && timeout 60 python3 -m dem_twin.bench live ${SCENE:-config/scenes/chute_633.yaml} \
-        --device cuda --fill 2 --wall ${LIVE_WALL:-5} --profile "$@" >> "$OUT/live$SUFFIX.jsonl" \
-        2>> "$OUT/live.err"
+    left 60 && timeout 60 python3 -P -m dem_twin.bench live \
+        ${SCENE:-config/scenes/chute_633.yaml} --device cuda --fill 2 --wall ${LIVE_WALL:-5} \
+        --profile "$@" >> "$OUT/${INTO:-live}.jsonl" 2>> "$OUT/errors.txt"
 }
 worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one run each
-    left 150 && timeout 150 python3 -m dem_twin.bench worlds ${SCENE:-config/scenes/chute_633.yaml} \
+    left 150 && timeout 150 python3 -P -m dem_twin.bench worlds \
+        ${SCENE:-config/scenes/chute_633.yaml} \
         --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 --profile "$@" \
-        >> "$OUT/worlds$SUFFIX.jsonl" 2>> "$OUT/worlds.err"
+        >> "$OUT/${INTO:-worlds}.jsonl" 2>> "$OUT/errors.txt"
 }
 base_live() {  # the live loop with the previous code (BASE), for the ratio
-    [ -n "$BASE" ] && left 60 && PYTHONPATH="$BASE:$PYTHONPATH" timeout 60 python3 -m dem_twin.bench \
+    [ -n "$BASE" ] && left 60 && PYTHONPATH="$BASE:$PYTHONPATH" timeout 60 python3 -P -m dem_twin.bench \
         live ${SCENE:-config/scenes/chute_633.yaml} --device cuda --fill 2 --wall 5 --profile "$@" \
-        >> "$OUT/live_base.jsonl" 2>> "$OUT/live.err"
+        >> "$OUT/live_base.jsonl" 2>> "$OUT/errors.txt"
 }
 bench() {
-    left 80 && timeout 80 python3 -m dem_twin.bench --device cuda --steps 1024 --settle 512 \
-        --skin 0.6 "$@" >> "$OUT/bench$SUFFIX.jsonl" 2>> "$OUT/bench.err"
+    left 80 && timeout 80 python3 -P -m dem_twin.bench --device cuda --steps 1024 --settle 512 \
+        --skin 0.6 "$@" >> "$OUT/${INTO:-bench}.jsonl" 2>> "$OUT/errors.txt"
 }
 if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsight Compute
     # (issue 27: where its one thread's chain of work stalls), in steady flow, then stop. The
@@ -79,9 +85,10 @@ runpy.run_module('dem_twin.bench', run_name='__main__')" live \
         -name '*_make_step*.cu' 2>/dev/null | head -4 | tar czf "$OUT/step_cu.tar.gz" -T -
     exit
 fi
-and_base() {  # "$@", then, with BASE, the same with the previous code (into *_base.jsonl)
+and_base() {  # "$@", then, with BASE, the same with the previous code (all into base.jsonl:
+    # the device returns few files)
     "$@"
-    [ -n "$BASE" ] && PYTHONPATH="$BASE:$PYTHONPATH" SUFFIX=_base "$@"
+    [ -n "$BASE" ] && PYTHONPATH="$BASE:$PYTHONPATH" INTO=base "$@"
 }
 if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit
     # TUNE_PARTS, in this order: check (that they leave the run unchanged: the split step's

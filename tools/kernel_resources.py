@@ -28,7 +28,7 @@ from pathlib import Path
 import warp as wp
 
 from dem_twin.core.kernels_step import make_step_kernel
-from dem_twin.core.options import SPLIT_STEP_MAX_CAPACITY
+from dem_twin.core.options import step_layout
 from dem_twin.scene.scene import load_scene, parse_overrides
 from dem_twin.twin import Twin
 
@@ -83,20 +83,17 @@ def main(argv=None) -> None:
     twin = Twin(load_scene(args.scene, parse_overrides(args.set)), device="cpu")
     model, o = twin.solver.model, twin.solver.options
     capacity = args.capacity or twin.solver.world_capacity
-    # The solver's choices on CUDA (core/solver.py): full lists, split by a world's slots,
-    # the wall kernel with the fused step.
-    split = o.split_step if o.split_step is not None else capacity <= SPLIT_STEP_MAX_CAPACITY
-    wall_kernel = (not split) if o.wall_kernel is None else o.wall_kernel
+    half, split, wall_kernel = step_layout(o, True, capacity)  # the solver's choices on CUDA
     kernels = make_step_kernel(
         model.normal_model,
         model.rolling_model,
         model.has_walls,
         model.capillary_model,
         model.grid is not None,
-        False,
-        bool(split),
+        half,
+        split,
         o.step_max_registers,
-        bool(wall_kernel) and model.has_walls,
+        wall_kernel,
     )
     ptxas = ptxas_path()
     with tempfile.TemporaryDirectory() as tmp:
@@ -108,8 +105,8 @@ def main(argv=None) -> None:
                 kernel.module, arch=args.arch, module_dir=Path(tmp) / name, use_ptx=True
             )
             usage = assemble(ptxas, Path(paths[0]), args.arch)
-            report = {"kernel": name, "arch": args.arch, "split_step": bool(split)}
-            print(json.dumps({**report, "wall_kernel": bool(wall_kernel), **usage}), flush=True)
+            report = {"kernel": name, "arch": args.arch, "split_step": split}
+            print(json.dumps({**report, "wall_kernel": wall_kernel, **usage}), flush=True)
 
 
 if __name__ == "__main__":

@@ -311,18 +311,17 @@ def list_wall_particles(particles: Particles, contacts: Contacts, scratch: Entry
         scratch.wall_particles[wp.atomic_add(scratch.wall_particle_count, 0, 1)] = i
 
 
-def step_scratch(
-    old: "EntryScratch | None", state, split: bool, walls_apart: bool, sensing: bool
-) -> EntryScratch:
-    """The step kernels' scratch for ``state``'s lists (``old`` where it fits them): the
-    split step's entries ([M, N] and [Q, N]), the wall kernel's sums and particle list ([N]),
-    and its touching contacts for ``wall_sensing`` ([MAX_WALL_CONTACTS, N] with sensors);
-    [1, 1] or [1] where the step has no such kernel."""
+def step_scratch(old: "EntryScratch | None", state, kernels: StepKernels) -> EntryScratch:
+    """The scratch of a step of ``kernels`` for ``state``'s lists (``old`` where it fits
+    them): the split step's entries ([M, N] and [Q, N]), the wall kernel's sums and particle
+    list ([N]), and its touching contacts for ``wall_sensing`` ([MAX_WALL_CONTACTS, N]); [1, 1]
+    or [1] where the step has no such kernel."""
+    split = kernels.pair_entries is not None
     m, q = (state.neighbour_capacity, state.wall_candidate_capacity) if split else (1, 1)
     if old is not None and old.force.shape[0] == m and old.point.shape[0] == q:
         return old
-    n = state.capacity if walls_apart else 1
-    k, kn = (MAX_WALL_CONTACTS, n) if walls_apart and sensing else (1, 1)
+    n = state.capacity if kernels.walls is not None else 1
+    k, kn = (MAX_WALL_CONTACTS, n) if kernels.wall_sensing is not None else (1, 1)
     e = EntryScratch()
     e.force, e.torque = state.entries(m, wp.vec3), state.entries(m, wp.vec3)
     e.ratio = state.entries(m, float)

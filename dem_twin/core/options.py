@@ -115,3 +115,20 @@ def step_block_dim(option: int | None, device, capacity: int) -> int | None:
 SPLIT_STEP_MAX_CAPACITY = 16_000
 """Largest capacity a world that gets the split step by default on CUDA: twice the measured 8,000
 slots where it pays (the crossover, between that and 100k where it loses, is not measured)."""
+
+
+def step_layout(
+    options: SolverOptions, cuda: bool, world_capacity: int
+) -> tuple[bool, bool, bool]:
+    """How the step lays out its work as ``options`` ask, each None resolved for the device
+    (``cuda``) and a world's slots: half lists (on the CPU), the split step (on CUDA with full
+    lists, for worlds of up to ``SPLIT_STEP_MAX_CAPACITY`` slots) and the wall kernel (on CUDA
+    with the fused step). Returns (half lists, split step, wall kernel)."""
+    half = (not cuda) if options.half_lists is None else bool(options.half_lists)
+    split = options.split_step
+    if split is None:
+        split = cuda and not half and world_capacity <= SPLIT_STEP_MAX_CAPACITY
+    if split and half:
+        raise ValueError("the split step needs full lists (half_lists=False)")
+    apart = cuda and not split if options.wall_kernel is None else options.wall_kernel
+    return half, bool(split), bool(apart)

@@ -29,7 +29,7 @@ from .control import Control
 from .kernels_step import list_wall_particles, make_step_kernel, scratch_arrays, step_scratch
 from .lists import ListBuilder, overflow
 from .model import Model
-from .options import SPLIT_STEP_MAX_CAPACITY, SolverOptions, launch_setting_errors, step_block_dim
+from .options import SolverOptions, launch_setting_errors, step_block_dim, step_layout
 from .state import State, array_bytes
 from .types import (
     FAULT_ID_CAPACITY,
@@ -99,18 +99,11 @@ class Solver:
         self.capacity = capacity
         """Particle slots of all worlds."""
         self.device = model.device
-        half = options.half_lists
-        self.half_lists = (not self.device.is_cuda) if half is None else bool(half)
-        """Each pair listed and computed once (see ``SolverOptions.half_lists``)."""
-        split = options.split_step
-        if split is None:
-            split = self.device.is_cuda and not self.half_lists
-            split = split and self.world_capacity <= SPLIT_STEP_MAX_CAPACITY
-        if split and self.half_lists:
-            raise ValueError("the split step needs full lists (half_lists=False)")
-        self.split_step = bool(split)
-        """Pair entries and wall candidates in threads of their own (see ``SolverOptions``)."""
-        apart = self.device.is_cuda and not split if o.wall_kernel is None else o.wall_kernel
+        self.half_lists, self.split_step, apart = step_layout(
+            o, self.device.is_cuda, self.world_capacity
+        )
+        """Each pair listed and computed once; pair entries and wall candidates in threads of
+        their own (``SolverOptions.half_lists``, ``split_step``)."""
         self._kernels = make_step_kernel(
             model.normal_model,
             model.rolling_model,
@@ -120,7 +113,7 @@ class Solver:
             self.half_lists,
             self.split_step,
             options.step_max_registers,
-            bool(apart),
+            apart,
         )
         self.wall_kernel = self._kernels.walls is not None  # (``SolverOptions.wall_kernel``)
         self.step_block_dim = step_block_dim(o.step_block_dim, self.device, capacity)
@@ -228,8 +221,7 @@ class Solver:
 
     def _entry_scratch(self, state: State) -> EntryScratch:
         """The step kernels' scratch (``step_scratch``), shaped for ``state``'s lists."""
-        apart, sensing = self.wall_kernel, self.model.grid is not None
-        self._scratch = step_scratch(self._scratch, state, self.split_step, apart, sensing)
+        self._scratch = step_scratch(self._scratch, state, self._kernels)
         return self._scratch
 
     # ----------------------------------------------------------------------------- particles

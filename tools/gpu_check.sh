@@ -44,14 +44,14 @@ worlds() {  # WORLDS_COPIES worlds of the 633 chute, and the chute alone, in one
         --device cuda --copies ${WORLDS_COPIES:-1 8 64} --fill 1.5 --span 0.25 --profile "$@" \
         >> "$OUT/${INTO:-worlds}.jsonl" 2>> "$OUT/errors.txt"
 }
-base_live() {  # the live loop with the previous code (BASE), for the ratio
-    [ -n "$BASE" ] && left 60 && PYTHONPATH="$BASE:$PYTHONPATH" timeout 60 python3 -P -m dem_twin.bench \
-        live ${SCENE:-config/scenes/chute_633.yaml} --device cuda --fill 2 --wall 5 --profile "$@" \
-        >> "$OUT/live_base.jsonl" 2>> "$OUT/errors.txt"
-}
 bench() {
     left 80 && timeout 80 python3 -P -m dem_twin.bench --device cuda --steps 1024 --settle 512 \
         --skin 0.6 "$@" >> "$OUT/${INTO:-bench}.jsonl" 2>> "$OUT/errors.txt"
+}
+and_base() {  # "$@", then, with BASE, the same with the previous code (all into base.jsonl:
+    # the device returns few files)
+    "$@"
+    [ -n "$BASE" ] && PYTHONPATH="$BASE:$PYTHONPATH" INTO=base "$@"
 }
 if [ -n "$NCU" ]; then  # only the step kernel of the live 633 chute under Nsight Compute
     # (issue 27: where its one thread's chain of work stalls), in steady flow, then stop. The
@@ -85,11 +85,6 @@ runpy.run_module('dem_twin.bench', run_name='__main__')" live \
         -name '*_make_step*.cu' 2>/dev/null | head -4 | tar czf "$OUT/step_cu.tar.gz" -T -
     exit
 fi
-and_base() {  # "$@", then, with BASE, the same with the previous code (all into base.jsonl:
-    # the device returns few files)
-    "$@"
-    [ -n "$BASE" ] && PYTHONPATH="$BASE:$PYTHONPATH" INTO=base "$@"
-}
 if [ -n "$TUNE" ]; then  # the launch settings, REGS:BLOCK (0: the default), then exit
     # TUNE_PARTS, in this order: check (that they leave the run unchanged: the split step's
     # particles bit for bit under a cap of 64 registers and blocks of 64, and with the wall
@@ -150,13 +145,13 @@ fi
 # faster than fused, 2026-12-25, H100): the fused rows keep that ratio measured (by hand
 # against the rows above: these have no run alone of their own).
 [ -n "$WORLDS" ] && WORLDS_COPIES="8 64" worlds --set solver.split_step=false
-[ -n "$WORLDS" ] && live && base_live
+[ -n "$WORLDS" ] && and_base live
 bench -n 100000 --wall-triangles 100 10000 100000
 (time DEM_TWIN_TEST_DEVICE=cuda timeout ${TEST_TIMEOUT:-240} python3 -m pytest ${TESTS:-tests/core} \
     -q -p no:cacheprovider -o addopts="--import-mode=importlib" 2>&1 | tail -30) 2>&1 \
     | tee "$OUT/cuda_tests.txt"
 left 60 && timeout 60 python3 tools/graph_check.py --device cuda > "$OUT/graph_check.txt" 2>&1
-[ -z "$WORLDS" ] && live && base_live  # the default: split on CUDA at this size
+[ -z "$WORLDS" ] && and_base live  # the default: split on CUDA at this size
 live --set "sensors.microphones=[]"  # without the sound model's terms (their cost per step)
 live --set solver.split_step=false
 bench -n 100000 --split on --profile
@@ -185,9 +180,10 @@ for d in results("worlds.jsonl"):
           f"RTF {d['real_time_factor_per_world']:.3f} each", f"{d['particle_steps_per_s']:.3g} particle-steps/s",
           f"gain {d.get('throughput_gain_over_alone', float('nan')):.2f} over alone",
           f"{d['ms_per_step']:.4f} ms/step")
-for d in results("live_base.jsonl"):
-    print("previous code:", d["scene"], d["overrides"], f"fast RTF {d['fast_real_time_factor']:.2f}",
-          f"{d['fast_ms_per_step']:.4f} ms/step")
+for d in results("base.jsonl"):  # the previous code's runs (BASE): live loops, worlds, beds
+    what = d.get("scene", f"bed of {d.get('particles')}")
+    print("previous code:", what, d.get("overrides", ""),
+          f"{d.get('fast_ms_per_step', d.get('ms_per_step')):.4f} ms/step")
 for d in results("live.jsonl"):
     print(d["scene"], d["overrides"], f"dt {d['dt_s']:.3g}", d["particles_active"], "particles",
           "split step" if d.get("split_step") else "fused step",

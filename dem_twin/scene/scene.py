@@ -77,7 +77,8 @@ class SolverConfig:
     """CUDA: registers per thread at most for the step kernels (``SolverOptions``); None
     (``auto``): the compiler's choice."""
     step_block_dim: int | None = None
-    """CUDA: threads per block of the step kernels; None (``auto``): Warp's 256."""
+    """CUDA: threads per block of the step kernels; None (``auto``): the solver's choice (64
+    for a scene whose slots fill fewer blocks of 256 than the card has SMs, else 256)."""
     wall_kernel: bool | None = None
     """Wall contacts in a kernel of their own before the step kernel; None (``auto``): the
     solver's choice for the device and step (``SolverOptions.wall_kernel``)."""
